@@ -1,0 +1,12 @@
+#pragma once
+// The bind_<module>() functions that module.cpp calls, one per C++ module.
+#include <pybind11/pybind11.h>
+
+namespace envmap::bindings {
+void bind_core(pybind11::module_& m);
+void bind_image(pybind11::module_& m);
+void bind_material(pybind11::module_& m);
+void bind_environment(pybind11::module_& m);
+void bind_geometry(pybind11::module_& m);
+void bind_render(pybind11::module_& m);
+}  // namespace envmap::bindings

@@ -1,0 +1,14 @@
+// envmap._core: one bind_<module>() per C++ module, each in its own file.
+#include <pybind11/pybind11.h>
+
+#include "bindings.h"
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "envmap's C++ core. Use the `envmap` package, which wraps this module.";
+  envmap::bindings::bind_core(m);
+  envmap::bindings::bind_image(m);
+  envmap::bindings::bind_material(m);
+  envmap::bindings::bind_environment(m);
+  envmap::bindings::bind_geometry(m);
+  envmap::bindings::bind_render(m);
+}
