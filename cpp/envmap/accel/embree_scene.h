@@ -1,0 +1,47 @@
+#pragma once
+/// Ray intersection through Embree (with embree_device.h, the only Embree user; Embree 3 and 4
+/// differences stay in the .cpp). Build with add_*(), then commit(), then intersect from any
+/// number of threads. Geometry ids are dense, in order of addition, starting at 0.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "envmap/geometry/hit.h"
+#include "envmap/geometry/mesh.h"
+#include "envmap/geometry/ray.h"
+
+namespace envmap {
+
+class EmbreeScene {
+ public:
+  EmbreeScene();
+  ~EmbreeScene();
+  EmbreeScene(EmbreeScene&&) noexcept;
+  EmbreeScene& operator=(EmbreeScene&&) noexcept;
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  /// Adds a triangle mesh already in world space; returns its geometry id.
+  std::uint32_t add_mesh(const Mesh& mesh);
+  /// Adds an exact sphere (not tessellated); returns its geometry id.
+  std::uint32_t add_sphere(const Vec3& center, float radius);
+  /// Builds the acceleration structure; required before intersect, after the last add.
+  void commit();
+
+  /// Closest hit along the ray in (t_min, t_max), or nullopt on a miss. Thread-safe after commit.
+  std::optional<Hit> intersect(const Ray& ray) const;
+  /// Any hit in (t_min, t_max). Thread-safe after commit.
+  bool occluded(const Ray& ray) const;
+  /// Closest hits of `count` rays at once (Embree's stream/packet path where it pays);
+  /// hits[k] is nullopt for a miss.
+  void intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count) const;
+
+  std::uint32_t geometry_count() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace envmap

@@ -1,0 +1,32 @@
+#pragma once
+/// A validated triangle mesh in its own (object) space. Counter-clockwise winding seen from
+/// outside: the geometric normal (p1 - p0) x (p2 - p0) points out of closed meshes.
+
+#include <cstdint>
+#include <vector>
+
+#include "envmap/core/types.h"
+
+namespace envmap {
+
+struct Mesh {
+  std::vector<Vec3> positions;
+  std::vector<IVec3> triangles;  ///< vertex indices, CCW from outside
+  std::vector<Vec3> normals;     ///< per vertex, unit; empty = compute with compute_vertex_normals
+  std::vector<Vec2> uvs;         ///< per vertex texture coordinates; may be empty
+
+  std::size_t vertex_count() const { return positions.size(); }
+  std::size_t triangle_count() const { return triangles.size(); }
+};
+
+/// Throws InvalidArgument (naming `what`, the offending index and value) unless the mesh has at
+/// least one triangle, indices in range, finite positions, and normals/uvs empty or one per vertex.
+void validate(const Mesh& mesh, const char* what = "mesh");
+
+/// Area-weighted vertex normals from the triangles (smooth shading), unit length.
+std::vector<Vec3> compute_vertex_normals(const Mesh& mesh);
+
+/// The mesh with positions transformed by `world_from_object` and normals by its inverse transpose.
+Mesh transformed(const Mesh& mesh, const Mat4& world_from_object);
+
+}  // namespace envmap
