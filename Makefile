@@ -38,13 +38,15 @@ test: install
 	$(VENV)/bin/ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 	$(PY) -m pytest -q
 
+RUFF := "ruff==0.17.7"
+
 lint: venv
-	$(PY) -m pip install -q ruff
+	$(PY) -m pip install -q $(RUFF)
 	$(PY) -m ruff check python tests bench
 	$(PY) -m ruff format --check python tests bench
 
 format: venv
-	$(PY) -m pip install -q ruff
+	$(PY) -m pip install -q $(RUFF)
 	$(PY) -m ruff format python tests bench
 	$(PY) -m ruff check --fix python tests bench
 

@@ -1,11 +1,112 @@
-// envmap-render: renders envmap scene files without Python. A thin main() over the library.
+// envmap-render: renders envmap scene files without Python. A thin main() over the library:
+// load the scene file, apply the flags, render, write the image (and AOVs beside it).
+// Errors print one line "envmap-render: error: ..." to stderr and exit with status 2.
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <future>
 #include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "envmap/core/error.h"
+#include "envmap/render/render.h"
+#include "envmap/render/render_output.h"
+#include "envmap/render/scene_file.h"
+
+namespace {
+
+struct Flags {
+  std::string scene, output, mode, filter;
+  std::optional<int> width, height, spp, threads;
+  std::vector<std::string> aovs;
+  bool quiet = false;
+};
+
+// Renders on a worker thread while this one draws the progress line on stderr.
+envmap::RenderResult render_with_progress(const envmap::SceneFile& file, const envmap::Camera& camera,
+                                          const envmap::RenderOptions& options, bool quiet) {
+  envmap::Progress progress;
+  auto job = std::async(std::launch::async, [&] { return envmap::render(file.scene, camera, options, &progress); });
+  const auto start = std::chrono::steady_clock::now();
+  while (job.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
+    if (!quiet) std::fprintf(stderr, "\renvmap-render: %3d%%", int(100.0 * progress.fraction()));
+  }
+  std::optional<envmap::RenderResult> result;
+  try {
+    result = job.get();
+  } catch (...) {
+    if (!quiet) std::fputc('\n', stderr);  // end the progress line before the error line
+    throw;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!quiet) {
+    std::fprintf(stderr, "\renvmap-render: 100%% %dx%d in %.2f s\n", camera.width(), camera.height(), seconds);
+  }
+  return std::move(*result);
+}
+
+int run(const Flags& flags) {
+  envmap::SceneFile file = envmap::load_scene(flags.scene);
+  envmap::RenderOptions options = file.options;
+  if (!flags.mode.empty()) options.mode = envmap::parse_mode(flags.mode);
+  if (!flags.filter.empty()) options.filter = envmap::parse_filter(flags.filter);
+  if (flags.spp) options.spp = *flags.spp;
+  if (flags.threads) options.threads = *flags.threads;
+  if (!flags.aovs.empty()) {
+    options.aovs = envmap::AovSet();
+    for (const std::string& name : flags.aovs) options.aovs.add(envmap::parse_aov(name));
+  }
+  envmap::validate(options);
+  const envmap::Camera& c = file.camera;
+  const envmap::Camera camera = envmap::Camera::look_at(c.eye(), c.target(), c.up(), c.fov_y_degrees(),
+                                                        flags.width.value_or(c.width()), flags.height.value_or(c.height()));
+  const envmap::RenderResult result = render_with_progress(file, camera, options, flags.quiet);
+  for (const std::string& path : envmap::write_render(flags.output, result)) {
+    if (!flags.quiet) std::cerr << "envmap-render: wrote " << path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"envmap-render: render an envmap scene file"};
+  CLI::App app{"envmap-render: render an envmap scene file (docs/scene-format.md); flags override the file"};
   app.set_version_flag("--version", std::string("envmap-render ") + ENVMAP_VERSION);
-  CLI11_PARSE(app, argc, argv);
-  return 0;
+  Flags flags;
+  app.add_option("scene", flags.scene, "scene file (JSON)")->required();
+  app.add_option("-o,--output", flags.output, "output image: .exr (linear) or .png (sRGB)")->required();
+  app.add_option("--mode", flags.mode, "envmap | fixed-function");
+  app.add_option("--filter", flags.filter, "nearest | bilinear | trilinear");
+  app.add_option("--width", flags.width, "image width in pixels");
+  app.add_option("--height", flags.height, "image height in pixels");
+  app.add_option("--spp", flags.spp, "samples per pixel");
+  app.add_option("--threads", flags.threads, "worker threads (0 = all)");
+  app.add_option("--aov", flags.aovs, "AOV to write beside the image (<output>.aovs.exr): depth | normal | "
+                                      "position | object_id | direction | uv; repeatable");
+  app.add_flag("-q,--quiet", flags.quiet, "no progress or file list on stderr");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "envmap-render: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    return run(flags);
+  } catch (const envmap::Cancelled&) {
+    std::cerr << "envmap-render: interrupted\n";
+    return 130;
+  } catch (const std::exception& e) {
+    std::cerr << "envmap-render: error: " << e.what() << "\n";
+    return 2;
+  }
 }

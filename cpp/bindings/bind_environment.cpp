@@ -1,12 +1,342 @@
-// Bindings of cpp/envmap/environment/.
+// Bindings of cpp/envmap/environment/: conventions (vectorised), maps, conversions, files.
+// python/envmap/maps.py wraps them with typed signatures.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <string>
+#include <utility>
 
 #include "bindings.h"
+#include "envmap/core/parallel.h"
+#include "envmap/environment/convert.h"
+#include "envmap/environment/map_io.h"
+#include "envmap/environment/mapping.h"
+#include "job.h"
+#include "numpy_convert.h"
 
 namespace py = pybind11;
 
 namespace envmap::bindings {
+namespace {
 
-void bind_environment(py::module_& /*m*/) {}
+template <typename T>
+using CArray = py::array_t<T, py::array::c_style | py::array::forcecast>;
+
+// True for float32 input (kept float32), false for other floats (computed in float64);
+// anything else is rejected naming the argument.
+bool is_float32(const py::array& array, const char* what) {
+  if (array.dtype().kind() != 'f') {
+    throw InvalidArgument(concat(what, ": expected a float32 or float64 array, got dtype ", std::string(py::str(array.dtype()))));
+  }
+  return array.dtype().itemsize() == 4;
+}
+
+template <typename T>
+CArray<T> last_dim(const py::array& array, py::ssize_t k, const char* what) {
+  if (array.ndim() < 1 || array.shape(array.ndim() - 1) != k) {
+    throw InvalidArgument(concat(what, ": expected an array of shape (..., ", k, "), got shape ",
+                                 std::string(py::str(py::cast(std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim()))))));
+  }
+  return CArray<T>::ensure(array);
+}
+
+// Throws naming `what` and the flat index of the first vector that is non-finite (or zero, for
+// directions).
+template <typename T>
+void check_vectors(const T* v, std::size_t count, int dim, bool direction, const char* what) {
+  for (std::size_t k = 0; k < count; ++k) {
+    bool finite = true, zero = true;
+    for (int c = 0; c < dim; ++c) {
+      const T x = v[k * std::size_t(dim) + std::size_t(c)];
+      finite = finite && std::isfinite(x);
+      zero = zero && x == T(0);
+    }
+    if (!finite || (direction && zero)) {
+      throw InvalidArgument(concat(what, ": ", direction ? "directions must be finite and non-zero" : "values must be finite",
+                                   "; vector ", k, " (flat index) is ", finite ? "zero" : "not finite"));
+    }
+  }
+}
+
+// out[..., out_dim] = f(in[..., in_dim]) in the input's precision (float32 or float64).
+template <int InDim, int OutDim, typename F32, typename F64>
+py::array map_vectors(const py::array& input, bool direction, const char* what, F32&& f32, F64&& f64) {
+  auto run = [&](auto tag, auto&& f) -> py::array {
+    using T = decltype(tag);
+    CArray<T> in = last_dim<T>(input, InDim, what);
+    const std::size_t n = std::size_t(in.size()) / InDim;
+    check_vectors(in.data(), n, InDim, direction, what);
+    py::array_t<T> out(shape_with_last(in, OutDim));
+    T* o = out.mutable_data();
+    const T* i = in.data();
+    for (std::size_t k = 0; k < n; ++k) f(i + k * InDim, o + k * OutDim);
+    return std::move(out);
+  };
+  return is_float32(input, what) ? run(float(), f32) : run(double(), f64);
+}
+
+template <typename T>
+void uv_of(const T* d, T* uv) {
+  const TVec2<T> r = latlong_uv(TVec3<T>(d[0], d[1], d[2]));
+  uv[0] = r.x;
+  uv[1] = r.y;
+}
+template <typename T>
+void dir_of(const T* uv, T* d) {
+  const TVec3<T> r = latlong_dir(TVec2<T>(uv[0], uv[1]));
+  d[0] = r.x, d[1] = r.y, d[2] = r.z;
+}
+template <typename T>
+void sphere_st_of(const T* r, T* st) {
+  const TVec2<T> v = spheremap_st(TVec3<T>(r[0], r[1], r[2]));
+  st[0] = v.x;
+  st[1] = v.y;
+}
+template <typename T>
+void sphere_dir_of(const T* st, T* r) {
+  const TVec3<T> v = spheremap_dir(TVec2<T>(st[0], st[1]));
+  r[0] = v.x, r[1] = v.y, r[2] = v.z;
+}
+
+template <typename T>
+py::tuple cube_face_uv_impl(const py::array& input) {
+  CArray<T> in = last_dim<T>(input, 3, "d");
+  const std::size_t n = std::size_t(in.size()) / 3;
+  check_vectors(in.data(), n, 3, true, "d");
+  py::array_t<std::int32_t> faces(shape_with_last(in, -1));
+  py::array_t<T> st(shape_with_last(in, 2));
+  const T* d = in.data();
+  std::int32_t* f = faces.mutable_data();
+  T* o = st.mutable_data();
+  for (std::size_t k = 0; k < n; ++k) {
+    const CubeCoord<T> cc = cube_face_uv(TVec3<T>(d[3 * k], d[3 * k + 1], d[3 * k + 2]));
+    f[k] = cc.face;
+    o[2 * k] = cc.st.x;
+    o[2 * k + 1] = cc.st.y;
+  }
+  return py::make_tuple(faces, st);
+}
+
+template <typename T>
+py::array cube_dir_impl(const py::array& face_in, const py::array& st_in) {
+  CArray<T> st = last_dim<T>(st_in, 2, "st");
+  const std::size_t n = std::size_t(st.size()) / 2;
+  check_vectors(st.data(), n, 2, false, "st");
+  auto faces = CArray<std::int32_t>::ensure(face_in);
+  if (!faces || std::size_t(faces.size()) != n) {
+    throw InvalidArgument(concat("face: expected one face index per (s, t) pair (", n, "), got ", faces ? faces.size() : 0));
+  }
+  py::array_t<T> out(shape_with_last(st, 3));
+  const std::int32_t* f = faces.data();
+  const T* s = st.data();
+  T* o = out.mutable_data();
+  for (std::size_t k = 0; k < n; ++k) {
+    if (f[k] < 0 || f[k] > 5) throw InvalidArgument(concat("face: expected 0..5 (+X -X +Y -Y +Z -Z), got ", f[k], " at index ", k));
+    const TVec3<T> d = cube_dir(int(f[k]), TVec2<T>(s[2 * k], s[2 * k + 1]));
+    o[3 * k] = d.x, o[3 * k + 1] = d.y, o[3 * k + 2] = d.z;
+  }
+  return std::move(out);
+}
+
+// A 3 x 3 rotation from Python (None = identity); rows of the array are rows of the matrix.
+Mat3 view_from(const py::object& view) {
+  if (view.is_none()) return Mat3(1.0f);
+  auto a = CArray<double>::ensure(view);
+  if (!a || a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
+    throw InvalidArgument("view: expected a 3 x 3 rotation matrix (eye_from_world) or None");
+  }
+  Mat3 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m[c][r] = float(a.at(r, c));  // GLM is column-major
+  check_rotation(m, "view");
+  return m;
+}
+
+py::array view_to_array(const Mat3& m) {
+  py::array_t<double> a({3, 3});
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a.mutable_at(r, c) = m[c][r];
+  return std::move(a);
+}
+
+py::array read_only(py::array a) {
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const std::string& filter_name_in,
+                     const py::object& lod_in, const py::object& cone_in) {
+  const Filter filter = parse_filter(filter_name_in);
+  is_float32(dirs_in, "dirs");
+  CArray<float> dirs = last_dim<float>(dirs_in, 3, "dirs");
+  const std::size_t n = std::size_t(dirs.size()) / 3;
+  check_vectors(dirs.data(), n, 3, true, "dirs");
+  if (!lod_in.is_none() && !cone_in.is_none()) throw InvalidArgument("lod and cone_angle: give at most one of them");
+  const bool by_cone = !cone_in.is_none();
+  const py::object& level_in = by_cone ? cone_in : lod_in;
+  const char* level_what = by_cone ? "cone_angle" : "lod";
+  CArray<float> levels;
+  if (!level_in.is_none()) {
+    levels = CArray<float>::ensure(level_in);
+    if (!levels || (levels.size() != 1 && std::size_t(levels.size()) != n)) {
+      throw InvalidArgument(concat(level_what, ": expected a number or one value per direction (", n, ")"));
+    }
+    check_vectors(levels.data(), std::size_t(levels.size()), 1, false, level_what);
+  }
+  const int c = map.channels();
+  py::array_t<float> out(shape_with_last(dirs, c));
+  const float* d = dirs.data();
+  const float* lv = levels ? levels.data() : nullptr;
+  const std::size_t lv_step = levels && levels.size() > 1 ? 1 : 0;
+  float* o = out.mutable_data();
+  {
+    py::gil_scoped_release release;
+    parallel_for(n, 4096, 0, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const Vec3 dir(d[3 * k], d[3 * k + 1], d[3 * k + 2]);
+        const float level = lv ? lv[k * lv_step] : 0.0f;
+        if (by_cone) {
+          map.sample_cone_into(dir, filter, level, o + k * std::size_t(c));
+        } else {
+          map.sample_lod_into(dir, filter, level, o + k * std::size_t(c));
+        }
+      }
+    });
+  }
+  return std::move(out);
+}
+
+std::string cube_layout_arg(const py::object& layout) { return layout.is_none() ? std::string() : py::cast<std::string>(layout); }
+
+}  // namespace
+
+void bind_environment(py::module_& m) {
+  m.def(
+      "latlong_uv",
+      [](const py::array& d) { return map_vectors<3, 2>(d, true, "d", uv_of<float>, uv_of<double>); }, py::arg("d"),
+      "(..., 3) directions -> (..., 2) lat-long (u, v) (mapping.h).");
+  m.def(
+      "latlong_dir",
+      [](const py::array& uv) { return map_vectors<2, 3>(uv, false, "uv", dir_of<float>, dir_of<double>); }, py::arg("uv"),
+      "(..., 2) lat-long (u, v) -> (..., 3) unit directions.");
+  m.def(
+      "spheremap_uv",
+      [](const py::array& r) { return map_vectors<3, 2>(r, true, "r", sphere_st_of<float>, sphere_st_of<double>); },
+      py::arg("r"), "(..., 3) eye-space reflected directions -> (..., 2) sphere-map (s, t).");
+  m.def(
+      "spheremap_dir",
+      [](const py::array& st) { return map_vectors<2, 3>(st, false, "st", sphere_dir_of<float>, sphere_dir_of<double>); },
+      py::arg("st"), "(..., 2) sphere-map (s, t) -> (..., 3) unit eye-space directions.");
+  m.def(
+      "cube_face_uv",
+      [](const py::array& d) { return is_float32(d, "d") ? cube_face_uv_impl<float>(d) : cube_face_uv_impl<double>(d); },
+      py::arg("d"), "(..., 3) directions -> (face (...) int32, st (..., 2)).");
+  m.def(
+      "cube_dir",
+      [](const py::array& face, const py::array& st) {
+        return is_float32(st, "st") ? cube_dir_impl<float>(face, st) : cube_dir_impl<double>(face, st);
+      },
+      py::arg("face"), py::arg("st"), "face (...) int, st (..., 2) -> (..., 3) unit directions.");
+  m.def(
+      "detect_layout", [](int w, int h) { return std::string(file_layout_name(detect_layout(w, h))); }, py::arg("width"),
+      py::arg("height"), "The layout an image of this size holds: latlong, cross, vcross or strip.");
+  m.def("supersampling_for", &supersampling_for, py::arg("ratio"),
+        "Sub-samples per axis a conversion uses for an output texel `ratio` source texels wide.");
+
+  py::class_<EnvironmentMap, std::shared_ptr<EnvironmentMap>> base(m, "EnvironmentMap",
+                                                                   "An environment map (LatLongMap, CubeMap, SphereMap).");
+  base.def_property_readonly("layout", [](const EnvironmentMap& e) { return layout_name(e.layout()); })
+      .def_property_readonly("channels", &EnvironmentMap::channels)
+      .def_property_readonly("mip_levels", &EnvironmentMap::mip_levels)
+      .def_property_readonly("texel_angle", &EnvironmentMap::texel_angle)
+      .def("sample", &sample_map, py::arg("dirs"), py::arg("filter") = "bilinear", py::arg("lod") = py::none(),
+           py::arg("cone_angle") = py::none(),
+           "(..., 3) world directions -> (..., C) float32 radiance. `lod` (a number or one per direction) "
+           "picks the mip level; `cone_angle` (radians, full apex angle) picks it from the footprint.")
+      .def(
+          "to_latlong",
+          [](const EnvironmentMap& e, int width, const py::object& progress, int threads) {
+            return run_job([&](Progress& p) { return to_latlong(e, width, &p, threads); }, progress);
+          },
+          py::arg("width"), py::arg("progress") = py::none(), py::arg("threads") = 0)
+      .def(
+          "to_cube",
+          [](const EnvironmentMap& e, int size, const py::object& progress, int threads) {
+            return run_job([&](Progress& p) { return to_cube(e, size, &p, threads); }, progress);
+          },
+          py::arg("size"), py::arg("progress") = py::none(), py::arg("threads") = 0)
+      .def(
+          "to_sphere",
+          [](const EnvironmentMap& e, int size, const py::object& view, const py::object& progress, int threads) {
+            const Mat3 eye_from_world = view_from(view);
+            return run_job([&](Progress& p) { return to_sphere(e, size, eye_from_world, &p, threads); }, progress);
+          },
+          py::arg("size"), py::arg("view") = py::none(), py::arg("progress") = py::none(), py::arg("threads") = 0)
+      .def(
+          "save",
+          [](const EnvironmentMap& e, const std::string& path, const py::object& layout, bool mirror) {
+            const std::string name = cube_layout_arg(layout);
+            py::gil_scoped_release release;
+            save_environment(e, path, name, mirror);
+          },
+          py::arg("path"), py::arg("layout") = py::none(), py::arg("mirror") = false);
+
+  py::class_<LatLongMap, EnvironmentMap, std::shared_ptr<LatLongMap>>(m, "LatLongMap")
+      .def(py::init([](const py::array& image) { return std::make_shared<LatLongMap>(image_from_array(image, "image")); }),
+           py::arg("image"))
+      .def_property_readonly("data", [](py::object self) { return read_only(view_of_image(self.cast<const LatLongMap&>().image(), self)); })
+      .def_property_readonly("shape", [](const LatLongMap& e) { return py::make_tuple(e.height(), e.width(), e.channels()); })
+      .def("__repr__", [](const LatLongMap& e) {
+        return concat("LatLongMap(width=", e.width(), ", height=", e.height(), ", channels=", e.channels(), ")");
+      });
+
+  py::class_<CubeMap, EnvironmentMap, std::shared_ptr<CubeMap>>(m, "CubeMap")
+      .def(py::init([](const py::array& faces_in) {
+             if (faces_in.dtype().kind() != 'f') {
+               throw InvalidArgument(concat("faces: expected a float32 or float64 array, got dtype ", std::string(py::str(faces_in.dtype()))));
+             }
+             if ((faces_in.ndim() != 3 && faces_in.ndim() != 4) || faces_in.shape(0) != 6 || faces_in.shape(1) != faces_in.shape(2)) {
+               throw InvalidArgument(concat("faces: expected shape (6, N, N) or (6, N, N, C), got ",
+                                            std::string(py::str(py::cast(std::vector<py::ssize_t>(faces_in.shape(), faces_in.shape() + faces_in.ndim()))))));
+             }
+             auto a = CArray<float>::ensure(faces_in);
+             const int n = int(a.shape(1)), c = a.ndim() == 4 ? int(a.shape(3)) : 1;
+             return std::make_shared<CubeMap>(n, c, std::vector<float>(a.data(), a.data() + a.size()));
+           }),
+           py::arg("faces"))
+      .def_property_readonly("data",
+                             [](py::object self) {
+                               const CubeMap& e = self.cast<const CubeMap&>();
+                               const py::ssize_t n = e.size(), c = e.channels();
+                               return read_only(py::array_t<float>({py::ssize_t(6), n, n, c}, e.data(), self));
+                             })
+      .def_property_readonly("size", &CubeMap::size)
+      .def_property_readonly("shape", [](const CubeMap& e) { return py::make_tuple(6, e.size(), e.size(), e.channels()); })
+      .def("__repr__",
+           [](const CubeMap& e) { return concat("CubeMap(size=", e.size(), ", channels=", e.channels(), ")"); });
+
+  py::class_<SphereMap, EnvironmentMap, std::shared_ptr<SphereMap>>(m, "SphereMap")
+      .def(py::init([](const py::array& image, const py::object& view) {
+             return std::make_shared<SphereMap>(image_from_array(image, "image"), view_from(view));
+           }),
+           py::arg("image"), py::arg("view") = py::none())
+      .def_property_readonly("data", [](py::object self) { return read_only(view_of_image(self.cast<const SphereMap&>().image(), self)); })
+      .def_property_readonly("view", [](const SphereMap& e) { return view_to_array(e.eye_from_world()); })
+      .def_property_readonly("size", &SphereMap::size)
+      .def_property_readonly("shape", [](const SphereMap& e) { return py::make_tuple(e.size(), e.size(), e.channels()); })
+      .def("__repr__",
+           [](const SphereMap& e) { return concat("SphereMap(size=", e.size(), ", channels=", e.channels(), ")"); });
+
+  m.def(
+      "load_environment",
+      [](const std::string& path, const std::string& layout, bool mirror, const py::object& view) {
+        const Mat3 eye_from_world = view_from(view);
+        py::gil_scoped_release release;
+        return load_environment(path, layout, mirror, eye_from_world);
+      },
+      py::arg("path"), py::arg("layout") = "auto", py::arg("mirror") = false, py::arg("view") = py::none());
+}
 
 }  // namespace envmap::bindings

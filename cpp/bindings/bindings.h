@@ -9,4 +9,5 @@ void bind_material(pybind11::module_& m);
 void bind_environment(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_render(pybind11::module_& m);
+void bind_scene_file(pybind11::module_& m);
 }  // namespace envmap::bindings

@@ -11,4 +11,5 @@ PYBIND11_MODULE(_core, m) {
   envmap::bindings::bind_environment(m);
   envmap::bindings::bind_geometry(m);
   envmap::bindings::bind_render(m);
+  envmap::bindings::bind_scene_file(m);
 }

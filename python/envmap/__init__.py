@@ -17,16 +17,68 @@ from envmap.errors import EnvmapError, EnvmapFileNotFoundError, EnvmapIOError, I
 # Developer loop: ENVMAP_DEV_BUILD=<cmake build dir> imports a freshly built _core from there
 # instead of the installed one (see README, "Developing").
 if _os.environ.get("ENVMAP_DEV_BUILD"):
-    __path__.insert(0, _os.environ["ENVMAP_DEV_BUILD"])  # noqa: F821 - package __path__
+    __path__.insert(0, _os.environ["ENVMAP_DEV_BUILD"])
 
-from envmap import _core  # noqa: E402
+from envmap import _core
 
 __version__: str = _core.__version__
 
+from envmap import environments, geometry, mapping, maps, transform
+from envmap.imageio import imread, imwrite
+from envmap.maps import (
+    CubeMap,
+    EnvironmentMap,
+    LatLongMap,
+    SphereMap,
+    cube_dir,
+    cube_face_uv,
+    latlong_dir,
+    latlong_uv,
+    load_envmap,
+    spheremap_dir,
+    spheremap_uv,
+)
+from envmap.optics import IOR, fresnel, reflect, refract, schlick
+from envmap.render import RenderResult, render
+from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
+
 __all__ = [
+    "IOR",
+    "Camera",
+    "CubeMap",
+    "Diffuse",
+    "Emissive",
+    "EnvironmentMap",
     "EnvmapError",
     "EnvmapFileNotFoundError",
     "EnvmapIOError",
+    "Glass",
     "InvalidInputError",
+    "LatLongMap",
+    "Light",
+    "Mirror",
+    "Phong",
+    "RenderResult",
+    "Scene",
+    "SphereMap",
     "__version__",
+    "cube_dir",
+    "cube_face_uv",
+    "environments",
+    "fresnel",
+    "geometry",
+    "imread",
+    "imwrite",
+    "latlong_dir",
+    "latlong_uv",
+    "load_envmap",
+    "mapping",
+    "maps",
+    "reflect",
+    "refract",
+    "render",
+    "schlick",
+    "spheremap_dir",
+    "spheremap_uv",
+    "transform",
 ]

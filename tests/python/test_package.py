@@ -24,6 +24,8 @@ def test_error_types_derive_from_builtin_conventions() -> None:
 
 
 def test_cli_without_command_prints_help_and_exits_2() -> None:
-    proc = subprocess.run([sys.executable, "-m", "envmap"], capture_output=True, text=True, check=False)
+    proc = subprocess.run(
+        [sys.executable, "-m", "envmap"], capture_output=True, text=True, check=False
+    )
     assert proc.returncode == 2
     assert "usage: envmap" in proc.stdout

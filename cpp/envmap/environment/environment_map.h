@@ -2,6 +2,10 @@
 /// Environment maps: radiance arriving from a direction, stored as a lat-long image, a cube
 /// map or a sphere map. The conventions (which direction lands on which texel) are in
 /// mapping.h; filtering (bilinear, seamless cube edges, mip pyramids) in sampling.h.
+/// Concrete maps: lat_long_map.h, cube_map.h, sphere_map.h. Maps hold 1 to 4 channels; a
+/// Color result reads 1- and 2-channel maps as grey and ignores a fourth channel.
+/// Every map is immutable after construction and safe to sample from many threads at once
+/// (mip levels are built once, on first need).
 
 #include <array>
 #include <memory>
@@ -18,21 +22,44 @@ enum class Layout { LatLong, Cube, Sphere };
 /// Parses "nearest" | "bilinear" | "trilinear"; throws InvalidArgument listing them otherwise.
 Filter parse_filter(const std::string& name);
 const char* filter_name(Filter filter);
+/// "latlong" | "cube" | "sphere".
+const char* layout_name(Layout layout);
+
+/// Most channels a map holds (RGBA).
+constexpr int kMaxMapChannels = 4;
 
 class EnvironmentMap {
  public:
   virtual ~EnvironmentMap() = default;
   virtual Layout layout() const = 0;
 
-  /// Radiance from world direction `dir` (need not be unit; must be non-zero and finite).
+  /// Radiance from world direction `dir` (need not be unit; must be non-zero and finite —
+  /// a zero or non-finite direction reads 0, never out of bounds).
   /// For Trilinear, the mip level is chosen from `cone_angle`: the full apex angle in radians
-  /// of the cone of directions the lookup stands for (0 = the finest level). Nearest and
-  /// Bilinear ignore it and read level 0.
-  virtual Color sample(const Vec3& dir, Filter filter, float cone_angle = 0.0f) const = 0;
-  /// As sample(), with an explicit mip level (fractional levels blend two levels; clamped).
-  virtual Color sample_lod(const Vec3& dir, Filter filter, float lod) const = 0;
+  /// of the cone of directions the lookup stands for (0 = the finest level), as
+  /// lod = log2(cone_angle / texel angle at the looked-up texel) (texel angles: mapping.h).
+  /// Nearest and Bilinear ignore it and read level 0.
+  virtual Color sample(const Vec3& dir, Filter filter, float cone_angle = 0.0f) const;
+  /// As sample(), with an explicit mip level (fractional levels blend two levels; clamped to
+  /// [0, mip_levels() - 1]). Nearest and Bilinear read the nearest / bilinear texels of
+  /// level round-down(lod).
+  virtual Color sample_lod(const Vec3& dir, Filter filter, float lod) const;
   /// Number of mip levels (1 + floor(log2(max size))).
   virtual int mip_levels() const = 0;
+
+  /// Channels per texel, 1..4.
+  virtual int channels() const = 0;
+  /// As sample_lod() / sample(), writing all channels() values to out.
+  virtual void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const = 0;
+  virtual void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const = 0;
+  /// Texel angle of level 0 in radians at direction `dir` (see mapping.h), and its nominal
+  /// value (lat-long 2 pi/W, cube 2/N at a face centre, sphere 4/S).
+  virtual float texel_angle_at(const Vec3& dir) const = 0;
+  virtual float texel_angle() const = 0;
 };
+
+/// A uniform environment of radiance `radiance` in every direction and at every mip level
+/// (a 2 x 1 RGB lat-long map); white-furnace tests use it.
+std::shared_ptr<const EnvironmentMap> make_constant_environment(const Color& radiance);
 
 }  // namespace envmap

@@ -23,10 +23,16 @@ struct Mesh {
 /// least one triangle, indices in range, finite positions, and normals/uvs empty or one per vertex.
 void validate(const Mesh& mesh, const char* what = "mesh");
 
-/// Area-weighted vertex normals from the triangles (smooth shading), unit length.
+/// Area-weighted vertex normals from the triangles (smooth shading), unit length; a vertex no
+/// triangle (of non-zero area) uses gets +y.
 std::vector<Vec3> compute_vertex_normals(const Mesh& mesh);
 
+/// Removes vertices that no triangle references (renumbering the triangles; normals and uvs follow).
+void remove_unused_vertices(Mesh& mesh);
+
 /// The mesh with positions transformed by `world_from_object` and normals by its inverse transpose.
+/// A mirroring transform (negative determinant) also reverses the winding, so it stays CCW from
+/// outside. Throws InvalidArgument if the mesh has normals and the transform is singular.
 Mesh transformed(const Mesh& mesh, const Mat4& world_from_object);
 
 }  // namespace envmap

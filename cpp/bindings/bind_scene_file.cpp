@@ -1,0 +1,141 @@
+// Bindings of render/scene_file.h and environment/builtin_environments.h (wrapped by
+// python/envmap/scene_io.py). File work runs with the GIL released.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "envmap/environment/builtin_environments.h"
+#include "envmap/render/scene_file.h"
+#include "numpy_convert.h"
+
+namespace py = pybind11;
+
+namespace envmap::bindings {
+namespace {
+
+py::dict options_dict(const RenderOptions& options) {
+  py::list aovs;
+  for (int k = 0; k < kAovCount; ++k) {
+    if (options.aovs.contains(Aov(k))) aovs.append(aov_name(Aov(k)));
+  }
+  py::dict d;
+  d["mode"] = mode_name(options.mode);
+  d["filter"] = filter_name(options.filter);
+  d["spp"] = options.spp;
+  d["threads"] = options.threads;
+  d["aovs"] = aovs;
+  return d;
+}
+
+RenderOptions options_from(const std::string& mode, const std::string& filter, int spp, int threads,
+                           const std::vector<std::string>& aovs) {
+  RenderOptions options;
+  options.mode = parse_mode(mode);
+  options.filter = parse_filter(filter);
+  options.spp = spp;
+  options.threads = threads;
+  for (const std::string& name : aovs) options.aovs.add(parse_aov(name));
+  validate(options);
+  return options;
+}
+
+ImageSource source_from(const std::string& builtin, int width, const std::string& file, const std::string& layout,
+                        bool mirror) {
+  if (builtin.empty() == file.empty()) throw InvalidArgument("give exactly one of builtin= and file=");
+  ImageSource source;
+  source.builtin = builtin;
+  source.width = width;
+  source.file = file;
+  source.layout = layout.empty() ? (builtin.empty() ? "auto" : "latlong") : layout;
+  source.mirror = mirror;
+  return source;
+}
+
+}  // namespace
+
+void bind_scene_file(py::module_& m) {
+  m.def(
+      "load_scene",
+      [](const std::string& path) {
+        SceneFile file = [&] {
+          py::gil_scoped_release release;
+          return load_scene(path);
+        }();
+        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera), options_dict(file.options));
+      },
+      py::arg("path"), "Reads a scene file: (Scene, Camera, {mode, filter, spp, threads, aovs}).");
+  m.def(
+      "parse_scene",
+      [](const std::string& text, const std::string& name, const std::string& base_dir) {
+        SceneFile file = [&] {
+          py::gil_scoped_release release;
+          return parse_scene(text, name, base_dir);
+        }();
+        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera), options_dict(file.options));
+      },
+      py::arg("text"), py::arg("name") = "<string>", py::arg("base_dir") = ".",
+      "As load_scene, from JSON text; `name` labels errors, `base_dir` resolves relative paths.");
+  m.def(
+      "save_scene",
+      [](const std::string& path, const Scene& scene, const Camera& camera, const std::string& mode,
+         const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs) {
+        const RenderOptions options = options_from(mode, filter, spp, threads, aovs);
+        py::gil_scoped_release release;
+        save_scene(path, scene, camera, options);
+      },
+      py::arg("path"), py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap", py::arg("filter") = "bilinear",
+      py::arg("spp") = 1, py::arg("threads") = 0, py::arg("aovs") = std::vector<std::string>{},
+      "Writes a canonical scene file (environment/texture side files beside it when needed).");
+  m.def(
+      "scene_to_json",
+      [](const Scene& scene, const Camera& camera, const std::string& base_dir, const std::string& mode,
+         const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs) {
+        return scene_to_json(scene, camera, options_from(mode, filter, spp, threads, aovs), base_dir);
+      },
+      py::arg("scene"), py::arg("camera"), py::arg("base_dir") = ".", py::arg("mode") = "envmap",
+      py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
+      py::arg("aovs") = std::vector<std::string>{}, "The canonical scene-file JSON text (no side files).");
+  m.def(
+      "make_environment",
+      [](const std::string& builtin, int width, const std::string& file, const std::string& layout, bool mirror) {
+        const ImageSource source = source_from(builtin, width, file, layout, mirror);
+        py::gil_scoped_release release;
+        return std::const_pointer_cast<EnvironmentMap>(make_environment(source));
+      },
+      py::arg("builtin") = "", py::arg("width") = 1024, py::arg("file") = "", py::arg("layout") = "",
+      py::arg("mirror") = false,
+      "An environment map from a built-in (layout latlong|cube|sphere) or a file, remembered so that "
+      "save_scene writes it by reference.");
+  m.def(
+      "builtin_environment",
+      [](const std::string& name, int width) {
+        Image image = [&] {
+          py::gil_scoped_release release;
+          return builtin_environment(name, width);
+        }();
+        return array_from_image(std::move(image));
+      },
+      py::arg("name"), py::arg("width"), "The C++ built-in environment `name` as a W/2 x W x 3 lat-long array.");
+  m.def(
+      "builtin_texture",
+      [](const std::string& name, int width, const std::string& layout) {
+        ImageSource source;
+        source.builtin = name;
+        source.width = width;
+        source.layout = layout;
+        std::shared_ptr<const Image> image = [&] {
+          py::gil_scoped_release release;
+          return make_texture(source);
+        }();
+        return array_from_image(Image(*image));
+      },
+      py::arg("name"), py::arg("width"), py::arg("layout") = "latlong",
+      "A built-in as a texture image: its lat-long map, or (layout='sphere') its sphere map seen from +z.");
+}
+
+}  // namespace envmap::bindings

@@ -1,0 +1,207 @@
+#include "envmap/accel/embree_scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "envmap/accel/embree_compat.h"
+#include "envmap/accel/embree_device.h"
+#include "envmap/core/error.h"
+
+namespace envmap {
+namespace {
+
+struct SceneRelease {
+  void operator()(RTCScene scene) const { rtcReleaseScene(scene); }
+};
+struct GeometryRelease {
+  void operator()(RTCGeometry geometry) const { rtcReleaseGeometry(geometry); }
+};
+using ScenePtr = std::unique_ptr<RTCSceneTy, SceneRelease>;
+using GeometryPtr = std::unique_ptr<RTCGeometryTy, GeometryRelease>;
+
+// What we keep of each geometry to compute exact unit normals ourselves (Embree's Ng is
+// unnormalised and its triangle sign convention changed between major versions).
+struct GeometryData {
+  bool is_sphere = false;
+  Vec3 center{0.0f};
+  float radius = 0.0f;
+  std::vector<Vec3> positions;  // one padding element at the end: Embree reads 16 bytes per vertex
+  std::vector<IVec3> triangles;
+};
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+}  // namespace
+
+struct EmbreeScene::Impl {
+  EmbreeDevice device;  // declared first: outlives the scene
+  ScenePtr scene;
+  std::vector<GeometryData> geometries;
+  bool committed = false;
+
+  Impl() {
+    scene.reset(rtcNewScene(device.get()));
+    device.check("EmbreeScene: rtcNewScene");
+    // Robust traversal: no misses through shared edges and vertices of closed meshes.
+    rtcSetSceneFlags(scene.get(), RTC_SCENE_FLAG_ROBUST);
+    rtcSetSceneBuildQuality(scene.get(), RTC_BUILD_QUALITY_HIGH);
+    device.check("EmbreeScene: scene setup");
+  }
+
+  std::uint32_t attach(GeometryPtr geometry, GeometryData data) {
+    const auto id = static_cast<std::uint32_t>(geometries.size());
+    rtcSetGeometryBuildQuality(geometry.get(), RTC_BUILD_QUALITY_HIGH);
+    rtcCommitGeometry(geometry.get());
+    rtcAttachGeometryByID(scene.get(), geometry.get(), id);
+    device.check("EmbreeScene: attaching geometry");
+    geometries.push_back(std::move(data));
+    committed = false;
+    return id;  // `geometry` released here; the scene keeps its own reference
+  }
+
+  void require_committed() const {
+    if (!committed) throw Error("EmbreeScene: intersect/occluded called before commit() (or after a later add_*)");
+  }
+
+  static RTCRayHit make_rayhit(const Ray& ray) {
+    RTCRayHit rh;
+    rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
+    rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y, rh.ray.dir_z = ray.direction.z;
+    rh.ray.tnear = ray.t_min;
+    rh.ray.tfar = ray.t_max;
+    rh.ray.time = 0.0f;
+    rh.ray.mask = std::numeric_limits<unsigned>::max();
+    rh.ray.id = 0;
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    return rh;
+  }
+
+  Hit make_hit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v, const Vec3& embree_ng) const {
+    const GeometryData& g = geometries[geom_id];
+    Hit hit;
+    hit.t = t;
+    hit.geometry_id = geom_id;
+    Vec3 n;
+    if (g.is_sphere) {
+      hit.primitive_id = 0;
+      n = ray.origin + t * ray.direction - g.center;
+    } else {
+      hit.primitive_id = prim_id;
+      hit.barycentric = Vec2(u, v);
+      const IVec3 tri = g.triangles[prim_id];
+      const Vec3 p0 = g.positions[tri.x];
+      n = glm::cross(g.positions[tri.y] - p0, g.positions[tri.z] - p0);
+    }
+    const float len = glm::length(n);
+    // Embree does not report zero-area triangles; the fallback only guards against underflow.
+    hit.geometric_normal = len > 0.0f ? n / len : glm::normalize(embree_ng);
+    return hit;
+  }
+};
+
+EmbreeScene::EmbreeScene() : m_impl(std::make_unique<Impl>()) {}
+EmbreeScene::~EmbreeScene() = default;
+EmbreeScene::EmbreeScene(EmbreeScene&&) noexcept = default;
+EmbreeScene& EmbreeScene::operator=(EmbreeScene&&) noexcept = default;
+
+std::uint32_t EmbreeScene::add_mesh(const Mesh& mesh) {
+  validate(mesh, "EmbreeScene::add_mesh");
+  Impl& impl = *m_impl;
+  GeometryData data;
+  data.positions.reserve(mesh.positions.size() + 1);
+  data.positions.assign(mesh.positions.begin(), mesh.positions.end());
+  data.positions.push_back(Vec3(0.0f));
+  data.triangles = mesh.triangles;
+
+  GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
+  impl.device.check("EmbreeScene::add_mesh: rtcNewGeometry");
+  // Shared buffers point into `data`, whose vectors keep their storage when moved into `geometries`.
+  rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, data.positions.data(), 0,
+                             sizeof(Vec3), mesh.positions.size());
+  rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, data.triangles.data(), 0,
+                             sizeof(IVec3), data.triangles.size());
+  impl.device.check("EmbreeScene::add_mesh: buffers");
+  return impl.attach(std::move(geometry), std::move(data));
+}
+
+std::uint32_t EmbreeScene::add_sphere(const Vec3& center, float radius) {
+  if (!finite(center) || !(radius > 0.0f) || !std::isfinite(radius)) {
+    throw InvalidArgument(concat("EmbreeScene::add_sphere: expected a finite center and a finite radius > 0, got center (",
+                                 center.x, ", ", center.y, ", ", center.z, ") radius ", radius));
+  }
+  Impl& impl = *m_impl;
+  // RTC_GEOMETRY_TYPE_SPHERE_POINT intersects the exact sphere and reports the far root when the
+  // near one is below tnear, so rays starting inside (glass) hit the inside of the surface.
+  GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT));
+  impl.device.check("EmbreeScene::add_sphere: rtcNewGeometry");
+  auto* point = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+  impl.device.check("EmbreeScene::add_sphere: buffer");
+  point[0] = center.x, point[1] = center.y, point[2] = center.z, point[3] = radius;
+  GeometryData data;
+  data.is_sphere = true;
+  data.center = center;
+  data.radius = radius;
+  return impl.attach(std::move(geometry), std::move(data));
+}
+
+void EmbreeScene::commit() {
+  rtcCommitScene(m_impl->scene.get());
+  m_impl->device.check("EmbreeScene::commit");
+  m_impl->committed = true;
+}
+
+std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
+  const Impl& impl = *m_impl;
+  impl.require_committed();
+  RTCRayHit rh = Impl::make_rayhit(ray);
+  embree::intersect1(impl.scene.get(), rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return impl.make_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                       Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+}
+
+bool EmbreeScene::occluded(const Ray& ray) const {
+  const Impl& impl = *m_impl;
+  impl.require_committed();
+  RTCRayHit rh = Impl::make_rayhit(ray);
+  embree::occluded1(impl.scene.get(), rh.ray);
+  return rh.ray.tfar == -std::numeric_limits<float>::infinity();
+}
+
+void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count) const {
+  const Impl& impl = *m_impl;
+  impl.require_committed();
+  for (std::size_t base = 0; base < count; base += 16) {
+    const std::size_t n = std::min<std::size_t>(16, count - base);
+    RTCRayHit16 rh;
+    int valid[16];
+    for (std::size_t k = 0; k < 16; ++k) {
+      const Ray& r = rays[base + std::min(k, n - 1)];
+      valid[k] = k < n ? -1 : 0;
+      rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
+      rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
+      rh.ray.tnear[k] = r.t_min, rh.ray.tfar[k] = r.t_max, rh.ray.time[k] = 0.0f;
+      rh.ray.mask[k] = std::numeric_limits<unsigned>::max(), rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    embree::intersect16(valid, impl.scene.get(), rh);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
+        hits[base + k] = std::nullopt;
+      } else {
+        hits[base + k] = impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],
+                                       rh.hit.v[k], Vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+      }
+    }
+  }
+}
+
+std::uint32_t EmbreeScene::geometry_count() const { return static_cast<std::uint32_t>(m_impl->geometries.size()); }
+
+}  // namespace envmap

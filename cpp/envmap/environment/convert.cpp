@@ -1,0 +1,153 @@
+#include "envmap/environment/convert.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "envmap/core/error.h"
+#include "envmap/core/parallel.h"
+#include "envmap/environment/mapping.h"
+
+namespace envmap {
+namespace {
+
+// Output layouts: the direction at continuous pixel coordinates (x, y) of image `index`
+// (a cube face; 0 otherwise) and the angular size of the texel whose centre is there.
+// centre(index, i, j) is dir(index, i + 0.5, j + 0.5), from tables where that saves trigonometry.
+struct LatLongOut {
+  int w, h;
+  std::vector<float> sin_phi, cos_phi, sin_theta, cos_theta;  // at texel centres
+  LatLongOut(int width, int height) : w(width), h(height) {
+    for (int i = 0; i < w; ++i) {
+      const double phi = 2.0 * kPiD * (i + 0.5) / w;
+      sin_phi.push_back(float(std::sin(phi)));
+      cos_phi.push_back(float(std::cos(phi)));
+    }
+    for (int j = 0; j < h; ++j) {
+      const double theta = kPiD * (j + 0.5) / h;
+      sin_theta.push_back(float(std::sin(theta)));
+      cos_theta.push_back(float(std::cos(theta)));
+    }
+  }
+  Vec3 dir(int, float x, float y) const { return latlong_dir(Vec2(x / float(w), y / float(h))); }
+  Vec3 centre(int, int i, int j) const {
+    const std::size_t a = std::size_t(i), b = std::size_t(j);
+    return {sin_phi[a] * sin_theta[b], cos_theta[b], -cos_phi[a] * sin_theta[b]};
+  }
+  float footprint(int, float, float) const { return kPi / float(h); }
+};
+
+struct CubeOut {
+  int n;
+  Vec3 dir(int face, float x, float y) const { return cube_point(face, Vec2(x / float(n), y / float(n))); }
+  Vec3 centre(int face, int i, int j) const { return dir(face, float(i) + 0.5f, float(j) + 0.5f); }
+  float footprint(int, float x, float y) const {
+    return cube_texel_angle(n, 2.0f * x / float(n) - 1.0f, 2.0f * y / float(n) - 1.0f);
+  }
+};
+
+struct SphereOut {
+  int n;
+  Mat3 world_from_eye;
+  Vec3 dir(int, float x, float y) const {
+    return world_from_eye * spheremap_dir(Vec2(x / float(n), 1.0f - y / float(n)));
+  }
+  Vec3 centre(int index, int i, int j) const { return dir(index, float(i) + 0.5f, float(j) + 0.5f); }
+  float footprint(int, float, float) const { return 4.0f / float(n); }
+};
+
+// Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst.
+// Src is a concrete (final) map type, so its calls are direct, not virtual.
+template <typename Src, typename Out>
+void convert(const Src& src, const Out& out, int width, int rows_per_image, int images, float* dst, Progress* progress,
+             int threads) {
+  const int channels = src.channels();
+  const std::size_t rows = std::size_t(rows_per_image) * std::size_t(images);
+  if (progress) progress->start(rows);
+  const std::size_t grain = std::max<std::size_t>(1, 16384 / std::size_t(width));
+  parallel_for(rows, grain, threads, [&](std::size_t begin, std::size_t end) {
+    throw_if_cancelled(progress);
+    float sum[kMaxMapChannels], texel[kMaxMapChannels];
+    for (std::size_t r = begin; r < end; ++r) {
+      const int index = int(r / std::size_t(rows_per_image));
+      const int j = int(r % std::size_t(rows_per_image));
+      const float y = float(j);
+      float* row = dst + r * std::size_t(width) * std::size_t(channels);
+      for (int i = 0; i < width; ++i) {
+        float* px = row + std::size_t(i) * std::size_t(channels);
+        const float x = float(i);
+        const Vec3 centre = out.centre(index, i, j);
+        const float f = out.footprint(index, x + 0.5f, y + 0.5f);
+        const int k = supersampling_for(f / src.texel_angle_at(centre));
+        if (k == 1) {
+          src.sample_cone_into(centre, Filter::Trilinear, f, px);
+          continue;
+        }
+        std::fill(sum, sum + channels, 0.0f);
+        const float step = 1.0f / float(k);
+        for (int b = 0; b < k; ++b) {
+          for (int a = 0; a < k; ++a) {
+            src.sample_cone_into(out.dir(index, x + (float(a) + 0.5f) * step, y + (float(b) + 0.5f) * step),
+                                 Filter::Trilinear, f * step, texel);
+            for (int c = 0; c < channels; ++c) sum[c] += texel[c];
+          }
+        }
+        for (int c = 0; c < channels; ++c) px[c] = sum[c] * step * step;
+      }
+    }
+    advance(progress, end - begin);
+  });
+}
+
+template <typename Out>
+void convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_per_image, int images, float* dst,
+                 Progress* progress, int threads) {
+  if (const auto* p = dynamic_cast<const LatLongMap*>(&src)) {
+    convert(*p, out, width, rows_per_image, images, dst, progress, threads);
+  } else if (const auto* q = dynamic_cast<const CubeMap*>(&src)) {
+    convert(*q, out, width, rows_per_image, images, dst, progress, threads);
+  } else if (const auto* s = dynamic_cast<const SphereMap*>(&src)) {
+    convert(*s, out, width, rows_per_image, images, dst, progress, threads);
+  } else {
+    convert(src, out, width, rows_per_image, images, dst, progress, threads);
+  }
+}
+
+void check_size(const char* what, int size, int minimum) {
+  if (size < minimum || size > kMaxConvertSize) {
+    throw InvalidArgument(concat(what, " must be between ", minimum, " and ", kMaxConvertSize, ", got ", size));
+  }
+}
+
+}  // namespace
+
+int supersampling_for(float ratio) {
+  if (!(ratio > 2.0f)) return 1;
+  return ratio >= 16.0f ? 8 : int(std::ceil(ratio * 0.5f));
+}
+
+std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, Progress* progress, int threads) {
+  check_size("lat-long width", width, 2);
+  if (width % 2 != 0) throw InvalidArgument(concat("lat-long width must be even (height = width / 2), got ", width));
+  Image image(width, width / 2, source.channels());
+  convert_any(source, LatLongOut{width, width / 2}, width, width / 2, 1, image.data(), progress, threads);
+  return std::make_shared<LatLongMap>(std::move(image));
+}
+
+std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progress* progress, int threads) {
+  check_size("cube face size", size, 1);
+  std::vector<float> faces(6 * std::size_t(size) * std::size_t(size) * std::size_t(source.channels()));
+  convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
+  return std::make_shared<CubeMap>(size, source.channels(), std::move(faces));
+}
+
+std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, const Mat3& eye_from_world,
+                                     Progress* progress, int threads) {
+  check_size("sphere map size", size, 1);
+  check_rotation(eye_from_world, "sphere map view");
+  Image image(size, size, source.channels());
+  convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress, threads);
+  return std::make_shared<SphereMap>(std::move(image), eye_from_world);
+}
+
+}  // namespace envmap

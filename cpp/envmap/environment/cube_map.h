@@ -1,0 +1,60 @@
+#pragma once
+/// A cube map: six N x N faces in the order +X, -X, +Y, -Y, +Z, -Z, addressed exactly as the
+/// OpenGL cube-map table (mapping.h), stored in one contiguous face-major buffer
+/// (6 x N x N x channels floats, rows top-down: the memory of a numpy (6, N, N, C) array).
+/// Bilinear and trilinear reads are seamless across face edges and corners (sampling.h).
+
+#include <array>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "envmap/environment/environment_map.h"
+#include "envmap/environment/sampling.h"
+
+namespace envmap {
+
+class CubeMap final : public EnvironmentMap {
+ public:
+  /// `faces` holds 6 * size * size * channels floats as described above; size >= 1,
+  /// channels 1..4. Throws InvalidArgument otherwise.
+  CubeMap(int size, int channels, std::vector<float> faces);
+  /// Six square images of equal size and channel count, in face order. Throws
+  /// InvalidArgument naming the first face that differs.
+  explicit CubeMap(const std::array<Image, 6>& faces);
+
+  Layout layout() const override { return Layout::Cube; }
+  int mip_levels() const override { return m_levels; }
+  int channels() const override { return m_channels; }
+  int size() const { return m_size; }
+  /// The 6 N N C floats of level 0.
+  const float* data() const { return m_data.data(); }
+  /// A copy of one face of level 0 as an image (row 0 is t = 0).
+  Image face_image(int face) const;
+  /// Mip level l in [0, mip_levels()): faces of max(1, N >> l); built on first use (thread-safe).
+  const CubeLevel& level(int l) const;
+
+  void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
+  void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
+  /// (2/N) / (1 + sc^2 + tc^2)^(3/4) at dir's texel; texel_angle() is the face-centre value 2/N.
+  float texel_angle_at(const Vec3& dir) const override;
+  float texel_angle() const override { return 2.0f / float(m_size); }
+
+ private:
+  template <int C>
+  void sample_at(int face, Vec2 st, Filter filter, float lod, float* out) const;
+  const CubeLevel& level_view(int l) const {
+    if (l <= 0) return *m_level0;
+    level(l);  // builds once
+    return *m_view[std::size_t(l < m_levels ? l : m_levels - 1)];
+  }
+
+  int m_size, m_channels, m_levels;
+  std::vector<float> m_data;
+  std::unique_ptr<CubeLevel> m_level0;
+  mutable std::once_flag m_mips_once;
+  mutable std::vector<std::unique_ptr<CubeLevel>> m_mips;  // levels 1..
+  mutable std::array<const CubeLevel*, 32> m_view{};
+};
+
+}  // namespace envmap

@@ -1,0 +1,41 @@
+#pragma once
+/// A latitude-longitude (equirectangular) environment map: u = longitude across the width,
+/// v = colatitude down the height, as mapping.h states (centre +z, top +y, u wraps, v clamps).
+/// Lookups compute (u, v) with sampling.h's fast_atan2 (error < 4e-8 rad).
+
+#include "envmap/environment/environment_map.h"
+#include "envmap/environment/sampling.h"
+
+namespace envmap {
+
+class LatLongMap final : public EnvironmentMap {
+ public:
+  /// Any W x H >= 1 x 1 with 1..4 channels (W = 2H is the usual shape; others are stretched
+  /// over the same (u, v) square). Throws InvalidArgument otherwise.
+  explicit LatLongMap(Image image);
+
+  Layout layout() const override { return Layout::LatLong; }
+  int mip_levels() const override { return m_pyramid.levels(); }
+  int channels() const override { return m_image.channels(); }
+  int width() const { return m_image.width(); }
+  int height() const { return m_image.height(); }
+  /// Level 0 (the image as given).
+  const Image& image() const { return m_image; }
+  /// Mip level l in [0, mip_levels()); builds the pyramid on first call (thread-safe).
+  const Image& level(int l) const { return m_pyramid.image(l); }
+
+  void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
+  void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
+  /// 2 pi / W everywhere.
+  float texel_angle_at(const Vec3&) const override { return texel_angle(); }
+  float texel_angle() const override { return 2.0f * kPi / float(m_image.width()); }
+
+ private:
+  template <int C>
+  void sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const;
+
+  Image m_image;
+  FlatPyramid m_pyramid{m_image};
+};
+
+}  // namespace envmap

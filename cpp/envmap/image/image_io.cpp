@@ -1,0 +1,364 @@
+#include "envmap/image/image_io.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <set>
+
+#include "envmap/core/error.h"
+#include "envmap/image/srgb.h"
+
+namespace envmap {
+namespace {
+
+namespace fs = std::filesystem;
+
+enum class Format { Exr, Hdr, Png, Jpeg, Tiff, Bmp };
+
+constexpr const char* kSupported = ".exr, .hdr, .png, .jpg, .jpeg, .tif, .tiff, .bmp";
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+  return s;
+}
+
+std::string extension_of(const std::string& path) { return lower(fs::path(path).extension().string()); }
+
+Format format_of(const std::string& path) {
+  const std::string ext = extension_of(path);
+  if (ext == ".exr") return Format::Exr;
+  if (ext == ".hdr") return Format::Hdr;
+  if (ext == ".png") return Format::Png;
+  if (ext == ".jpg" || ext == ".jpeg") return Format::Jpeg;
+  if (ext == ".tif" || ext == ".tiff") return Format::Tiff;
+  if (ext == ".bmp") return Format::Bmp;
+  throw InvalidArgument(concat(path, ": unsupported image file extension '", ext, "'; supported: ", kSupported));
+}
+
+const char* format_name(Format f) {
+  switch (f) {
+    case Format::Exr: return "openexr";
+    case Format::Hdr: return "hdr";
+    case Format::Png: return "png";
+    case Format::Jpeg: return "jpeg";
+    case Format::Tiff: return "tiff";
+    case Format::Bmp: return "bmp";
+  }
+  return "";
+}
+
+// OpenImageIO messages can span lines; the CLI promises one line per error.
+std::string one_line(std::string message) {
+  std::replace(message.begin(), message.end(), '\n', ' ');
+  while (!message.empty() && message.back() == ' ') message.pop_back();
+  return message.empty() ? std::string("unknown OpenImageIO error") : message;
+}
+
+// ---- sRGB quantisation ----
+
+// 8-bit code -> linear, exact curve evaluated once in double.
+const std::array<float, 256>& decode_table_8() {
+  static const std::array<float, 256> table = [] {
+    std::array<float, 256> t{};
+    for (int k = 0; k < 256; ++k) t[std::size_t(k)] = float(srgb_to_linear(k / 255.0));
+    return t;
+  }();
+  return table;
+}
+
+const std::vector<float>& decode_table_16() {
+  static const std::vector<float> table = [] {
+    std::vector<float> t(65536);
+    for (int k = 0; k < 65536; ++k) t[std::size_t(k)] = float(srgb_to_linear(k / 65535.0));
+    return t;
+  }();
+  return table;
+}
+
+// Code k is the nearest 8-bit sRGB value to linear v exactly when v lies between the linear
+// values of the midpoints (k - 0.5)/255 and (k + 0.5)/255, so a binary search over those 255
+// midpoints gives round(255 * encode(v)) without evaluating pow per value.
+std::uint8_t encode_srgb_8(float v) {
+  static const std::array<double, 255> midpoints = [] {
+    std::array<double, 255> m{};
+    for (int k = 0; k < 255; ++k) m[std::size_t(k)] = srgb_to_linear((k + 0.5) / 255.0);
+    return m;
+  }();
+  if (!(v > 0.0f)) return 0;  // also NaN
+  return std::uint8_t(std::upper_bound(midpoints.begin(), midpoints.end(), double(v)) - midpoints.begin());
+}
+
+std::uint8_t encode_linear_8(float v) {
+  if (!(v > 0.0f)) return 0;
+  return v >= 1.0f ? 255 : std::uint8_t(std::lround(double(v) * 255.0));
+}
+
+// ---- reading ----
+
+enum class Transfer { Linear, Srgb, Gamma };
+
+struct Decoding {
+  Transfer transfer = Transfer::Srgb;
+  double gamma = 1.0;
+};
+
+// Float data is linear whatever its tag (the contract: EXR, HDR, float TIFF stay linear).
+// Integer data follows the colour space OpenImageIO reports: names that say linear
+// ("Linear", "lin_srgb", "lin_rec709", "scene_linear") are kept as they are; "GammaX.Y"
+// (a PNG gAMA chunk without sRGB) is decoded with the power law of oiio:Gamma; everything
+// else, including "sRGB" and no tag at all, is decoded with the sRGB curve.
+Decoding decoding_of(const OIIO::ImageSpec& spec) {
+  if (spec.format.is_floating_point()) return {Transfer::Linear, 1.0};
+  const std::string cs = lower(std::string(spec.get_string_attribute("oiio:ColorSpace")));
+  if (cs.find("linear") != std::string::npos || cs.rfind("lin_", 0) == 0) return {Transfer::Linear, 1.0};
+  if (cs.rfind("gamma", 0) == 0) {
+    const double gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+    if (gamma > 0.0) return {std::abs(gamma - 1.0) < 1e-6 ? Transfer::Linear : Transfer::Gamma, gamma};
+  }
+  return {Transfer::Srgb, 1.0};
+}
+
+double decode_value(double v, const Decoding& d) {
+  switch (d.transfer) {
+    case Transfer::Linear: return v;
+    case Transfer::Srgb: return srgb_to_linear(v);
+    case Transfer::Gamma: return std::pow(v, d.gamma);
+  }
+  return v;
+}
+
+template <typename T>
+void decode_integer(const std::vector<T>& raw, const std::vector<float>& table, int alpha, Image& image) {
+  const int c = image.channels();
+  float* out = image.data();
+  const float scale = 1.0f / float(table.size() - 1);
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    // Alpha is coverage, never colour-encoded.
+    out[i] = int(i % std::size_t(c)) == alpha ? float(raw[i]) * scale : table[raw[i]];
+  }
+}
+
+template <typename T>
+std::vector<float> build_table(const Decoding& d) {
+  const std::size_t n = std::size_t(1) << (8 * sizeof(T));
+  if (d.transfer == Transfer::Srgb) {
+    if constexpr (sizeof(T) == 1) return {decode_table_8().begin(), decode_table_8().end()};
+    else return decode_table_16();
+  }
+  std::vector<float> t(n);
+  for (std::size_t k = 0; k < n; ++k) t[k] = float(decode_value(double(k) / double(n - 1), d));
+  return t;
+}
+
+template <typename T>
+void read_integer(OIIO::ImageInput& in, OIIO::TypeDesc type, const Decoding& d, const std::string& path,
+                  Image& image) {
+  std::vector<T> raw(image.size());
+  if (!in.read_image(0, 0, 0, image.channels(), type, raw.data())) {
+    throw IoError(concat(path, ": cannot decode image: ", one_line(in.geterror())));
+  }
+  decode_integer(raw, build_table<T>(d), in.spec().alpha_channel, image);
+}
+
+}  // namespace
+
+Image read_image(const std::string& path) { return read_image_with_names(path).image; }
+
+NamedImage read_image_with_names(const std::string& path) {
+  format_of(path);  // reject unsupported extensions before touching the file
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!fs::exists(status)) throw FileNotFound(concat(path, ": no such file"));
+  if (fs::is_directory(status)) throw IoError(concat(path, ": is a folder, not an image file"));
+
+  // Alpha is returned as stored: without this hint OpenImageIO premultiplies PNG's straight alpha.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) throw IoError(concat(path, ": cannot read image: ", one_line(OIIO::geterror())));
+  const OIIO::ImageSpec& spec = in->spec();
+  if (spec.deep || spec.depth > 1) throw IoError(concat(path, ": deep and volume images are not supported"));
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
+    throw IoError(concat(path, ": image has no pixels (", spec.width, "x", spec.height, "x", spec.nchannels, ")"));
+  }
+  NamedImage result{Image(spec.width, spec.height, spec.nchannels), spec.channelnames};
+  Image& image = result.image;
+  const Decoding decoding = decoding_of(spec);
+  const OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::BASETYPE(spec.format.basetype);
+  if (base == OIIO::TypeDesc::UINT8) {
+    read_integer<std::uint8_t>(*in, OIIO::TypeDesc::UINT8, decoding, path, image);
+  } else if (base == OIIO::TypeDesc::UINT16) {
+    read_integer<std::uint16_t>(*in, OIIO::TypeDesc::UINT16, decoding, path, image);
+  } else {
+    // Float files and the rare other integer widths: OpenImageIO converts to float, normalising
+    // integers to [0, 1]; only the latter still need decoding.
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data())) {
+      throw IoError(concat(path, ": cannot decode image: ", one_line(in->geterror())));
+    }
+    if (decoding.transfer != Transfer::Linear) {
+      for (std::size_t i = 0; i < image.size(); ++i) {
+        if (int(i % std::size_t(spec.nchannels)) != spec.alpha_channel) {
+          image.data()[i] = float(decode_value(image.data()[i], decoding));
+        }
+      }
+    }
+  }
+  // Some readers (JPEG, PNG) report truncation only as an error left on the input.
+  if (in->has_error()) throw IoError(concat(path, ": cannot decode image: ", one_line(in->geterror())));
+  in->close();
+  return result;
+}
+
+// ---- writing ----
+
+namespace {
+
+void check_channels(const std::string& path, Format f, int channels) {
+  auto fail = [&](const char* accepted) {
+    throw InvalidArgument(concat(path, ": cannot store ", channels, " channels in this format; it accepts ", accepted));
+  };
+  switch (f) {
+    case Format::Png:
+      if (channels > 4) fail("1 (grey), 2 (grey, alpha), 3 (RGB) or 4 (RGBA)");
+      break;
+    case Format::Bmp:
+      if (channels != 1 && channels != 3 && channels != 4) fail("1 (grey), 3 (RGB) or 4 (RGBA)");
+      break;
+    case Format::Jpeg:
+      if (channels != 1 && channels != 3) fail("1 (grey) or 3 (RGB)");
+      break;
+    case Format::Hdr:
+      if (channels != 1 && channels != 3) fail("3 (RGB) or 1 (grey, stored as RGB)");
+      break;
+    case Format::Exr:
+    case Format::Tiff: break;
+  }
+}
+
+std::vector<std::string> default_channel_names(int channels) {
+  switch (channels) {
+    case 1: return {"Y"};
+    case 2: return {"Y", "A"};
+    case 3: return {"R", "G", "B"};
+    default: break;
+  }
+  std::vector<std::string> names{"R", "G", "B", "A"};
+  for (int c = 4; c < channels; ++c) names.push_back(concat("channel", c));
+  return names;
+}
+
+void check_channel_names(const std::string& path, Format f, int channels, const std::vector<std::string>& names) {
+  if (names.empty()) return;
+  if (f != Format::Exr) throw InvalidArgument(concat(path, ": only EXR files store channel names"));
+  if (int(names.size()) != channels) {
+    throw InvalidArgument(concat(path, ": got ", names.size(), " channel names for an image of ", channels, " channels"));
+  }
+  std::set<std::string> seen;
+  for (const std::string& n : names) {
+    if (n.empty()) throw InvalidArgument(concat(path, ": channel names must not be empty"));
+    if (!seen.insert(n).second) throw InvalidArgument(concat(path, ": channel name '", n, "' appears twice"));
+  }
+}
+
+// Deletes the temporary file on every exit path that did not rename it.
+class TempFile {
+ public:
+  explicit TempFile(fs::path path) : m_path(std::move(path)) {}
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  ~TempFile() {
+    if (m_armed) {
+      std::error_code ec;
+      fs::remove(m_path, ec);
+    }
+  }
+  const fs::path& path() const { return m_path; }
+  void release() { m_armed = false; }
+
+ private:
+  fs::path m_path;
+  bool m_armed = true;
+};
+
+fs::path temp_path_for(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  // Same folder (so the rename cannot cross file systems) and same extension.
+  return target.parent_path() / concat(".", target.filename().string(), ".tmp-", ::getpid(), "-", counter++,
+                                       target.extension().string());
+}
+
+}  // namespace
+
+void write_image(const std::string& path, const Image& image, const std::vector<std::string>& channel_names) {
+  const Format f = format_of(path);
+  if (image.empty()) throw InvalidArgument(concat(path, ": cannot write an empty image"));
+  const int c = image.channels();
+  check_channels(path, f, c);
+  check_channel_names(path, f, c, channel_names);
+
+  const fs::path target = fs::absolute(fs::path(path));
+  const fs::path folder = target.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec)) {
+    throw IoError(concat(path, ": cannot write: folder '", folder.string(), "' does not exist"));
+  }
+
+  // Pixels as the file stores them: 8-bit sRGB for PNG/JPEG/BMP, float32 otherwise (EXR in
+  // full float rather than half, so what is written reads back bit-exact).
+  const bool eight_bit = f == Format::Png || f == Format::Jpeg || f == Format::Bmp;
+  const int file_channels = f == Format::Hdr ? 3 : c;
+  OIIO::ImageSpec spec(image.width(), image.height(), file_channels,
+                       eight_bit ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::FLOAT);
+  spec.channelnames = channel_names.empty() ? default_channel_names(file_channels) : channel_names;
+  spec.alpha_channel = -1;
+  for (int k = 0; k < file_channels; ++k) {
+    if (spec.channelnames[std::size_t(k)] == "A") spec.alpha_channel = k;
+  }
+  std::vector<std::uint8_t> bytes;
+  std::vector<float> grey_as_rgb;
+  const void* pixels = image.data();
+  // The values are written as given: this stops OpenImageIO dividing colour by alpha for PNG.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
+  if (eight_bit) {
+    spec.attribute("oiio:ColorSpace", "sRGB");
+    bytes.resize(image.size());
+    for (std::size_t i = 0; i < bytes.size(); ++i) {
+      const float v = image.data()[i];
+      bytes[i] = int(i % std::size_t(c)) == spec.alpha_channel ? encode_linear_8(v) : encode_srgb_8(v);
+    }
+    pixels = bytes.data();
+  } else if (f == Format::Hdr && c == 1) {
+    grey_as_rgb.resize(image.pixel_count() * 3);
+    for (std::size_t i = 0; i < grey_as_rgb.size(); ++i) grey_as_rgb[i] = image.data()[i / 3];
+    pixels = grey_as_rgb.data();
+  }
+  if (f == Format::Exr) spec.attribute("compression", "zip");
+
+  TempFile temp(temp_path_for(target));
+  auto out = OIIO::ImageOutput::create(format_name(f));
+  if (!out) throw IoError(concat(path, ": no OpenImageIO writer: ", one_line(OIIO::geterror())));
+  if (!out->open(temp.path().string(), spec)) {
+    throw IoError(concat(path, ": cannot write in folder '", folder.string(), "': ", one_line(out->geterror())));
+  }
+  if (!out->write_image(spec.format, pixels) || !out->close()) {
+    throw IoError(concat(path, ": cannot write image: ", one_line(out->geterror())));
+  }
+  out.reset();
+  fs::rename(temp.path(), target, ec);
+  if (ec) throw IoError(concat(path, ": cannot replace with the written file: ", ec.message()));
+  temp.release();
+}
+
+bool is_linear_format(const std::string& path) {
+  const Format f = format_of(path);
+  return f == Format::Exr || f == Format::Hdr || f == Format::Tiff;
+}
+
+}  // namespace envmap

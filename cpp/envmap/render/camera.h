@@ -1,0 +1,61 @@
+#pragma once
+/// A pinhole camera like gluLookAt + gluPerspective.
+///
+/// Frame: back = normalize(eye - target), right = normalize(up x back), true_up = back x right
+/// (right-handed; the camera looks down its -z = -back). Pixel (i, j): column i from the left,
+/// row j from the top. A sample at continuous image position (px, py) in pixels (pixel (i, j)
+/// covers [i, i+1) x [j, j+1), its centre is (i + 0.5, j + 0.5)) has the unit direction
+///   normalize(x * right + y * true_up - back),
+///   x = (2 px / W - 1) * tan(fov_y / 2) * W / H,   y = (1 - 2 py / H) * tan(fov_y / 2),
+/// and originates at the eye. At spp = 1 the sample is the pixel centre.
+
+#include "envmap/core/types.h"
+#include "envmap/geometry/ray.h"
+
+namespace envmap {
+
+class Camera {
+ public:
+  /// Throws InvalidArgument (naming the argument and value) unless eye, target, up are finite,
+  /// eye != target, up is non-zero and not parallel to target - eye, fov_y_degrees (full vertical
+  /// angle, degrees) is in (0, 180), and width, height are in [1, 65536].
+  static Camera look_at(const Vec3& eye, const Vec3& target, const Vec3& up, float fov_y_degrees,
+                        int width, int height);
+
+  int width() const { return m_width; }
+  int height() const { return m_height; }
+  float fov_y_degrees() const { return m_fov_y_degrees; }
+  const Vec3& eye() const { return m_eye; }
+  const Vec3& target() const { return m_target; }
+  /// The up vector as given to look_at (not orthogonalised).
+  const Vec3& up() const { return m_up; }
+  /// The orthonormal frame (see top of file).
+  const Vec3& right() const { return m_right; }
+  const Vec3& true_up() const { return m_true_up; }
+  const Vec3& back() const { return m_back; }
+
+  /// The primary ray through continuous image position (px, py) in pixels; t_min = 0.
+  Ray ray_at(float px, float py) const;
+  /// The ray of sample `k` of `spp` in pixel (i, j): at (i, j) + sample_offset(k, spp).
+  Ray ray(int i, int j, int k, int spp) const;
+  /// Offset in [0, 1)^2 of sample k of spp within a pixel: a fixed stratified (shifted
+  /// Hammersley) pattern x = (k + 0.5) / spp, y = frac(radical_inverse_base2(k) + 0.5 / spp);
+  /// spp = 1 gives the centre (0.5, 0.5). Identical for every pixel and thread count.
+  static Vec2 sample_offset(int k, int spp);
+
+  /// The OpenGL view matrix (gluLookAt): eye space has the eye at the origin looking down -z,
+  /// x = right, y = true_up. A rigid transform, so it maps normals like directions.
+  Mat4 eye_from_world() const;
+  /// Angle in radians subtended by one pixel at the image centre: 2 atan(tan(fov_y/2) / H) —
+  /// the spread angle of primary ray cones (Akenine-Möller et al. 2019).
+  float pixel_spread_angle() const;
+
+ private:
+  Vec3 m_eye{0.0f}, m_target{0.0f, 0.0f, -1.0f}, m_up{0.0f, 1.0f, 0.0f};
+  Vec3 m_right{1.0f, 0.0f, 0.0f}, m_true_up{0.0f, 1.0f, 0.0f}, m_back{0.0f, 0.0f, 1.0f};
+  float m_fov_y_degrees = 45.0f;
+  float m_tan_half_fov = 0.41421356f;
+  int m_width = 1, m_height = 1;
+};
+
+}  // namespace envmap

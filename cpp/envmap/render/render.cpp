@@ -1,0 +1,116 @@
+#include "envmap/render/render.h"
+
+#include <algorithm>
+#include <array>
+#include <optional>
+
+#include "envmap/accel/embree_scene.h"
+#include "envmap/core/parallel.h"
+#include "envmap/render/envmap_renderer.h"
+#include "envmap/render/fixed_function_renderer.h"
+
+namespace envmap {
+namespace {
+
+constexpr int kTilePixels = kTileSize * kTileSize;
+
+struct Tile {
+  int x0, y0, x1, y1;
+  int width() const { return x1 - x0; }
+  int pixels() const { return (x1 - x0) * (y1 - y0); }
+};
+
+void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
+  auto put = [&](Aov aov, std::initializer_list<float> values) {
+    Image& image = result.aovs[std::size_t(aov)];
+    if (image.empty()) return;
+    float* p = image.pixel(x, y);
+    for (float v : values) *p++ = v;
+  };
+  put(Aov::Depth, {s.depth});
+  put(Aov::Normal, {s.normal.x, s.normal.y, s.normal.z});
+  put(Aov::Position, {s.position.x, s.position.y, s.position.z});
+  put(Aov::ObjectId, {s.object_id});
+  put(Aov::Direction, {s.direction.x, s.direction.y, s.direction.z});
+  put(Aov::Uv, {s.uv.x, s.uv.y});
+}
+
+// One tile: for each sample index, the tile's rays are generated, intersected together
+// (Embree's stream path) and shaded. The buffers live on this task's stack, so no ray
+// allocates; every pixel's samples are summed in the same order whatever the thread count.
+template <typename Renderer>
+void render_tile(const Renderer& renderer, const Camera& camera, const RenderOptions& options, const Tile& tile,
+                 RenderResult& result) {
+  std::array<Ray, kTilePixels> rays;
+  std::array<std::optional<Hit>, kTilePixels> hits;
+  std::array<Color, kTilePixels> sum;
+  sum.fill(Color(0.0f));
+  const int n = tile.pixels();
+  const bool want_aovs = !options.aovs.empty();
+  // spp > 1: one more pass through the pixel centres for the AOVs (k == spp).
+  const int passes = options.spp + (want_aovs && options.spp > 1 ? 1 : 0);
+  for (int k = 0; k < passes; ++k) {
+    for (int p = 0; p < n; ++p) {
+      const int x = tile.x0 + p % tile.width(), y = tile.y0 + p / tile.width();
+      rays[std::size_t(p)] = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
+    }
+    renderer.accel().intersect_many(rays.data(), hits.data(), std::size_t(n));
+    for (int p = 0; p < n; ++p) {
+      const ShadedSample s = renderer.shade(rays[std::size_t(p)], hits[std::size_t(p)]);
+      const int x = tile.x0 + p % tile.width(), y = tile.y0 + p / tile.width();
+      if (k < options.spp) sum[std::size_t(p)] += s.color;
+      if (want_aovs && (k == options.spp || options.spp == 1)) write_aovs(result, x, y, s);
+    }
+  }
+  const float inverse_spp = 1.0f / float(options.spp);
+  for (int p = 0; p < n; ++p) {
+    const int x = tile.x0 + p % tile.width(), y = tile.y0 + p / tile.width();
+    result.image.set_rgb(x, y, options.spp == 1 ? sum[std::size_t(p)] : sum[std::size_t(p)] * inverse_spp);
+  }
+}
+
+template <typename Renderer>
+void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOptions& options, RenderResult& result,
+                  Progress* progress) {
+  const int tiles_x = (camera.width() + kTileSize - 1) / kTileSize;
+  const int tiles_y = (camera.height() + kTileSize - 1) / kTileSize;
+  parallel_for(std::size_t(tiles_x) * std::size_t(tiles_y), 1, options.threads,
+               [&](std::size_t begin, std::size_t end) {
+                 for (std::size_t index = begin; index < end; ++index) {
+                   throw_if_cancelled(progress);
+                   const int tx = int(index % std::size_t(tiles_x)), ty = int(index / std::size_t(tiles_x));
+                   const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, camera.width()),
+                                   std::min((ty + 1) * kTileSize, camera.height())};
+                   render_tile(renderer, camera, options, tile, result);
+                   advance(progress, std::size_t(tile.pixels()));
+                 }
+               });
+}
+
+}  // namespace
+
+RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options, Progress* progress) {
+  validate(options);
+  if (progress) progress->start(std::size_t(camera.width()) * std::size_t(camera.height()));
+  RenderResult result;
+  result.image = Image(camera.width(), camera.height(), 3);
+  for (int a = 0; a < kAovCount; ++a) {
+    const Aov aov = Aov(a);
+    if (!options.aovs.contains(aov)) continue;
+    float fill = 0.0f;
+    if (aov == Aov::Depth) fill = std::numeric_limits<float>::infinity();
+    if (aov == Aov::ObjectId) fill = -1.0f;
+    result.aovs[std::size_t(a)] = Image(camera.width(), camera.height(), aov_channels(aov), fill);
+  }
+  switch (options.mode) {
+    case Mode::EnvMap:
+      render_tiles(EnvmapRenderer(scene, camera, options), camera, options, result, progress);
+      break;
+    case Mode::FixedFunction:
+      render_tiles(FixedFunctionRenderer(scene, camera, options), camera, options, result, progress);
+      break;
+  }
+  return result;
+}
+
+}  // namespace envmap

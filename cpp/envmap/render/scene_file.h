@@ -1,0 +1,78 @@
+#pragma once
+/// JSON scene files <-> (Scene, Camera, RenderOptions), shared by every front end (Python,
+/// `envmap render`, `envmap-render`). The format is described in docs/scene-format.md and,
+/// exactly, by the JSON Schema docs/scene.schema.json. nlohmann-json stays inside the .cpp.
+///
+/// Reading is strict. Every problem throws with a message
+///   "<file>: <JSON pointer>: <what was expected>, got <value>"
+/// e.g. `scene.json: /objects/2/material/ior: expected a number > 0, got "glass"`:
+/// InvalidArgument for an unknown field (with the nearest valid name: "did you mean 'radius'?"),
+/// a wrong type, a value out of range or a missing required field; FileNotFound for a missing
+/// scene, environment, texture or mesh file; IoError for a file that is not valid JSON.
+/// Relative paths in a scene file are relative to the folder holding it.
+///
+/// Writing is canonical: every field is written, with its value (defaults included), object
+/// transforms as one row-major {"matrix": [16 numbers]}, paths relative to the written file's
+/// folder. So save(load(f)) loads back to the same scene and saves to identical JSON.
+
+#include <memory>
+#include <string>
+
+#include "envmap/environment/environment_map.h"
+#include "envmap/image/image.h"
+#include "envmap/render/camera.h"
+#include "envmap/render/options.h"
+#include "envmap/render/scene.h"
+
+namespace envmap {
+
+/// Where an environment map or a texture image comes from: a built-in procedural environment
+/// (environment/builtin_environments.h) or an image file.
+struct ImageSource {
+  /// "sky" | "axes"; empty for a file.
+  std::string builtin;
+  /// Built-ins: the lat-long width in pixels (even, in [8, 16384]; height = width / 2).
+  int width = 1024;
+  /// Files: the path (absolute, or relative to the process's working directory).
+  std::string file;
+  /// Environments: for a file, how it is stored: "auto" | "latlong" | "cross" | "vcross" |
+  /// "strip" | "faces" | "sphere"; for a built-in, the map it is converted to: "latlong" |
+  /// "cube" (faces of width / 4) | "sphere" (seen from +z, width / 2 square).
+  /// Textures: "latlong" (the image as is) or "sphere" (a built-in as a sphere map).
+  std::string layout = "auto";
+  /// Files: the cube faces are authored mirrored (as cmgen's and py360convert's); see map_io.h.
+  bool mirror = false;
+};
+
+/// Makes the environment map `source` describes; throws InvalidArgument / FileNotFound / IoError.
+/// The map remembers `source`, so save_scene() writes it back by reference.
+std::shared_ptr<const EnvironmentMap> make_environment(const ImageSource& source);
+/// Makes a Phong texture image (linear, as read by image_io.h); remembered like make_environment.
+std::shared_ptr<const Image> make_texture(const ImageSource& source);
+
+/// What a scene file holds.
+struct SceneFile {
+  Scene scene;
+  Camera camera;
+  RenderOptions options;
+};
+
+/// Reads and validates a scene file (see the top of this file for the errors).
+SceneFile load_scene(const std::string& path);
+/// Parses scene-file text; `name` labels error messages, `base_dir` resolves relative paths.
+SceneFile parse_scene(const std::string& text, const std::string& name, const std::string& base_dir);
+
+/// The canonical JSON text of a scene (2-space indent, trailing newline). Relative paths are
+/// written relative to `base_dir`. An environment map or texture not made by make_environment /
+/// make_texture (e.g. built from a numpy array) cannot be written by reference: throws
+/// InvalidArgument naming it, unless `side_file_stem` is given: then it is written beside, as
+/// "<side_file_stem>.environment.exr" / "<side_file_stem>.texture<id>.exr" (lat-long / as is).
+std::string scene_to_json(const Scene& scene, const Camera& camera, const RenderOptions& options,
+                          const std::string& base_dir, const std::string& side_file_stem = "");
+
+/// Writes scene_to_json(...) to `path` (atomically: a temporary file renamed over it), with side
+/// files named after `path` without its extension. Throws IoError if the folder is unwritable.
+void save_scene(const std::string& path, const Scene& scene, const Camera& camera,
+                const RenderOptions& options);
+
+}  // namespace envmap

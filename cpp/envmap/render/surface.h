@@ -1,0 +1,32 @@
+#pragma once
+/// Internal: the local geometry of a ray hit, shared by the renderers.
+
+#include "envmap/core/types.h"
+#include "envmap/geometry/hit.h"
+#include "envmap/geometry/ray.h"
+#include "envmap/render/material.h"
+#include "envmap/render/scene.h"
+
+namespace envmap {
+
+struct SurfacePoint {
+  Vec3 position{0.0f};          ///< world space
+  Vec3 normal{0.0f};            ///< unit shading normal, turned to face against the ray
+  bool front_face = true;       ///< the ray arrived from the outside (against the geometric normal)
+  float curvature = 0.0f;       ///< estimated |dn/ds| (1 / radius for spheres; per triangle for meshes)
+  Vec3 object_position{0.0f};   ///< object space
+  Vec3 object_normal{0.0f};     ///< object space, unit, outward (not turned)
+  Vec2 mesh_uv{0.0f};           ///< interpolated mesh uvs (the uv-sphere parametrisation for spheres)
+};
+
+/// The hit's surface point. Spheres (when `exact_sphere`) use the exact normal at the hit point;
+/// triangles interpolate the vertex normals and positions with the hit's barycentrics
+/// (point = (1-u-v) p0 + u p1 + v p2).
+SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit& hit, bool exact_sphere);
+
+/// Texture coordinates of a surface mapping at an object-space point and normal (material.h).
+/// `mesh_uv` is used for SurfaceMapping::UV.
+Vec2 surface_uv(const SceneObject& object, SurfaceMapping mapping, const Vec3& object_position,
+                const Vec3& object_normal, const Vec2& mesh_uv);
+
+}  // namespace envmap

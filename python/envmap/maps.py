@@ -1,0 +1,150 @@
+"""Environment maps: the direction conventions, the three map kinds, conversions and files.
+
+Conventions (docs/conventions.md has them in full, with figures):
+
+- **Lat-long** (Blinn–Newell; as OpenImageIO, Mitsuba 3, py360convert):
+  ``u = 0.5 + atan2(-x, z) / 2π``, ``v = acos(y) / π``; the image centre is +z, the top row +y,
+  ``u = 0.25`` is +x; texel (i, j) of a W x H image sits at ((i + 0.5)/W, (j + 0.5)/H).
+- **Cube**: faces +X, -X, +Y, -Y, +Z, -Z (0..5) addressed by the OpenGL cube-map table
+  (``s = (sc/|ma| + 1)/2``, ``t = (tc/|ma| + 1)/2``); face row 0 is t = 0; axis ties break
+  z before y before x.
+- **Sphere map** (OpenGL ``GL_SPHERE_MAP``), eye space: ``m = 2 sqrt(rx² + ry² + (rz + 1)²)``,
+  ``s = rx/m + 0.5``, ``t = ry/m + 0.5``; stored like a photograph (t = 1 on the top row);
+  ``view`` is the eye_from_world rotation (identity: looking down world -z, y up).
+
+Every function takes numpy arrays of shape (..., 3) or (..., 2), keeps float32 as float32 and
+computes anything else in float64; bad input raises :class:`envmap.InvalidInputError`.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+import numpy.typing as npt
+
+from envmap import _core
+from envmap.errors import InvalidInputError
+
+__all__ = [
+    "CubeMap",
+    "EnvironmentMap",
+    "LatLongMap",
+    "SphereMap",
+    "cube_dir",
+    "cube_face_uv",
+    "detect_layout",
+    "latlong_dir",
+    "latlong_uv",
+    "load_envmap",
+    "spheremap_dir",
+    "spheremap_uv",
+]
+
+#: The base class of the three map kinds. Methods shared by all:
+#: ``sample(dirs, filter="bilinear", lod=None, cone_angle=None)`` ((..., 3) -> (..., C) float32),
+#: ``to_latlong(width, progress=None)``, ``to_cube(size, progress=None)``,
+#: ``to_sphere(size, view=None, progress=None)``, ``save(path, layout=None, mirror=False)``,
+#: and the properties ``layout`` ("latlong" | "cube" | "sphere"), ``channels``, ``mip_levels``.
+EnvironmentMap = _core.EnvironmentMap
+#: ``LatLongMap(image)``: an H x W (x C) float image, W = 2H usually. ``.data`` is a read-only
+#: numpy view of the map's memory, ``.shape`` its shape.
+LatLongMap = _core.LatLongMap
+#: ``CubeMap(faces)``: a (6, N, N) or (6, N, N, C) float array in face order +X -X +Y -Y +Z -Z.
+#: ``.data`` is a read-only (6, N, N, C) view of the map's contiguous face buffer.
+CubeMap = _core.CubeMap
+#: ``SphereMap(image, view=None)``: an S x S (x C) image and its 3 x 3 eye_from_world rotation.
+SphereMap = _core.SphereMap
+
+ArrayLike = npt.ArrayLike
+
+
+_LAYOUTS = ("auto", "latlong", "cross", "vcross", "strip", "faces", "sphere")
+
+
+def _floats(a: ArrayLike) -> np.ndarray:
+    """`a` as an array; Python lists of numbers become float64 (numpy arrays are kept as given)."""
+    if isinstance(a, np.ndarray):
+        return a
+    arr = np.asarray(a)
+    return arr.astype(np.float64) if arr.dtype.kind in "iub" else arr
+
+
+def latlong_uv(d: ArrayLike) -> np.ndarray:
+    """Lat-long (u, v) of directions ``d`` (..., 3) -> (..., 2); u in [0, 1), v in [0, 1]."""
+    return _core.latlong_uv(_floats(d))
+
+
+def latlong_dir(uv: ArrayLike) -> np.ndarray:
+    """Unit directions (..., 3) of lat-long coordinates ``uv`` (..., 2)."""
+    return _core.latlong_dir(_floats(uv))
+
+
+def cube_face_uv(d: ArrayLike) -> tuple[np.ndarray, np.ndarray]:
+    """Cube face (..., int32, 0..5 = +X -X +Y -Y +Z -Z) and (s, t) (..., 2) of directions ``d``."""
+    return _core.cube_face_uv(_floats(d))
+
+
+def cube_dir(face: ArrayLike, st: ArrayLike) -> np.ndarray:
+    """Unit directions (..., 3) of (s, t) (..., 2) on cube faces ``face`` (int, broadcast)."""
+    st_arr = _floats(st)
+    face_arr = np.asarray(face)
+    if face_arr.dtype.kind not in "iu":
+        raise InvalidInputError(
+            f"face: expected integer face indices 0..5, got dtype {face_arr.dtype}"
+        )
+    if st_arr.ndim < 1:
+        raise InvalidInputError("st: expected an array of shape (..., 2)")
+    try:
+        face_arr = np.broadcast_to(face_arr, st_arr.shape[:-1])
+    except ValueError:
+        raise InvalidInputError(
+            f"face: shape {face_arr.shape} does not broadcast to st's {st_arr.shape[:-1]}"
+        ) from None
+    return _core.cube_dir(np.ascontiguousarray(face_arr, dtype=np.int32), st_arr)
+
+
+def spheremap_uv(r: ArrayLike) -> np.ndarray:
+    """Sphere-map (s, t) (..., 2) of eye-space reflected directions ``r`` (..., 3)."""
+    return _core.spheremap_uv(_floats(r))
+
+
+def spheremap_dir(st: ArrayLike) -> np.ndarray:
+    """Unit eye-space directions (..., 3) of sphere-map (s, t) (..., 2).
+
+    Points outside the unit disk (``(2s - 1)² + (2t - 1)² >= 1``) read the rim, which is the
+    single direction (0, 0, -1).
+    """
+    return _core.spheremap_dir(_floats(st))
+
+
+def detect_layout(width: int, height: int) -> str:
+    """The file layout an image of ``width`` x ``height`` holds.
+
+    Returns "latlong" (2:1), "cross" (4:3), "vcross" (3:4) or "strip" (6:1); raises
+    :class:`envmap.InvalidInputError` listing the accepted shapes otherwise.
+    """
+    return _core.detect_layout(int(width), int(height))
+
+
+def load_envmap(
+    path: str | os.PathLike[str],
+    layout: str = "auto",
+    mirror: bool = False,
+    view: ArrayLike | None = None,
+) -> EnvironmentMap:
+    """Reads an environment map file.
+
+    ``layout``: "auto" (a path containing ``{face}`` reads six files posx..negz; otherwise
+    the aspect ratio decides: 2:1 lat-long, 4:3 horizontal cross, 3:4 vertical cross, 6:1
+    strip), or one of "latlong", "cross", "vcross", "strip", "faces", "sphere" (a sphere map
+    is read only when asked for; ``view`` is its eye_from_world rotation). ``mirror`` flips
+    each cube face left-right, for faces authored as seen from inside the cube (cmgen,
+    py360convert). Returns a LatLongMap, CubeMap or SphereMap.
+    """
+    if layout not in _LAYOUTS:
+        raise InvalidInputError(
+            f"layout: unknown environment-map layout {layout!r}; expected one of {', '.join(_LAYOUTS)}"
+        )
+    v = None if view is None else np.asarray(view, dtype=np.float64)
+    return _core.load_environment(str(path), layout, bool(mirror), v)

@@ -1,0 +1,141 @@
+// Conversions between lat-long, cube and sphere maps.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "envmap/core/error.h"
+#include "envmap/environment/convert.h"
+#include "envmap/environment/mapping.h"
+
+namespace envmap {
+namespace {
+
+// A smooth environment (RGB): low-order functions of direction, so bilinear error is O(h^2).
+Vec3 smooth(const Vec3& d_in) {
+  const Vec3 d = glm::normalize(d_in);
+  return {0.5f + 0.5f * d.x, 0.5f + 0.25f * d.y + 0.2f * d.x * d.z, 1.0f + 0.5f * d.z * d.z - 0.3f * d.y};
+}
+
+std::shared_ptr<LatLongMap> smooth_latlong(int w) {
+  Image img(w, w / 2, 3);
+  for (int j = 0; j < w / 2; ++j)
+    for (int i = 0; i < w; ++i) img.set_rgb(i, j, smooth(latlong_dir(Vec2((i + 0.5f) / w, (j + 0.5f) / (w / 2)))));
+  return std::make_shared<LatLongMap>(std::move(img));
+}
+
+// Largest |map(d) - smooth(d)| over random directions; sphere maps skip the rim (eye r.z < -0.8),
+// where the map's own resolution vanishes.
+float worst_error(const EnvironmentMap& map, bool skip_sphere_rim) {
+  std::mt19937 rng(11);
+  std::normal_distribution<float> g;
+  float worst = 0.0f;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 d = glm::normalize(Vec3(g(rng), g(rng), g(rng)));
+    if (skip_sphere_rim && d.z < -0.8f) continue;
+    const Vec3 e = glm::abs(map.sample(d, Filter::Bilinear) - smooth(d));
+    worst = std::max({worst, e.x, e.y, e.z});
+  }
+  return worst;
+}
+
+TEST(EnvConvert, ConstantStaysConstantInEveryConversion) {
+  const auto c = make_constant_environment(Color(0.5f, 1.0f, 2.0f));
+  const auto cube = to_cube(*c, 8);
+  const auto sphere = to_sphere(*cube, 16);
+  const auto back = to_latlong(*sphere, 32);
+  for (const EnvironmentMap* m : {static_cast<const EnvironmentMap*>(cube.get()), static_cast<const EnvironmentMap*>(sphere.get()),
+                                  static_cast<const EnvironmentMap*>(back.get())}) {
+    for (const Vec3& d : {Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0.3f, 0.4f, -0.8f), Vec3(-1, 1, 1)}) {
+      const Color v = m->sample(d, Filter::Trilinear, 0.3f);
+      EXPECT_NEAR(v.r, 0.5f, 1e-6f);
+      EXPECT_NEAR(v.g, 1.0f, 1e-6f);
+      EXPECT_NEAR(v.b, 2.0f, 1e-6f);
+    }
+  }
+}
+
+TEST(EnvConvert, SmoothEnvironmentSurvivesEveryPairOfLayouts) {
+  // Source lat-long 512 wide (texel 0.7 degrees). Each conversion reads the source at the output's
+  // footprint, so the error is the blur of a box about one output texel wide on a function whose
+  // second derivative is <= ~1.5: (texel angle)^2 * 1.5 / 8 ~ 3e-4 for 64^2 faces, plus the
+  // bilinear error of the final read; 4e-3 leaves room for the sphere map's coarser texels
+  // near its rim (we skip r.z < -0.8) and for two conversions in a row.
+  const auto latlong = smooth_latlong(512);
+  const auto cube = to_cube(*latlong, 64);
+  const auto sphere = to_sphere(*latlong, 256);
+  const auto cube_from_sphere = to_cube(*sphere, 64);
+  const auto latlong_from_cube = to_latlong(*cube, 256);
+  const auto sphere_from_cube = to_sphere(*cube, 256);
+  const auto latlong_from_sphere = to_latlong(*sphere, 256);
+  EXPECT_LT(worst_error(*latlong, false), 4e-3f);
+  EXPECT_LT(worst_error(*cube, false), 4e-3f);
+  EXPECT_LT(worst_error(*latlong_from_cube, false), 4e-3f);
+  EXPECT_LT(worst_error(*sphere, true), 4e-3f);
+  EXPECT_LT(worst_error(*sphere_from_cube, true), 4e-3f);
+  EXPECT_LT(worst_error(*cube_from_sphere, true), 4e-3f);
+  EXPECT_LT(worst_error(*latlong_from_sphere, true), 4e-3f);
+}
+
+TEST(EnvConvert, SameSizeLatLongRoundTripIsNearlyExact) {
+  // Output texel centres land on source texel centres and the footprint ratio is 1 (lod 0).
+  const auto src = smooth_latlong(64);
+  const auto out = to_latlong(*src, 64);
+  float worst = 0.0f;
+  for (std::size_t k = 0; k < src->image().size(); ++k)
+    worst = std::max(worst, std::abs(src->image().data()[k] - out->image().data()[k]));
+  EXPECT_LT(worst, 1e-4f);
+}
+
+TEST(EnvConvert, SphereMapViewRotatesTheEnvironment) {
+  // A view turned 90 degrees about y (eye -z = world +x): the sphere-map centre (eye +z, back
+  // towards the viewer) then shows world -x.
+  const auto latlong = smooth_latlong(256);
+  const Mat3 eye_from_world = Mat3(glm::rotate(glm::mat4(1.0f), -kPi / 2, Vec3(0, 1, 0)));
+  ASSERT_NEAR(glm::length(eye_from_world * Vec3(1, 0, 0) - Vec3(0, 0, -1)), 0.0f, 1e-6f);
+  const auto sphere = to_sphere(*latlong, 128, eye_from_world);
+  const Color centre = sphere->image().rgb(64, 64);  // near s = t = 0.5
+  const Vec3 expect = smooth(Vec3(-1, 0, 0));
+  EXPECT_NEAR(centre.r, expect.x, 2e-2f);
+  EXPECT_NEAR(centre.g, expect.y, 2e-2f);
+  EXPECT_NEAR(sphere->sample(Vec3(-1, 0, 0), Filter::Bilinear).r, expect.x, 2e-3f);
+  EXPECT_THROW(to_sphere(*latlong, 16, Mat3(2.0f)), InvalidArgument);
+}
+
+TEST(EnvConvert, OutputDoesNotDependOnThreadCount) {
+  const auto src = smooth_latlong(128);
+  const auto one = to_cube(*src, 24, nullptr, 1);
+  const auto many = to_cube(*src, 24, nullptr, 0);
+  const std::size_t n = 6 * 24 * 24 * 3;
+  EXPECT_TRUE(std::equal(one->data(), one->data() + n, many->data()));
+}
+
+TEST(EnvConvert, ProgressReachesOneAndCancellationStops) {
+  const auto src = smooth_latlong(64);
+  Progress progress;
+  to_cube(*src, 16, &progress);
+  EXPECT_DOUBLE_EQ(progress.fraction(), 1.0);
+  Progress cancelled;
+  cancelled.cancel();
+  EXPECT_THROW(to_latlong(*src, 64, &cancelled), Cancelled);
+}
+
+TEST(EnvConvert, SupersamplingGrowsWithTheDownsizingRatio) {
+  EXPECT_EQ(supersampling_for(0.5f), 1);
+  EXPECT_EQ(supersampling_for(2.0f), 1);
+  EXPECT_EQ(supersampling_for(2.1f), 2);
+  EXPECT_EQ(supersampling_for(7.0f), 4);
+  EXPECT_EQ(supersampling_for(100.0f), 8);
+}
+
+TEST(EnvConvert, RejectsAbsurdSizes) {
+  const auto src = smooth_latlong(16);
+  EXPECT_THROW(to_latlong(*src, 0), InvalidArgument);
+  EXPECT_THROW(to_latlong(*src, 33), InvalidArgument);
+  EXPECT_THROW(to_cube(*src, 0), InvalidArgument);
+  EXPECT_THROW(to_cube(*src, 1 << 20), InvalidArgument);
+  EXPECT_THROW(to_sphere(*src, -1), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace envmap

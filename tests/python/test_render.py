@@ -1,0 +1,186 @@
+"""render(): determinism across threads, the GIL, progress, AOVs and bad input."""
+
+from __future__ import annotations
+
+import threading
+
+import envmap
+import numpy as np
+import pytest
+from envmap.render import AOVS
+
+
+@pytest.fixture
+def env(rng: np.random.Generator) -> envmap.LatLongMap:
+    return envmap.LatLongMap(rng.uniform(0, 1, size=(32, 64, 3)).astype(np.float32))
+
+
+def _teapot_scene(env: envmap.LatLongMap, level: int = 4) -> envmap.Scene:
+    scene = envmap.Scene(env)
+    scene.add_teapot(envmap.Mirror(), level=level, transform=np.diag([0.5, 0.5, 0.5, 1.0]))
+    scene.add_sphere((1.6, 0.5, 0.0), 0.5, envmap.Glass(ior=envmap.IOR["glass"]))
+    texture = np.linspace(0, 1, 8 * 8 * 3, dtype=np.float32).reshape(8, 8, 3)
+    scene.add_plane(
+        (6.0, 6.0),
+        envmap.Phong(color=(0.7, 0.7, 0.7), specular=0.5, shininess=20, texture=texture),
+        divisions=4,
+        role="environment",
+    )
+    return scene
+
+
+def _camera(width: int = 64, height: int = 48) -> envmap.Camera:
+    return envmap.Camera.look_at((0.5, 2.0, 4.5), (0.3, 0.6, 0.0), (0, 1, 0), 45.0, width, height)
+
+
+@pytest.mark.parametrize("mode", ["envmap", "fixed-function"])
+def test_threads_one_and_two_are_bit_identical(env: envmap.LatLongMap, mode: str) -> None:
+    scene = _teapot_scene(env)
+    kwargs = {"mode": mode, "filter": "trilinear", "spp": 4, "aovs": AOVS}
+    one = envmap.render(scene, _camera(), threads=1, **kwargs)
+    two = envmap.render(scene, _camera(), threads=2, **kwargs)
+    assert np.array_equal(one.image, two.image)
+    for name in one.aovs:
+        assert np.array_equal(one[name], two[name], equal_nan=True), name
+    # Not trivially equal: the scene is varied.
+    assert one.image.std() > 0.05
+
+
+def test_aov_shapes_and_miss_values(env: envmap.LatLongMap) -> None:
+    scene = _teapot_scene(env)
+    result = envmap.render(scene, _camera(40, 30), aovs=AOVS)
+    assert isinstance(result, envmap.RenderResult)
+    shapes = {name: a.shape for name, a in result.aovs.items()}
+    assert shapes == {
+        "depth": (30, 40),
+        "normal": (30, 40, 3),
+        "position": (30, 40, 3),
+        "object_id": (30, 40),
+        "direction": (30, 40, 3),
+        "uv": (30, 40, 2),
+    }
+    assert all(a.dtype == np.float32 for a in result.aovs.values())
+    ids = result["object_id"]
+    assert set(np.unique(ids)) <= {-1.0, 0.0, 1.0, 2.0} and {0.0, 2.0} <= set(np.unique(ids))
+    miss = ids == -1
+    assert miss.any()
+    assert np.isinf(result["depth"][miss]).all() and np.isfinite(result["depth"][~miss]).all()
+    # Hit positions lie at depth along the unit primary ray from the eye.
+    eye = np.array(_camera().eye)
+    dist = np.linalg.norm(result["position"] - eye, axis=-1)
+    assert np.allclose(dist[~miss], result["depth"][~miss], rtol=1e-5, atol=1e-5)
+    # Normals are unit and face the viewer.
+    n = result["normal"][~miss]
+    assert np.allclose(np.linalg.norm(n, axis=-1), 1, atol=1e-5)
+    to_eye = eye - result["position"][~miss]
+    assert (np.sum(n * to_eye, axis=-1) > -1e-4).mean() > 0.99
+    # On a miss the looked-up direction is the primary one: unit, and the image is the map there.
+    assert np.allclose(np.linalg.norm(result["direction"][miss], axis=-1), 1, atol=1e-5)
+    looked_up = env.sample(result["direction"][miss], filter="bilinear")
+    assert np.allclose(result.image[miss], looked_up, atol=1e-5)
+
+
+def test_render_releases_the_gil_and_reports_progress(env: envmap.LatLongMap) -> None:
+    scene = _teapot_scene(env, level=6)
+    ticks = [0]
+    stop = threading.Event()
+
+    def count() -> None:
+        while not stop.is_set():
+            ticks[0] += 1
+
+    fractions: list[float] = []
+    worker = threading.Thread(target=count)
+    worker.start()
+    try:
+        before = ticks[0]
+        envmap.render(scene, _camera(160, 120), spp=48, threads=1, progress=fractions.append)
+        during = ticks[0] - before
+    finally:
+        stop.set()
+        worker.join()
+    # With the GIL held for the whole render the counter could not move (the render's own
+    # 50 ms polls aside); released, a pure-Python loop counts hundreds of thousands a second.
+    assert during > 10_000, during
+    assert len(fractions) >= 3, fractions
+    assert all(0 <= f <= 1 for f in fractions) and fractions == sorted(fractions), fractions
+    assert fractions[-1] == 1.0
+
+
+def test_progress_exception_cancels_the_render(env: envmap.LatLongMap) -> None:
+    scene = _teapot_scene(env, level=6)
+
+    def stop(fraction: float) -> None:
+        raise RuntimeError("stop here")
+
+    with pytest.raises(RuntimeError, match="stop here"):
+        envmap.render(scene, _camera(160, 120), spp=48, threads=1, progress=stop)
+
+
+def test_spp_averages_the_stratified_samples(env: envmap.LatLongMap) -> None:
+    # An Emissive half-plane edge: with 16 samples, edge pixels take intermediate values.
+    scene = envmap.Scene(env)
+    scene.add_box((-10, -10, -1), (0.013, 10, 0), envmap.Emissive(1.0))
+    camera = envmap.Camera.look_at((0, 0, 5), (0, 0, 0), (0, 1, 0), 30.0, 33, 9)
+    black_env = envmap.LatLongMap(np.zeros((4, 8, 3), np.float32))
+    scene.environment = black_env
+    one = envmap.render(scene, camera, spp=1)
+    many = envmap.render(scene, camera, spp=16)
+    assert set(np.unique(one)) <= {0.0, 1.0}
+    partial = np.unique(many[..., 0][(many[..., 0] > 0) & (many[..., 0] < 1)])
+    assert partial.size >= 1 and np.all(np.isin(np.round(partial * 16, 4), np.arange(1, 16))), (
+        partial
+    )
+
+
+def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
+    err = envmap.InvalidInputError
+    with pytest.raises(err, match="fov_y"):
+        envmap.Camera.look_at((0, 0, 1), (0, 0, 0), (0, 1, 0), 180.0, 8, 8)
+    with pytest.raises(err, match="width"):
+        envmap.Camera.look_at((0, 0, 1), (0, 0, 0), (0, 1, 0), 45.0, 0, 8)
+    with pytest.raises(err, match="up"):
+        envmap.Camera.look_at((0, 0, 1), (0, 0, 0), (0, 0, 2), 45.0, 8, 8)
+    with pytest.raises(err, match="eye"):
+        envmap.Camera.look_at((0, np.nan, 1), (0, 0, 0), (0, 1, 0), 45.0, 8, 8)
+    with pytest.raises(err, match="ior"):
+        envmap.Glass(ior=0.0)
+    with pytest.raises(err, match="ior"):
+        envmap.Glass(ior=float("nan"))
+    with pytest.raises(err, match="texenv 'add'"):
+        envmap.Phong(texenv="add")
+    with pytest.raises(err, match="'reflection'"):
+        envmap.Phong(texgen="cube")
+    with pytest.raises(err, match="shape"):
+        envmap.Phong(texture=np.zeros(5, np.float32))
+    scene = envmap.Scene(env)
+    with pytest.raises(err, match="no objects"):
+        envmap.render(scene, _camera())
+    with pytest.raises(err, match="radius"):
+        scene.add_sphere((0, 0, 0), -1.0, envmap.Mirror())
+    with pytest.raises(err, match="role 'wall'"):
+        scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror(), role="wall")
+    with pytest.raises(err, match="4x4"):
+        scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror(), transform=np.eye(3))
+    with pytest.raises(err, match="similarity"):
+        scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror(), transform=np.diag([1.0, 2.0, 1.0, 1.0]))
+    with pytest.raises(err, match="material"):
+        scene.add_sphere((0, 0, 0), 1.0, "mirror")
+    with pytest.raises(err, match="index 7"):
+        scene.add_mesh(np.zeros((3, 3)), [[0, 1, 7]], envmap.Mirror())
+    with pytest.raises(err, match="environment"):
+        envmap.Scene(np.zeros((4, 8, 3)))
+    assert len(scene) == 0
+    scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
+    with pytest.raises(err, match=r"render mode 'raytrace'.*'envmap' or 'fixed-function'"):
+        envmap.render(scene, _camera(), mode="raytrace")
+    with pytest.raises(err, match="trilinear"):
+        envmap.render(scene, _camera(), filter="box")
+    with pytest.raises(err, match="AOV 'albedo'"):
+        envmap.render(scene, _camera(), aovs=["albedo"])
+    with pytest.raises(err, match="spp"):
+        envmap.render(scene, _camera(), spp=0)
+    with pytest.raises(err, match="spp"):
+        envmap.render(scene, _camera(), spp=2.5)
+    with pytest.raises(err, match="threads"):
+        envmap.render(scene, _camera(), threads=-1)
