@@ -53,6 +53,7 @@ format: venv
 bench: install
 	$(PY) -m pip install -q ".[bench]" --no-build-isolation -C build-dir=$(BUILD_DIR)
 	$(PY) bench/convert.py
+	$(PY) bench/render.py
 
 clean:
 	rm -rf build $(DEMO_DIR)

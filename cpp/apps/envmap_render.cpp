@@ -21,7 +21,7 @@ namespace {
 
 struct Flags {
   std::string scene, output, mode, filter;
-  std::optional<int> width, height, spp, threads;
+  std::optional<int> width, height, spp, threads, max_depth;
   std::vector<std::string> aovs;
   bool quiet = false;
 };
@@ -30,7 +30,8 @@ struct Flags {
 envmap::RenderResult render_with_progress(const envmap::SceneFile& file, const envmap::Camera& camera,
                                           const envmap::RenderOptions& options, bool quiet) {
   envmap::Progress progress;
-  auto job = std::async(std::launch::async, [&] { return envmap::render(file.scene, camera, options, &progress); });
+  auto job =
+      std::async(std::launch::async, [&] { return envmap::render(file.scene, camera, options, &progress); });
   const auto start = std::chrono::steady_clock::now();
   while (job.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
     if (!quiet) std::fprintf(stderr, "\renvmap-render: %3d%%", int(100.0 * progress.fraction()));
@@ -44,7 +45,8 @@ envmap::RenderResult render_with_progress(const envmap::SceneFile& file, const e
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!quiet) {
-    std::fprintf(stderr, "\renvmap-render: 100%% %dx%d in %.2f s\n", camera.width(), camera.height(), seconds);
+    std::fprintf(stderr, "\renvmap-render: 100%% %dx%d in %.2f s\n", camera.width(), camera.height(),
+                 seconds);
   }
   return std::move(*result);
 }
@@ -56,14 +58,16 @@ int run(const Flags& flags) {
   if (!flags.filter.empty()) options.filter = envmap::parse_filter(flags.filter);
   if (flags.spp) options.spp = *flags.spp;
   if (flags.threads) options.threads = *flags.threads;
+  if (flags.max_depth) options.max_depth = *flags.max_depth;
   if (!flags.aovs.empty()) {
     options.aovs = envmap::AovSet();
     for (const std::string& name : flags.aovs) options.aovs.add(envmap::parse_aov(name));
   }
   envmap::validate(options);
   const envmap::Camera& c = file.camera;
-  const envmap::Camera camera = envmap::Camera::look_at(c.eye(), c.target(), c.up(), c.fov_y_degrees(),
-                                                        flags.width.value_or(c.width()), flags.height.value_or(c.height()));
+  const envmap::Camera camera =
+      envmap::Camera::look_at(c.eye(), c.target(), c.up(), c.fov_y_degrees(), flags.width.value_or(c.width()),
+                              flags.height.value_or(c.height()));
   const envmap::RenderResult result = render_with_progress(file, camera, options, flags.quiet);
   for (const std::string& path : envmap::write_render(flags.output, result)) {
     if (!flags.quiet) std::cerr << "envmap-render: wrote " << path << "\n";
@@ -79,14 +83,16 @@ int main(int argc, char** argv) {
   Flags flags;
   app.add_option("scene", flags.scene, "scene file (JSON)")->required();
   app.add_option("-o,--output", flags.output, "output image: .exr (linear) or .png (sRGB)")->required();
-  app.add_option("--mode", flags.mode, "envmap | fixed-function");
+  app.add_option("--mode", flags.mode, "envmap | fixed-function | raytrace");
   app.add_option("--filter", flags.filter, "nearest | bilinear | trilinear");
   app.add_option("--width", flags.width, "image width in pixels");
   app.add_option("--height", flags.height, "image height in pixels");
   app.add_option("--spp", flags.spp, "samples per pixel");
   app.add_option("--threads", flags.threads, "worker threads (0 = all)");
-  app.add_option("--aov", flags.aovs, "AOV to write beside the image (<output>.aovs.exr): depth | normal | "
-                                      "position | object_id | direction | uv; repeatable");
+  app.add_option("--max-depth", flags.max_depth, "raytrace mode: most bounces");
+  app.add_option("--aov", flags.aovs,
+                 "AOV to write beside the image (<output>.aovs.exr): depth | normal | "
+                 "position | object_id | direction | uv | label | flags; repeatable");
   app.add_flag("-q,--quiet", flags.quiet, "no progress or file list on stderr");
   try {
     app.parse(argc, argv);

@@ -135,14 +135,16 @@ void bind_materials(py::module_& m) {
       .def("__repr__", [](const Mirror& x) { return concat("Mirror(tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, "))"); });
 
   py::class_<Glass>(m, "Glass", "A dielectric of index of refraction ior (> 0) in vacuum; tint multiplies transmission.")
-      .def(py::init([](double ior, const py::object& tint) {
-             Glass glass{float(ior), color(tint, "Glass tint")};
+      .def(py::init([](double ior, const py::object& tint, const py::object& absorption) {
+             Glass glass{float(ior), color(tint, "Glass tint"), color(absorption, "Glass absorption")};
              validate(Material(glass), "Glass");
              return glass;
            }),
-           py::arg("ior") = 1.5, py::arg("tint") = py::make_tuple(1.0, 1.0, 1.0))
+           py::arg("ior") = 1.5, py::arg("tint") = py::make_tuple(1.0, 1.0, 1.0),
+           py::arg("absorption") = py::make_tuple(0.0, 0.0, 0.0))
       .def_property_readonly("ior", [](const Glass& x) { return x.ior; })
       .def_property_readonly("tint", [](const Glass& x) { return tuple3(x.tint); })
+      .def_property_readonly("absorption", [](const Glass& x) { return tuple3(x.absorption); })
       .def("__repr__", [](const Glass& x) {
         return concat("Glass(ior=", x.ior, ", tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, "))");
       });
@@ -321,8 +323,11 @@ void bind_render_function(py::module_& m) {
   m.def(
       "render",
       [](const Scene& scene, const Camera& camera, const std::string& mode, const std::string& filter, int spp,
-         int threads, const std::vector<std::string>& aovs, const py::object& progress) {
+         int threads, const std::vector<std::string>& aovs, const py::object& progress, int max_depth,
+         std::shared_ptr<Probe> probe) {
         RenderOptions options;
+        options.max_depth = max_depth;
+        options.probe = std::move(probe);
         options.mode = parse_mode(mode);
         options.filter = parse_filter(filter);
         options.spp = spp;
@@ -342,7 +347,7 @@ void bind_render_function(py::module_& m) {
       },
       py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap", py::arg("filter") = "bilinear",
       py::arg("spp") = 1, py::arg("threads") = 0, py::arg("aovs") = std::vector<std::string>{},
-      py::arg("progress") = py::none(),
+      py::arg("progress") = py::none(), py::arg("max_depth") = 8, py::arg("probe") = py::none(),
       "Renders; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while it runs.");
 }
 

@@ -10,6 +10,7 @@
 
 #include "bindings.h"
 #include "envmap/environment/builtin_environments.h"
+#include "envmap/render/render_output.h"
 #include "envmap/render/scene_file.h"
 #include "numpy_convert.h"
 
@@ -28,13 +29,15 @@ py::dict options_dict(const RenderOptions& options) {
   d["filter"] = filter_name(options.filter);
   d["spp"] = options.spp;
   d["threads"] = options.threads;
+  d["max_depth"] = options.max_depth;
   d["aovs"] = aovs;
   return d;
 }
 
 RenderOptions options_from(const std::string& mode, const std::string& filter, int spp, int threads,
-                           const std::vector<std::string>& aovs) {
+                           const std::vector<std::string>& aovs, int max_depth) {
   RenderOptions options;
+  options.max_depth = max_depth;
   options.mode = parse_mode(mode);
   options.filter = parse_filter(filter);
   options.spp = spp;
@@ -44,8 +47,8 @@ RenderOptions options_from(const std::string& mode, const std::string& filter, i
   return options;
 }
 
-ImageSource source_from(const std::string& builtin, int width, const std::string& file, const std::string& layout,
-                        bool mirror) {
+ImageSource source_from(const std::string& builtin, int width, const std::string& file,
+                        const std::string& layout, bool mirror) {
   if (builtin.empty() == file.empty()) throw InvalidArgument("give exactly one of builtin= and file=");
   ImageSource source;
   source.builtin = builtin;
@@ -66,7 +69,8 @@ void bind_scene_file(py::module_& m) {
           py::gil_scoped_release release;
           return load_scene(path);
         }();
-        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera), options_dict(file.options));
+        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera),
+                              options_dict(file.options));
       },
       py::arg("path"), "Reads a scene file: (Scene, Camera, {mode, filter, spp, threads, aovs}).");
   m.def(
@@ -76,33 +80,55 @@ void bind_scene_file(py::module_& m) {
           py::gil_scoped_release release;
           return parse_scene(text, name, base_dir);
         }();
-        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera), options_dict(file.options));
+        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera),
+                              options_dict(file.options));
       },
       py::arg("text"), py::arg("name") = "<string>", py::arg("base_dir") = ".",
       "As load_scene, from JSON text; `name` labels errors, `base_dir` resolves relative paths.");
   m.def(
       "save_scene",
       [](const std::string& path, const Scene& scene, const Camera& camera, const std::string& mode,
-         const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs) {
-        const RenderOptions options = options_from(mode, filter, spp, threads, aovs);
+         const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs,
+         int max_depth) {
+        const RenderOptions options = options_from(mode, filter, spp, threads, aovs, max_depth);
         py::gil_scoped_release release;
         save_scene(path, scene, camera, options);
       },
-      py::arg("path"), py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap", py::arg("filter") = "bilinear",
-      py::arg("spp") = 1, py::arg("threads") = 0, py::arg("aovs") = std::vector<std::string>{},
+      py::arg("path"), py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap",
+      py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
+      py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8,
       "Writes a canonical scene file (environment/texture side files beside it when needed).");
   m.def(
       "scene_to_json",
       [](const Scene& scene, const Camera& camera, const std::string& base_dir, const std::string& mode,
-         const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs) {
-        return scene_to_json(scene, camera, options_from(mode, filter, spp, threads, aovs), base_dir);
+         const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs,
+         int max_depth) {
+        return scene_to_json(scene, camera, options_from(mode, filter, spp, threads, aovs, max_depth),
+                             base_dir);
       },
       py::arg("scene"), py::arg("camera"), py::arg("base_dir") = ".", py::arg("mode") = "envmap",
       py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
-      py::arg("aovs") = std::vector<std::string>{}, "The canonical scene-file JSON text (no side files).");
+      py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8,
+      "The canonical scene-file JSON text (no side files).");
+  m.def(
+      "write_render",
+      [](const std::string& path, const py::array& image, const py::dict& aovs) {
+        RenderResult result;
+        result.image = image_from_array(image, "image");
+        for (const auto& item : aovs) {
+          const std::string name = py::str(item.first);
+          result.aovs[std::size_t(parse_aov(name))] = image_from_array(item.second.cast<py::array>(), name);
+        }
+        py::gil_scoped_release release;
+        return write_render(path, result);
+      },
+      py::arg("path"), py::arg("image"), py::arg("aovs") = py::dict(),
+      "Writes a render as envmap-render does: the image, and its AOVs in '<stem>.aovs.exr'; returns the "
+      "paths.");
   m.def(
       "make_environment",
-      [](const std::string& builtin, int width, const std::string& file, const std::string& layout, bool mirror) {
+      [](const std::string& builtin, int width, const std::string& file, const std::string& layout,
+         bool mirror) {
         const ImageSource source = source_from(builtin, width, file, layout, mirror);
         py::gil_scoped_release release;
         return std::const_pointer_cast<EnvironmentMap>(make_environment(source));
@@ -120,7 +146,8 @@ void bind_scene_file(py::module_& m) {
         }();
         return array_from_image(std::move(image));
       },
-      py::arg("name"), py::arg("width"), "The C++ built-in environment `name` as a W/2 x W x 3 lat-long array.");
+      py::arg("name"), py::arg("width"),
+      "The C++ built-in environment `name` as a W/2 x W x 3 lat-long array.");
   m.def(
       "builtin_texture",
       [](const std::string& name, int width, const std::string& layout) {

@@ -10,4 +10,6 @@ void bind_environment(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_render(pybind11::module_& m);
 void bind_scene_file(pybind11::module_& m);
+void bind_probe(pybind11::module_& m);
+void bind_compare(pybind11::module_& m);
 }  // namespace envmap::bindings

@@ -20,14 +20,17 @@ inline Mesh mesh_from_arrays(const py::handle& vertices, const py::handle& indic
   const auto rows = [&](const py::handle& value, py::ssize_t width, const char* name) {
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
     if (!a || a.ndim() != 2 || a.shape(1) != width) {
-      const std::string got = a ? std::string(py::str(a.attr("shape"))) : std::string(py::repr(value)).substr(0, 80);
-      throw InvalidArgument(concat(what, ": ", name, " must be an array of shape (n, ", width, "), got ", got));
+      const std::string got =
+          a ? std::string(py::str(a.attr("shape"))) : std::string(py::repr(value)).substr(0, 80);
+      throw InvalidArgument(
+          concat(what, ": ", name, " must be an array of shape (n, ", width, "), got ", got));
     }
     return a;
   };
   Mesh mesh;
   const auto v = rows(vertices, 3, "vertices");
-  for (py::ssize_t i = 0; i < v.shape(0); ++i) mesh.positions.emplace_back(v.at(i, 0), v.at(i, 1), v.at(i, 2));
+  for (py::ssize_t i = 0; i < v.shape(0); ++i)
+    mesh.positions.emplace_back(v.at(i, 0), v.at(i, 1), v.at(i, 2));
   const auto t = rows(indices, 3, "indices");
   for (py::ssize_t i = 0; i < t.shape(0); ++i) {
     IVec3 tri;
@@ -42,7 +45,8 @@ inline Mesh mesh_from_arrays(const py::handle& vertices, const py::handle& indic
   }
   if (!normals.is_none()) {
     const auto n = rows(normals, 3, "normals");
-    for (py::ssize_t i = 0; i < n.shape(0); ++i) mesh.normals.emplace_back(n.at(i, 0), n.at(i, 1), n.at(i, 2));
+    for (py::ssize_t i = 0; i < n.shape(0); ++i)
+      mesh.normals.emplace_back(n.at(i, 0), n.at(i, 1), n.at(i, 2));
   }
   if (!uvs.is_none()) {
     const auto u = rows(uvs, 2, "uvs");
@@ -63,7 +67,8 @@ py::object table(const Items& items, py::ssize_t width) {
   return std::move(a);
 }
 
-/// (vertices float32 (N, 3), indices int32 (M, 3), normals float32 (N, 3) or None, uvs float32 (N, 2) or None).
+/// (vertices float32 (N, 3), indices int32 (M, 3), normals float32 (N, 3) or None, uvs float32 (N, 2) or
+/// None).
 inline py::tuple arrays_from_mesh(const Mesh& mesh) {
   return py::make_tuple(table<float>(mesh.positions, 3), table<std::int32_t>(mesh.triangles, 3),
                         table<float>(mesh.normals, 3), table<float>(mesh.uvs, 2));

@@ -12,4 +12,6 @@ PYBIND11_MODULE(_core, m) {
   envmap::bindings::bind_geometry(m);
   envmap::bindings::bind_render(m);
   envmap::bindings::bind_scene_file(m);
+  envmap::bindings::bind_probe(m);
+  envmap::bindings::bind_compare(m);
 }

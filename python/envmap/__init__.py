@@ -24,6 +24,7 @@ from envmap import _core
 __version__: str = _core.__version__
 
 from envmap import environments, geometry, mapping, maps, transform
+from envmap.compare import Comparison, Label, compare
 from envmap.imageio import imread, imwrite
 from envmap.maps import (
     CubeMap,
@@ -39,12 +40,15 @@ from envmap.maps import (
     spheremap_uv,
 )
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
+from envmap.probe import Probe, capture
 from envmap.render import RenderResult, render
 from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
+from envmap.scene_io import load_scene, save_scene
 
 __all__ = [
     "IOR",
     "Camera",
+    "Comparison",
     "CubeMap",
     "Diffuse",
     "Emissive",
@@ -54,14 +58,18 @@ __all__ = [
     "EnvmapIOError",
     "Glass",
     "InvalidInputError",
+    "Label",
     "LatLongMap",
     "Light",
     "Mirror",
     "Phong",
+    "Probe",
     "RenderResult",
     "Scene",
     "SphereMap",
     "__version__",
+    "capture",
+    "compare",
     "cube_dir",
     "cube_face_uv",
     "environments",
@@ -72,11 +80,13 @@ __all__ = [
     "latlong_dir",
     "latlong_uv",
     "load_envmap",
+    "load_scene",
     "mapping",
     "maps",
     "reflect",
     "refract",
     "render",
+    "save_scene",
     "schlick",
     "spheremap_dir",
     "spheremap_uv",

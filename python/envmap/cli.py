@@ -26,6 +26,9 @@ def _parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     _add_convert_command(sub)
     _add_info_command(sub)
+    _add_render_command(sub)
+    _add_demo_command(sub)
+    _add_compare_command(sub)
     return parser
 
 
@@ -57,14 +60,20 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("input", metavar="IN", help="input map (a path with {face} for six face files)")
     p.add_argument("output", metavar="OUT", help="output file (with {face} for --layout faces)")
-    p.add_argument("--to", required=True, choices=("latlong", "cube", "sphere"))
+    p.add_argument(
+        "--to", required=True, choices=("latlong", "cube", "sphere"), help="kind of map to make"
+    )
     p.add_argument(
         "--size",
         required=True,
         type=_pixels,
         help="lat-long width (even; height = width / 2), cube face side or sphere-map side",
     )
-    p.add_argument("--layout", choices=_CUBE_LAYOUTS, help="cube layout of OUT (default: cross)")
+    p.add_argument(
+        "--layout",
+        choices=_CUBE_LAYOUTS,
+        help="cube layout of OUT (default: faces if OUT has {face}, else cross)",
+    )
     p.add_argument(
         "--from-layout",
         choices=_SOURCE_LAYOUTS,
@@ -121,8 +130,9 @@ def _run_convert(args: argparse.Namespace) -> int:
 
     if args.layout is not None and args.to != "cube":
         raise InvalidInputError(f"--layout {args.layout}: cube layouts apply only with --to cube")
-    layout = (args.layout or "cross") if args.to == "cube" else None
-    if (layout == "faces") != ("{face}" in args.output):
+    faces = "{face}" in args.output
+    layout = (args.layout or ("faces" if faces else "cross")) if args.to == "cube" else None
+    if (layout == "faces") != faces:
         raise InvalidInputError(
             f"{args.output}: a path with {{face}} goes with --layout faces, and only with it"
         )
@@ -183,6 +193,195 @@ def _run_info(args: argparse.Namespace) -> int:
         )
         row = "".join(f"{v:>14.6g}" for v in stats)
         print(f"{name:<10}{row}{np.isnan(values).sum():>10}{np.isinf(values).sum():>10}")
+    return 0
+
+
+# ---- render and demo (scenes) ----
+
+
+def _add_render_command(sub: argparse._SubParsersAction) -> None:
+    from envmap.render import AOVS, MODES
+
+    p = sub.add_parser(
+        "render",
+        help="render a scene file (JSON) to an image",
+        description="Render a scene file (docs/scene-format.md); flags override its settings. "
+        "AOVs go beside the image in one multi-channel EXR, <OUT without extension>.aovs.exr.",
+    )
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument(
+        "-o", "--output", required=True, metavar="OUT", help=".exr (linear) or .png (sRGB)"
+    )
+    p.add_argument("--mode", choices=MODES)
+    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
+    p.add_argument("--width", type=_pixels)
+    p.add_argument("--height", type=_pixels)
+    p.add_argument("--spp", type=_pixels, help="samples per pixel")
+    p.add_argument("--max-depth", type=_pixels, help="raytrace mode: most bounces")
+    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    p.add_argument(
+        "--aov",
+        action="append",
+        metavar="NAME",
+        choices=AOVS,
+        help="auxiliary output to write (repeatable)",
+    )
+    p.set_defaults(run=_run_render)
+
+
+def _run_render(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from envmap import _core
+    from envmap.render import render
+    from envmap.scene import Camera
+    from envmap.scene_io import load_scene
+
+    _check_output(args.output)
+    scene, camera, options = load_scene(args.scene)
+    for key in ("mode", "filter", "spp", "threads", "max_depth"):
+        if getattr(args, key) is not None:
+            options[key] = getattr(args, key)
+    if args.aov:
+        options["aovs"] = args.aov
+    if args.width or args.height:
+        camera = Camera.look_at(
+            camera.eye,
+            camera.target,
+            camera.up,
+            camera.fov_y,
+            args.width or camera.width,
+            args.height or camera.height,
+        )
+    with _progress_bar(f"render {args.scene}") as progress:
+        result = render(scene, camera, progress=progress, **options)
+    image, aovs = (result, {}) if isinstance(result, np.ndarray) else (result.image, result.aovs)
+    for path in _core.write_render(args.output, image, aovs):
+        print(path)
+    return 0
+
+
+def _add_demo_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "demo",
+        help="render the built-in scenes, a contact sheet and environment previews",
+        description="Render the report's pictures (envmap.scenes) as PNG + EXR, a contact sheet "
+        "and cube-cross / sphere-map previews of the built-in environments.",
+    )
+    p.add_argument("--output", default="demo-output", metavar="DIR", help="(default: demo-output)")
+    p.add_argument(
+        "--quick", action="store_true", help="small images (128 x 128), for a fast check"
+    )
+    p.set_defaults(run=_run_demo)
+
+
+def _run_demo(args: argparse.Namespace) -> int:
+    import time
+
+    from envmap.demo import run_demo
+
+    start = time.perf_counter()
+    files = run_demo(args.output, quick=args.quick)
+    print(f"{len(files)} files in {args.output} ({time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+# ---- compare (envmap mode against raytrace mode) ----
+
+
+def _add_compare_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "compare",
+        help="compare envmap mode with raytrace mode pixel by pixel, with labels and stats",
+        description="Render a scene file in envmap and raytrace mode with the same samples and "
+        "filter and write DIR/envmap.exr, raytrace.exr, envmap.png, raytrace.png, error.png "
+        "(log heat map, 1e-4 to 1), labels.png, stats.json and report.png; print the per-label "
+        "stats. With --probe-at, the envmap mode reads a probe captured there (optionally "
+        "parallax-corrected) instead of the scene's environment.",
+    )
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
+    p.add_argument("--max-depth", type=_pixels, help="raytrace mode: most bounces (default 8)")
+    p.add_argument("--spp", type=_pixels, help="samples per pixel (both modes)")
+    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
+    p.add_argument("--width", type=_pixels)
+    p.add_argument("--height", type=_pixels)
+    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    p.add_argument("--probe-at", metavar="X,Y,Z", help="capture a probe at this point")
+    p.add_argument("--probe-size", type=_pixels, default=128, help="probe cube face size")
+    p.add_argument("--parallax", choices=("none", "box", "sphere"), default="none")
+    p.add_argument(
+        "--proxy", metavar="NUMBERS", help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R"
+    )
+    p.set_defaults(run=_run_compare)
+
+
+def _numbers(text: str, count: int, flag: str) -> list[float]:
+    """`count` comma-separated finite numbers, or InvalidInputError naming the flag."""
+    import math
+
+    from envmap.errors import InvalidInputError
+
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != count or not all(math.isfinite(v) for v in values):
+        raise InvalidInputError(f"{flag} {text}: expected {count} comma-separated finite numbers")
+    return values
+
+
+def _run_compare(args: argparse.Namespace) -> int:
+    from envmap.compare import compare
+    from envmap.errors import InvalidInputError
+    from envmap.probe import Probe, capture
+    from envmap.scene import Camera
+    from envmap.scene_io import load_scene
+
+    if args.probe_at is None and (args.parallax != "none" or args.proxy is not None):
+        raise InvalidInputError("--parallax and --proxy need --probe-at (the capture point)")
+    if (args.parallax == "none") != (args.proxy is None):
+        raise InvalidInputError("--proxy goes with --parallax box or sphere, and only with them")
+    scene, camera, settings = load_scene(args.scene)
+    options = {k: settings[k] for k in ("filter", "spp", "threads", "max_depth") if k in settings}
+    for key in options.keys() | {"filter", "spp", "threads", "max_depth"}:
+        if getattr(args, key) is not None:
+            options[key] = getattr(args, key)
+    if args.width or args.height:
+        camera = Camera.look_at(
+            camera.eye,
+            camera.target,
+            camera.up,
+            camera.fov_y,
+            args.width or camera.width,
+            args.height or camera.height,
+        )
+    probe = None
+    if args.probe_at is not None:
+        at = _numbers(args.probe_at, 3, "--probe-at")
+        proxy = None
+        if args.parallax == "box":
+            v = _numbers(args.proxy, 6, "--proxy")
+            proxy = (tuple(v[:3]), tuple(v[3:]))
+        elif args.parallax == "sphere":
+            v = _numbers(args.proxy, 4, "--proxy")
+            proxy = (tuple(v[:3]), v[3])
+        with _progress_bar(f"capture probe at {args.probe_at}") as progress:
+            cube = capture(
+                scene,
+                at,
+                args.probe_size,
+                max_depth=options.get("max_depth", 8),
+                filter=options.get("filter", "bilinear"),
+                progress=progress,
+            )
+        probe = Probe(cube, at, args.parallax, proxy)
+    with _progress_bar(f"compare {args.scene}") as progress:
+        result = compare(scene, camera, probe=probe, progress=progress, **options)
+    title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {args.parallax})")
+    for path in result.save(args.output, title=title):
+        print(path)
+    print(result.table())
     return 0
 
 

@@ -4,7 +4,12 @@ Modes (DESIGN.md §4): ``"envmap"`` — classic per-pixel environment mapping: t
 for glass, single-interface refracted) direction looks the environment map up, with no
 occlusion and no inter-reflection; ``"fixed-function"`` — what an OpenGL 1.x program did:
 per-vertex texgen and lighting interpolated across each triangle, combined by the texture
-environment mode.
+environment mode; ``"raytrace"`` — true multi-bounce (Whitted) ray tracing: mirrors, glass with
+the exact Fresnel split through both interfaces and total internal reflection, local
+environment geometry shaded as what it is, up to ``max_depth`` interactions per path; its
+``label`` and ``flags`` AOVs classify each pixel's true path (``cpp/envmap/render/path_label.h``).
+``probe`` (an :class:`envmap.Probe`) makes the ``envmap`` mode read a captured, optionally
+parallax-corrected map instead of the scene's environment.
 
 The render releases the GIL, reports progress and stops on Ctrl-C (``KeyboardInterrupt``).
 The output is bit-identical for every ``threads``.
@@ -19,21 +24,24 @@ import numpy as np
 
 from envmap import _core
 from envmap.errors import InvalidInputError
+from envmap.probe import Probe
 from envmap.scene import Scene
 
 __all__ = ["AOVS", "MODES", "RenderResult", "render"]
 
-MODES = ("envmap", "fixed-function")
+MODES = ("envmap", "fixed-function", "raytrace")
 """The render modes."""
 
-AOVS = ("depth", "normal", "position", "object_id", "direction", "uv")
+AOVS = ("depth", "normal", "position", "object_id", "direction", "uv", "label", "flags")
 """Auxiliary outputs, all of the pixel-centre primary ray, world space:
 ``depth`` (H x W) ray distance, +inf on a miss; ``normal`` (H x W x 3) unit shading normal facing
 the ray, 0 on a miss; ``position`` (H x W x 3) hit point; ``object_id`` (H x W) the object's
 id, -1 on a miss; ``direction`` (H x W x 3) the direction looked up in the environment (primary
 direction on a miss, reflected for mirrors, refracted for glass, interpolated and unnormalised
 in fixed-function mode), 0 where nothing is looked up; ``uv`` (H x W x 2) texture coordinates of
-textured Phong surfaces, 0 elsewhere."""
+textured Phong surfaces, 0 elsewhere; ``label`` (H x W, raytrace mode only) the path label code
+0..7 (:data:`envmap.probe.LABELS`); ``flags`` (H x W, raytrace mode only) the bit mask
+``1 << code`` of every assumption broken along the true path."""
 
 
 @dataclass(frozen=True)
@@ -64,6 +72,8 @@ def render(
     threads: int = 0,
     progress: Callable[[float], object] | None = None,
     aovs: Iterable[str] = (),
+    max_depth: int = 8,
+    probe: Probe | None = None,
 ) -> np.ndarray | RenderResult:
     """Renders ``scene`` through ``camera``.
 
@@ -76,14 +86,17 @@ def render(
         progress: called from the calling thread with the fraction done (increasing, ending
             with 1.0); an exception it raises cancels the render.
         aovs: names from :data:`AOVS`.
+        max_depth: raytrace mode: most surface interactions of a path (the primary hit is the
+            first), 1..64; rays past it read the environment map.
+        probe: envmap mode: a :class:`envmap.Probe` read instead of the scene's environment.
 
     Returns:
         The H x W x 3 float32 linear image, or, when ``aovs`` is not empty, a
         :class:`RenderResult` holding it and the AOV arrays.
 
     Raises:
-        InvalidInputError: an unknown mode, filter or AOV, spp or threads out of range, an
-            empty scene.
+        InvalidInputError: an unknown mode, filter or AOV, spp, threads or max_depth out of range,
+            label/flags outside the raytrace mode, a probe that is not a Probe, an empty scene.
         KeyboardInterrupt: Ctrl-C (the render stops within a fraction of a second).
     """
     if not isinstance(scene, Scene):
@@ -95,6 +108,10 @@ def render(
     names = [str(a) for a in aovs]
     if progress is not None and not callable(progress):
         raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
+    if probe is not None and not isinstance(probe, Probe):
+        raise InvalidInputError(
+            f"probe: expected an envmap.Probe or None, got {type(probe).__name__}"
+        )
     image, arrays = _core.render(
         scene._scene,
         camera,
@@ -104,6 +121,8 @@ def render(
         threads=_int(threads, "threads"),
         aovs=names,
         progress=progress,
+        max_depth=_int(max_depth, "max_depth"),
+        probe=None if probe is None else probe._probe,
     )
     if not names:
         return image

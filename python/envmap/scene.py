@@ -103,6 +103,21 @@ class Scene:
         scene._environment = environment
         return scene
 
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> tuple[Scene, _core.Camera, dict[str, Any]]:
+        """Reads a scene file (docs/scene-format.md): ``(scene, camera, options)``, where
+        ``envmap.render(scene, camera, **options)`` renders it as written (envmap.load_scene)."""
+        from envmap.scene_io import load_scene
+
+        return load_scene(path)
+
+    def save(self, path: str | os.PathLike[str], camera: _core.Camera, **options: Any) -> None:
+        """Writes this scene, ``camera`` and render ``options`` (``mode``, ``filter``, ``spp``,
+        ``threads``, ``aovs``, ``max_depth``) as a canonical scene file (envmap.save_scene)."""
+        from envmap.scene_io import save_scene
+
+        save_scene(path, self, camera, **options)
+
     @property
     def environment(self) -> Any:
         """The environment map at infinity."""
@@ -145,11 +160,11 @@ class Scene:
         vertices: ArrayLike,
         indices: ArrayLike,
         material: Material,
-        *,
         normals: ArrayLike | None = None,
+        transform: ArrayLike | None = None,
+        *,
         uvs: ArrayLike | None = None,
         role: str = "object",
-        transform: ArrayLike | None = None,
     ) -> int:
         """Adds a triangle mesh; returns its id.
 

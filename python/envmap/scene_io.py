@@ -25,7 +25,7 @@ def load_scene(path: str | os.PathLike[str]) -> tuple[Scene, Camera, dict[str, A
 
     Returns:
         ``(scene, camera, options)``; ``options`` holds ``mode``, ``filter``, ``spp``,
-        ``threads`` and ``aovs``, the keyword arguments of :func:`envmap.render`, so
+        ``threads``, ``aovs`` and ``max_depth``, the keyword arguments of :func:`envmap.render`, so
         ``envmap.render(scene, camera, **options)`` renders the file as written.
     """
     core_scene, camera, options = _core.load_scene(os.fspath(path))
@@ -51,8 +51,10 @@ def save_scene(
     spp: int = 1,
     threads: int = 0,
     aovs: Sequence[str] = (),
+    max_depth: int = 8,
 ) -> None:
-    """Writes ``scene``, ``camera`` and the render options as a canonical scene file.
+    """Writes ``scene``, ``camera`` and the render options as a canonical scene file (a render
+    ``probe`` is not part of a scene file).
 
     Every field is written (defaults included), transforms as one row-major matrix, paths
     relative to the file's folder; loading it back gives the same scene, and saving that
@@ -69,6 +71,7 @@ def save_scene(
         spp=spp,
         threads=threads,
         aovs=list(aovs),
+        max_depth=max_depth,
     )
 
 

@@ -10,7 +10,8 @@ keeps them equal). All use the built-in ``sky`` environment:
   (``texgen="sphere"``) and modulated by per-vertex Phong lighting, at three rotations.
 - ``mirror_teapot`` and ``glass_sphere``: classic environment mapping (reflection; single-
   interface refraction weighted by Fresnel) with a *cube* map made from the sky.
-- ``mirror_torus``: a mirror torus with a sphere map, like Haeberli & Segal's (1993).
+- ``mirror_torus``: a mirror torus after Haeberli & Segal (1993), in the lat-long sky (a sphere
+  map would show its singular rim through the hole, where the background looks straight ahead).
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ TITLES: dict[str, str] = {
     "teapot_spheremap_above": "the same teapot, seen from above",
     "mirror_teapot": "mirror teapot, cube map",
     "glass_sphere": "glass sphere (ior 1.5), cube map",
-    "mirror_torus": "mirror torus, sphere map (Haeberli & Segal)",
+    "mirror_torus": "mirror torus (after Haeberli & Segal)",
 }
 """A one-line caption per scene (the contact sheet's labels)."""
 
@@ -103,7 +104,7 @@ def scene_description(
         torus = {"type": "torus", "major_radius": 1.0, "minor_radius": 0.4,
                  "material": {"type": "mirror"}, "transform": [{"rotate": [60.0, 1.0, 0.0, 0.0]}]}  # fmt: skip
         return {"camera": _camera(width, height, [0.0, 0.0, 4.5], 40.0),
-                "environment": {**sky, "layout": "sphere"}, "light": _LIGHT, "objects": [torus],
+                "environment": {**sky, "layout": "latlong"}, "light": _LIGHT, "objects": [torus],
                 "render": envmap_render}  # fmt: skip
     raise InvalidInputError(f"unknown built-in scene {name!r}; expected one of {', '.join(NAMES)}")
 
@@ -139,5 +140,5 @@ def glass_sphere(width: int = 512, height: int = 512) -> tuple[Scene, Camera]:
 
 
 def mirror_torus(width: int = 512, height: int = 512) -> tuple[Scene, Camera]:
-    """A mirror torus in a sphere map of the sky, after Haeberli & Segal."""
+    """A mirror torus in the lat-long sky, after Haeberli & Segal."""
     return build("mirror_torus", width, height)[:2]

@@ -161,6 +161,15 @@ def test_reads_8_and_16_bit_files_with_the_srgb_curve(tmp_path: Path) -> None:
         )
 
 
+def test_reads_the_colour_space_a_png_declares(tmp_path: Path) -> None:
+    raw = np.array([0, 1, 64, 128, 254, 255], dtype=np.uint8).reshape(1, 6, 1)
+    wheel_write(tmp_path / "g.png", raw, "uint8", oiio_ColorSpace="g22_rec709", oiio_Gamma=2.2)
+    # A gAMA chunk of 1/2.2 (stored with 5 decimals, hence 1e-4): a pure power law.
+    np.testing.assert_allclose(envmap.imread(tmp_path / "g.png"), (raw / 255.0) ** 2.2, atol=1e-4)
+    wheel_write(tmp_path / "l.png", raw, "uint8", oiio_ColorSpace="lin_rec709")
+    np.testing.assert_allclose(envmap.imread(tmp_path / "l.png"), raw / 255.0, atol=1e-7)
+
+
 def test_reads_wheel_rgba_png_without_premultiplying(tmp_path: Path) -> None:
     raw = np.array([[[200, 100, 50, 0], [200, 100, 50, 128]]], dtype=np.uint8)
     wheel_write(tmp_path / "a.png", raw, "uint8")

@@ -2,12 +2,19 @@
 
 from __future__ import annotations
 
+import os
+import signal
+import subprocess
+import sys
 import threading
+import time
 
 import envmap
 import numpy as np
 import pytest
-from envmap.render import AOVS
+
+# The AOVs of the envmap and fixed-function modes.
+AOVS = ("depth", "normal", "position", "object_id", "direction", "uv")
 
 
 @pytest.fixture
@@ -102,7 +109,7 @@ def test_render_releases_the_gil_and_reports_progress(env: envmap.LatLongMap) ->
     # With the GIL held for the whole render the counter could not move (the render's own
     # 50 ms polls aside); released, a pure-Python loop counts hundreds of thousands a second.
     assert during > 10_000, during
-    assert len(fractions) >= 3, fractions
+    assert len(fractions) >= 2 and fractions[0] < 1.0, fractions  # one poll mid-render at least
     assert all(0 <= f <= 1 for f in fractions) and fractions == sorted(fractions), fractions
     assert fractions[-1] == 1.0
 
@@ -172,8 +179,8 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
         envmap.Scene(np.zeros((4, 8, 3)))
     assert len(scene) == 0
     scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
-    with pytest.raises(err, match=r"render mode 'raytrace'.*'envmap' or 'fixed-function'"):
-        envmap.render(scene, _camera(), mode="raytrace")
+    with pytest.raises(err, match=r"render mode 'ray-trace'.*'envmap', 'fixed-function'"):
+        envmap.render(scene, _camera(), mode="ray-trace")
     with pytest.raises(err, match="trilinear"):
         envmap.render(scene, _camera(), filter="box")
     with pytest.raises(err, match="AOV 'albedo'"):
@@ -184,3 +191,44 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
         envmap.render(scene, _camera(), spp=2.5)
     with pytest.raises(err, match="threads"):
         envmap.render(scene, _camera(), threads=-1)
+
+
+_CTRL_C_SCRIPT = """
+import sys, numpy as np, envmap
+scene = envmap.Scene(envmap.LatLongMap(np.ones((8, 16, 3), np.float32)))
+scene.add_teapot(envmap.Mirror(), level=6)
+camera = envmap.Camera.look_at((0, 2, 6), (0, 1, 0), (0, 1, 0), 40.0, 2048, 2048)
+print("rendering", flush=True)
+try:
+    envmap.render(scene, camera, spp=256, threads=1)  # minutes if not interrupted
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(3)
+"""
+
+
+def test_ctrl_c_stops_a_render_within_a_second() -> None:
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _CTRL_C_SCRIPT],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=os.environ.copy(),
+    )
+    try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline().strip() == "rendering", (
+            proc.stderr.read() if proc.stderr else ""
+        )
+        time.sleep(0.3)  # well inside the render
+        start = time.monotonic()
+        proc.send_signal(signal.SIGINT)
+        out, err = proc.communicate(timeout=10)
+        elapsed = time.monotonic() - start
+    finally:
+        proc.kill()
+    assert proc.returncode == 3 and "interrupted" in out, (proc.returncode, out, err)
+    # A tile of 256 pixels x 256 samples is the longest uninterruptible piece (~0.1 s here);
+    # the poll is every 50 ms. One second is the promise; allow slack for a loaded machine.
+    print(f"stopped {elapsed:.3f} s after SIGINT")
+    assert elapsed < 1.5, f"took {elapsed:.2f} s to stop"

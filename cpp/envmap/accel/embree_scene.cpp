@@ -21,8 +21,8 @@ struct GeometryRelease {
 using ScenePtr = std::unique_ptr<RTCSceneTy, SceneRelease>;
 using GeometryPtr = std::unique_ptr<RTCGeometryTy, GeometryRelease>;
 
-// What we keep of each geometry to compute exact unit normals ourselves (Embree's Ng is
-// unnormalised and its triangle sign convention changed between major versions).
+// What we keep of each geometry to compute unit normals ourselves: Embree's Ng is unnormalised,
+// and deriving it from our own data keeps hit.h's conventions independent of Embree's.
 struct GeometryData {
   bool is_sphere = false;
   Vec3 center{0.0f};
@@ -52,17 +52,19 @@ struct EmbreeScene::Impl {
 
   std::uint32_t attach(GeometryPtr geometry, GeometryData data) {
     const auto id = static_cast<std::uint32_t>(geometries.size());
+    // Owned before Embree sees the shared buffers, so they stay valid even if attaching fails.
+    geometries.push_back(std::move(data));
+    committed = false;
     rtcSetGeometryBuildQuality(geometry.get(), RTC_BUILD_QUALITY_HIGH);
     rtcCommitGeometry(geometry.get());
     rtcAttachGeometryByID(scene.get(), geometry.get(), id);
     device.check("EmbreeScene: attaching geometry");
-    geometries.push_back(std::move(data));
-    committed = false;
     return id;  // `geometry` released here; the scene keeps its own reference
   }
 
   void require_committed() const {
-    if (!committed) throw Error("EmbreeScene: intersect/occluded called before commit() (or after a later add_*)");
+    if (!committed)
+      throw Error("EmbreeScene: intersect/occluded called before commit() (or after a later add_*)");
   }
 
   static RTCRayHit make_rayhit(const Ray& ray) {
@@ -81,7 +83,8 @@ struct EmbreeScene::Impl {
     return rh;
   }
 
-  Hit make_hit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v, const Vec3& embree_ng) const {
+  Hit make_hit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
+               const Vec3& embree_ng) const {
     const GeometryData& g = geometries[geom_id];
     Hit hit;
     hit.t = t;
@@ -121,26 +124,27 @@ std::uint32_t EmbreeScene::add_mesh(const Mesh& mesh) {
   GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
   impl.device.check("EmbreeScene::add_mesh: rtcNewGeometry");
   // Shared buffers point into `data`, whose vectors keep their storage when moved into `geometries`.
-  rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, data.positions.data(), 0,
-                             sizeof(Vec3), mesh.positions.size());
-  rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, data.triangles.data(), 0,
-                             sizeof(IVec3), data.triangles.size());
+  rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                             data.positions.data(), 0, sizeof(Vec3), mesh.positions.size());
+  rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                             data.triangles.data(), 0, sizeof(IVec3), data.triangles.size());
   impl.device.check("EmbreeScene::add_mesh: buffers");
   return impl.attach(std::move(geometry), std::move(data));
 }
 
 std::uint32_t EmbreeScene::add_sphere(const Vec3& center, float radius) {
   if (!finite(center) || !(radius > 0.0f) || !std::isfinite(radius)) {
-    throw InvalidArgument(concat("EmbreeScene::add_sphere: expected a finite center and a finite radius > 0, got center (",
-                                 center.x, ", ", center.y, ", ", center.z, ") radius ", radius));
+    throw InvalidArgument(
+        concat("EmbreeScene::add_sphere: expected a finite center and a finite radius > 0, got center (",
+               center.x, ", ", center.y, ", ", center.z, ") radius ", radius));
   }
   Impl& impl = *m_impl;
   // RTC_GEOMETRY_TYPE_SPHERE_POINT intersects the exact sphere and reports the far root when the
   // near one is below tnear, so rays starting inside (glass) hit the inside of the surface.
   GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT));
   impl.device.check("EmbreeScene::add_sphere: rtcNewGeometry");
-  auto* point = static_cast<float*>(
-      rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+  auto* point = static_cast<float*>(rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0,
+                                                            RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
   impl.device.check("EmbreeScene::add_sphere: buffer");
   point[0] = center.x, point[1] = center.y, point[2] = center.z, point[3] = radius;
   GeometryData data;
@@ -182,7 +186,7 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
     RTCRayHit16 rh;
     int valid[16];
     for (std::size_t k = 0; k < 16; ++k) {
-      const Ray& r = rays[base + std::min(k, n - 1)];
+      const Ray& r = rays[base + std::min(k, n - 1)];  // inactive lanes copy a real ray: no garbage
       valid[k] = k < n ? -1 : 0;
       rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
       rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
@@ -195,13 +199,16 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
       if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
         hits[base + k] = std::nullopt;
       } else {
-        hits[base + k] = impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],
-                                       rh.hit.v[k], Vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+        hits[base + k] =
+            impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],
+                          rh.hit.v[k], Vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
       }
     }
   }
 }
 
-std::uint32_t EmbreeScene::geometry_count() const { return static_cast<std::uint32_t>(m_impl->geometries.size()); }
+std::uint32_t EmbreeScene::geometry_count() const {
+  return static_cast<std::uint32_t>(m_impl->geometries.size());
+}
 
 }  // namespace envmap

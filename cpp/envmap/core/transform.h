@@ -32,8 +32,9 @@ template <typename T>
 glm::mat<4, 4, T> rotate(double angle_degrees, const glm::vec<3, T>& axis) {
   const double len = std::sqrt(double(axis.x) * axis.x + double(axis.y) * axis.y + double(axis.z) * axis.z);
   if (!(len > 0.0) || !std::isfinite(len) || !std::isfinite(angle_degrees)) {
-    throw InvalidArgument(concat("rotate: axis must be a finite non-zero vector and the angle finite, got angle ",
-                                 angle_degrees, " axis (", axis.x, ", ", axis.y, ", ", axis.z, ")"));
+    throw InvalidArgument(
+        concat("rotate: axis must be a finite non-zero vector and the angle finite, got angle ",
+               angle_degrees, " axis (", axis.x, ", ", axis.y, ", ", axis.z, ")"));
   }
   const double x = axis.x / len, y = axis.y / len, z = axis.z / len;
   const double a = angle_degrees * kPiD / 180.0, c = std::cos(a), s = std::sin(a), k = 1.0 - c;
@@ -72,7 +73,8 @@ glm::mat<3, 3, T> normal_matrix(const glm::mat<4, 4, T>& m) {
   const glm::mat<3, 3, T> linear(m);
   const T det = glm::determinant(linear);
   if (!(std::abs(det) > T(0)) || !std::isfinite(det)) {
-    throw InvalidArgument(concat("transform is singular (determinant ", det, "); normals cannot be transformed"));
+    throw InvalidArgument(
+        concat("transform is singular (determinant ", det, "); normals cannot be transformed"));
   }
   return glm::transpose(glm::inverse(linear));
 }

@@ -48,7 +48,8 @@ Image sky_environment(int width, const DVec3& sun_direction, double sun_intensit
   if (!(length > 0) || !std::isfinite(length)) {
     throw InvalidArgument("sun_direction: expected a finite nonzero vector");
   }
-  if (sun_direction.y < 0) throw InvalidArgument("sun_direction: expected the sun at or above the horizon (y >= 0)");
+  if (sun_direction.y < 0)
+    throw InvalidArgument("sun_direction: expected the sun at or above the horizon (y >= 0)");
   if (!(sun_intensity > 0) || !std::isfinite(sun_intensity)) {
     throw InvalidArgument(concat("sun_intensity is ", sun_intensity, "; expected a finite number > 0"));
   }
@@ -76,7 +77,8 @@ Image sky_environment(int width, const DVec3& sun_direction, double sun_intensit
     const double gamma = std::acos(clip(d.x * sun.x + d.y * sun.y + d.z * sun.z, -1.0, 1.0));
     const double glow = 0.6 * std::exp(-gamma / radians(3.0)) + 0.2 * std::exp(-gamma / radians(20.0));
     const double x_disc = clip(gamma / radius, 0.0, 1.0);
-    const double disc = gamma < radius ? sun_intensity * (1.0 - 0.4 * (1.0 - std::sqrt(1.0 - x_disc * x_disc))) : 0.0;
+    const double disc =
+        gamma < radius ? sun_intensity * (1.0 - 0.4 * (1.0 - std::sqrt(1.0 - x_disc * x_disc))) : 0.0;
     return rgb + sun_rgb * (glow + disc);
   });
 }
@@ -85,7 +87,9 @@ Image axes_environment(int width) {
   check_width(width);
   static const DVec3 hues[6] = {{1, 0, 0}, {0, 1, 1}, {0, 1, 0}, {1, 0, 1}, {0, 0, 1}, {1, 1, 0}};
   const double step = radians(30.0), half_width = 0.75 * 2.0 * kPiD / width;
-  const auto off_grid = [](double angle, double grid) { return std::abs(angle - grid * std::nearbyint(angle / grid)); };
+  const auto off_grid = [](double angle, double grid) {
+    return std::abs(angle - grid * std::nearbyint(angle / grid));
+  };
   return lat_long_image(width, [&](const DVec3& d) {
     const DVec3 a = glm::abs(d);
     const int axis = (a.z >= a.y && a.z >= a.x) ? 2 : (a.y >= a.x ? 1 : 0);

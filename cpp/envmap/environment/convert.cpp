@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "envmap/core/error.h"
+#include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
 #include "envmap/environment/mapping.h"
 
@@ -12,7 +13,8 @@ namespace envmap {
 namespace {
 
 // Output layouts: the direction at continuous pixel coordinates (x, y) of image `index`
-// (a cube face; 0 otherwise) and the angular size of the texel whose centre is there.
+// (a cube face; 0 otherwise), and extent(i, j): the angular size of texel (i, j) along its
+// rows and its columns.
 // centre(index, i, j) is dir(index, i + 0.5, j + 0.5), from tables where that saves trigonometry.
 struct LatLongOut {
   int w, h;
@@ -34,15 +36,15 @@ struct LatLongOut {
     const std::size_t a = std::size_t(i), b = std::size_t(j);
     return {sin_phi[a] * sin_theta[b], cos_theta[b], -cos_phi[a] * sin_theta[b]};
   }
-  float footprint(int, float, float) const { return kPi / float(h); }
+  Vec2 extent(int, int j) const { return {2.0f * kPi / float(w) * sin_theta[std::size_t(j)], kPi / float(h)}; }
 };
 
 struct CubeOut {
   int n;
   Vec3 dir(int face, float x, float y) const { return cube_point(face, Vec2(x / float(n), y / float(n))); }
   Vec3 centre(int face, int i, int j) const { return dir(face, float(i) + 0.5f, float(j) + 0.5f); }
-  float footprint(int, float x, float y) const {
-    return cube_texel_angle(n, 2.0f * x / float(n) - 1.0f, 2.0f * y / float(n) - 1.0f);
+  Vec2 extent(int i, int j) const {
+    return Vec2(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f, 2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
   }
 };
 
@@ -53,7 +55,7 @@ struct SphereOut {
     return world_from_eye * spheremap_dir(Vec2(x / float(n), 1.0f - y / float(n)));
   }
   Vec3 centre(int index, int i, int j) const { return dir(index, float(i) + 0.5f, float(j) + 0.5f); }
-  float footprint(int, float, float) const { return 4.0f / float(n); }
+  Vec2 extent(int, int) const { return Vec2(4.0f / float(n)); }
 };
 
 // Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst.
@@ -77,22 +79,24 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
         float* px = row + std::size_t(i) * std::size_t(channels);
         const float x = float(i);
         const Vec3 centre = out.centre(index, i, j);
-        const float f = out.footprint(index, x + 0.5f, y + 0.5f);
-        const int k = supersampling_for(f / src.texel_angle_at(centre));
-        if (k == 1) {
-          src.sample_cone_into(centre, Filter::Trilinear, f, px);
+        const Vec2 extent = out.extent(i, j);
+        const float coarsest = src.texel_angle();
+        const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
+        const float cone = std::sqrt(extent.x * extent.y / float(kx * ky));
+        if (kx == 1 && ky == 1) {
+          src.sample_cone_into(centre, Filter::Trilinear, cone, px);
           continue;
         }
         std::fill(sum, sum + channels, 0.0f);
-        const float step = 1.0f / float(k);
-        for (int b = 0; b < k; ++b) {
-          for (int a = 0; a < k; ++a) {
-            src.sample_cone_into(out.dir(index, x + (float(a) + 0.5f) * step, y + (float(b) + 0.5f) * step),
-                                 Filter::Trilinear, f * step, texel);
+        const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
+        for (int b = 0; b < ky; ++b) {
+          for (int a = 0; a < kx; ++a) {
+            src.sample_cone_into(out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
+                                 Filter::Trilinear, cone, texel);
             for (int c = 0; c < channels; ++c) sum[c] += texel[c];
           }
         }
-        for (int c = 0; c < channels; ++c) px[c] = sum[c] * step * step;
+        for (int c = 0; c < channels; ++c) px[c] = sum[c] * (step_x * step_y);
       }
     }
     advance(progress, end - begin);
@@ -136,6 +140,8 @@ std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, 
 
 std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progress* progress, int threads) {
   check_size("cube face size", size, 1);
+  check_allocation(6.0 * size * size * source.channels() * sizeof(float),
+                   concat("a cube map of 6 x ", size, "x", size, "x", source.channels(), " floats"));
   std::vector<float> faces(6 * std::size_t(size) * std::size_t(size) * std::size_t(source.channels()));
   convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
   return std::make_shared<CubeMap>(size, source.channels(), std::move(faces));

@@ -1,15 +1,19 @@
 #pragma once
 /// Conversions between layouts. Each output texel is the source read over the output texel's
 /// footprint, so downsizing does not alias and upsizing is plain (bi/tri)linear:
-///   - the output texel's angular size f (radians) is that of its layout: lat-long pi/H (its
-///     height, the larger of its two sides), cube (2/N)/(1 + sc^2 + tc^2)^(3/4) (the square
-///     root of its solid angle), sphere map 4/S (likewise; the map is equal-area);
-///   - with a the source's texel angle at the output texel's centre direction (mapping.h) and
-///     ratio = f / a, the texel is split into k x k sub-texels, k = 1 for ratio <= 2, else
-///     min(8, ceil(ratio / 2)); each sub-texel centre's direction is read with trilinear
-///     filtering at cone angle f / k (so at lod = log2(ratio / k), about 1 when k > 1), and
-///     the k^2 reads are averaged. Sub-texels keep mip texels near two source texels wide,
-///     which also covers the lat-long poles, where the texel-space mips are too narrow.
+///   - output texel (i, j) spans angles (ex, ey) along its row and its column: lat-long
+///     ((2 pi / W) sin theta, pi / H); cube (a, a) with a = (2/N) / (1 + sc^2 + tc^2)^(3/4)
+///     (the square root of its solid angle); sphere map (4/S, 4/S) (likewise; equal-area);
+///   - it is split into kx x ky sub-texels, k = supersampling_for(e / A) per axis, A the
+///     source's coarsest texel angle (texel_angle(): lat-long 2 pi / W, cube 2/N, sphere 4/S):
+///     1 up to a ratio of 2, then ceil(ratio / 2), at most 8 — sub-texels no wider than about
+///     two source texels;
+///   - each sub-texel centre's direction is read with trilinear filtering at the cone angle
+///     sqrt(ex ey / (kx ky)) (the sub-texel's size), i.e. at lod = log2(cone / a), a the
+///     source's texel angle at that direction (mapping.h), and the reads are averaged.
+/// Same-size lat-long -> lat-long therefore reads every texel centre at lod 0 (a copy), and a
+/// 4096-wide map becomes 64^2 faces by averaging 8 x 8 reads at lod ~1.3 per texel (more near
+/// the poles, where lat-long texels are narrow).
 /// Sphere-map texels outside the unit disk hold the rim direction (-z in eye space), so that
 /// filtering at the rim reads sensible values.
 /// Work is split over output rows by parallel_for (deterministic for any thread count);
@@ -38,7 +42,7 @@ std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progres
 std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, const Mat3& eye_from_world = Mat3(1.0f),
                                      Progress* progress = nullptr, int threads = 0);
 
-/// Sub-samples per axis for an output texel `ratio` times wider than the source's (see above).
+/// Sub-samples per axis for an output texel `ratio` times wider than the source's coarsest texel.
 int supersampling_for(float ratio);
 
 }  // namespace envmap

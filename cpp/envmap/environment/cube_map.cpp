@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "envmap/core/error.h"
+#include "envmap/image/finite.h"
 #include "envmap/environment/mapping.h"
 
 namespace envmap {
@@ -17,6 +18,12 @@ CubeMap::CubeMap(int size, int channels, std::vector<float> faces)
   if (m_data.size() != expected) {
     throw InvalidArgument(concat("cube map: expected 6 x ", size, " x ", size, " x ", channels, " = ", expected,
                                  " floats, got ", m_data.size()));
+  }
+  if (const NonFinite found = find_non_finite(m_data.data(), m_data.size()); found.count() > 0) {
+    const std::size_t c = std::size_t(channels), n = std::size_t(size), texel = found.first / c;
+    throw InvalidArgument(concat("cube map: ", describe(found, m_data.size()), "; the first is face ",
+                                 kCubeFaceNames[texel / (n * n)], " pixel (x ", texel % n, ", y ", texel / n % n,
+                                 ") channel ", found.first % c, " = ", found.first_value));
   }
   m_levels = mip_level_count(size, size);
   m_level0 = std::make_unique<CubeLevel>(m_data.data(), size, channels);

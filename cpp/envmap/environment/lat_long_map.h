@@ -26,8 +26,10 @@ class LatLongMap final : public EnvironmentMap {
 
   void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
   void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
-  /// 2 pi / W everywhere.
-  float texel_angle_at(const Vec3&) const override { return texel_angle(); }
+  /// The square root of the solid angle of the texel at dir, (2 pi / W) sqrt(sin theta) for
+  /// W = 2H (sin theta no smaller than at the first row's centres); texel_angle() is the
+  /// equator's 2 pi / W.
+  float texel_angle_at(const Vec3& dir) const override;
   float texel_angle() const override { return 2.0f * kPi / float(m_image.width()); }
 
  private:
@@ -36,6 +38,7 @@ class LatLongMap final : public EnvironmentMap {
 
   Image m_image;
   FlatPyramid m_pyramid{m_image};
+  float m_min_sin_theta;
 };
 
 }  // namespace envmap

@@ -3,6 +3,7 @@
 #include <array>
 
 #include "envmap/core/error.h"
+#include "envmap/core/memory_budget.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
 #include "envmap/environment/sphere_map.h"
@@ -169,6 +170,8 @@ std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, 
     throw InvalidArgument(concat(what.empty() ? std::string() : what + ": ", "environment maps hold 1 to ",
                                  kMaxMapChannels, " channels, got ", c));
   }
+  check_allocation(6.0 * n * n * c * sizeof(float), concat(what.empty() ? std::string() : what + ": ",
+                                                           "a cube map of 6 x ", n, "x", n, "x", c, " floats"));
   std::vector<float> faces(6 * std::size_t(n) * std::size_t(n) * std::size_t(c));
   const std::size_t face_stride = std::size_t(n) * std::size_t(c), image_stride = std::size_t(image.width()) * std::size_t(c);
   const auto placed = cells(layout);
@@ -177,7 +180,8 @@ std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, 
     copy_face(image.pixel(cell.col * n, cell.row * n), image_stride, faces.data() + std::size_t(f) * std::size_t(n) * face_stride,
               face_stride, n, c, mirror != cell.rotate180, cell.rotate180);
   }
-  return std::make_shared<CubeMap>(n, c, std::move(faces));
+  if (what.empty()) return std::make_shared<CubeMap>(n, c, std::move(faces));
+  return naming_file(what, [&] { return std::make_shared<CubeMap>(n, c, std::move(faces)); });
 }
 
 std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const std::string& layout_arg, bool mirror,

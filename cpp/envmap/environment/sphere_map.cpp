@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "envmap/core/error.h"
+#include "envmap/image/finite.h"
 #include "envmap/environment/mapping.h"
 #include "envmap/environment/sampling.h"
 
@@ -29,6 +30,7 @@ SphereMap::SphereMap(Image image, const Mat3& eye_from_world)
                                  " channels, got ", m_image.width(), "x", m_image.height(), "x", m_image.channels()));
   }
   check_rotation(eye_from_world, "sphere map view");
+  require_finite(m_image, "sphere map");
 }
 
 template <int C>

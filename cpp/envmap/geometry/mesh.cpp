@@ -18,25 +18,29 @@ void validate(const Mesh& mesh, const char* what) {
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& p = mesh.positions[i];
     if (!finite(p)) {
-      throw InvalidArgument(concat(what, ": vertex ", i, " position is not finite: (", p.x, ", ", p.y, ", ", p.z, ")"));
+      throw InvalidArgument(
+          concat(what, ": vertex ", i, " position is not finite: (", p.x, ", ", p.y, ", ", p.z, ")"));
     }
   }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const IVec3& tri = mesh.triangles[t];
     for (int k = 0; k < 3; ++k) {
       if (tri[k] < 0 || std::size_t(tri[k]) >= n) {
-        throw InvalidArgument(concat(what, ": triangle ", t, " vertex index ", tri[k], " out of range [0, ", n, ")"));
+        throw InvalidArgument(
+            concat(what, ": triangle ", t, " vertex index ", tri[k], " out of range [0, ", n, ")"));
       }
     }
   }
   if (!mesh.normals.empty() && mesh.normals.size() != n) {
-    throw InvalidArgument(concat(what, ": ", mesh.normals.size(), " normals for ", n, " vertices (expected none or one per vertex)"));
+    throw InvalidArgument(concat(what, ": ", mesh.normals.size(), " normals for ", n,
+                                 " vertices (expected none or one per vertex)"));
   }
   for (std::size_t i = 0; i < mesh.normals.size(); ++i) {
     if (!finite(mesh.normals[i])) throw InvalidArgument(concat(what, ": normal ", i, " is not finite"));
   }
   if (!mesh.uvs.empty() && mesh.uvs.size() != n) {
-    throw InvalidArgument(concat(what, ": ", mesh.uvs.size(), " uvs for ", n, " vertices (expected none or one per vertex)"));
+    throw InvalidArgument(
+        concat(what, ": ", mesh.uvs.size(), " uvs for ", n, " vertices (expected none or one per vertex)"));
   }
 }
 

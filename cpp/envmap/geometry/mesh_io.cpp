@@ -1,8 +1,8 @@
 #include "envmap/geometry/mesh_io.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -21,11 +21,13 @@ Mesh convert(const aiMesh& in) {
   }
   for (unsigned f = 0; f < in.mNumFaces; ++f) {
     const aiFace& face = in.mFaces[f];
-    if (face.mNumIndices == 3) out.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
+    if (face.mNumIndices == 3)
+      out.triangles.emplace_back(face.mIndices[0], face.mIndices[1], face.mIndices[2]);
   }
   if (in.HasTextureCoords(0)) {
     out.uvs.reserve(in.mNumVertices);
-    for (unsigned v = 0; v < in.mNumVertices; ++v) out.uvs.emplace_back(in.mTextureCoords[0][v].x, in.mTextureCoords[0][v].y);
+    for (unsigned v = 0; v < in.mNumVertices; ++v)
+      out.uvs.emplace_back(in.mTextureCoords[0][v].x, in.mTextureCoords[0][v].y);
   }
   // Our own area-weighted normals, not aiProcess_GenSmoothNormals: the same rule as meshes built
   // in code, and the fallback for file normals that are zero or not finite.
@@ -45,7 +47,8 @@ Mesh convert(const aiMesh& in) {
 
 Mesh load_mesh(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw FileNotFound(concat("mesh file not found: '", path, "'"));
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw FileNotFound(concat("mesh file not found: '", path, "'"));
   Assimp::Importer importer;
   // PreTransformVertices applies node transforms (glTF scenes) and flattens the hierarchy;
   // SortByPType splits points and lines off so only triangle meshes remain to read.

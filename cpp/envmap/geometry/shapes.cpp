@@ -18,7 +18,8 @@ void grid_triangles(Mesh& mesh, int nu, int nv) {
   const auto at = [nv](int i, int j) { return i * (nv + 1) + j; };
   for (int i = 0; i < nu; ++i) {
     for (int j = 0; j < nv; ++j) {
-      for (const IVec3 tri : {IVec3(at(i, j), at(i + 1, j), at(i + 1, j + 1)), IVec3(at(i, j), at(i + 1, j + 1), at(i, j + 1))}) {
+      for (const IVec3 tri : {IVec3(at(i, j), at(i + 1, j), at(i + 1, j + 1)),
+                              IVec3(at(i, j), at(i + 1, j + 1), at(i, j + 1))}) {
         const Vec3 p0 = mesh.positions[tri.x];
         if (glm::length(glm::cross(mesh.positions[tri.y] - p0, mesh.positions[tri.z] - p0)) > 0.0f) {
           mesh.triangles.push_back(tri);
@@ -44,7 +45,10 @@ Mesh make_uv_sphere(float radius, int segments, int rings) {
       const double phi = 2.0 * kPiD * j / segments;
       // Exact zeros at the poles so the collapsed triangles there are recognised and dropped.
       const double s = (i == 0 || i == rings) ? 0.0 : std::sin(theta);
-      const Vec3 n(float(s * std::sin(phi)), float(i == 0 ? 1.0 : i == rings ? -1.0 : std::cos(theta)),
+      const Vec3 n(float(s * std::sin(phi)),
+                   float(i == 0       ? 1.0
+                         : i == rings ? -1.0
+                                      : std::cos(theta)),
                    float(s * std::cos(phi)));
       mesh.positions.push_back(radius * n);
       mesh.normals.push_back(n);
@@ -58,8 +62,8 @@ Mesh make_uv_sphere(float radius, int segments, int rings) {
 Mesh make_torus(float major_radius, float minor_radius, int major_segments, int minor_segments) {
   require(minor_radius > 0.0f && std::isfinite(minor_radius), "make_torus", "minor_radius", minor_radius,
           "finite and > 0");
-  require(major_radius > minor_radius && std::isfinite(major_radius), "make_torus", "major_radius", major_radius,
-          "finite and > minor_radius");
+  require(major_radius > minor_radius && std::isfinite(major_radius), "make_torus", "major_radius",
+          major_radius, "finite and > minor_radius");
   require(major_segments >= 3, "make_torus", "major_segments", major_segments, ">= 3");
   require(minor_segments >= 3, "make_torus", "minor_segments", minor_segments, ">= 3");
   Mesh mesh;
@@ -82,8 +86,8 @@ Mesh make_torus(float major_radius, float minor_radius, int major_segments, int 
 Mesh make_box(const Vec3& min, const Vec3& max) {
   for (int a = 0; a < 3; ++a) {
     if (!(min[a] < max[a]) || !std::isfinite(min[a]) || !std::isfinite(max[a])) {
-      throw InvalidArgument(concat("make_box: expected finite min < max on every axis, got min[", a, "] = ", min[a],
-                                   ", max[", a, "] = ", max[a]));
+      throw InvalidArgument(concat("make_box: expected finite min < max on every axis, got min[", a,
+                                   "] = ", min[a], ", max[", a, "] = ", max[a]));
     }
   }
   struct Face {

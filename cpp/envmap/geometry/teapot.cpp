@@ -10,6 +10,7 @@ namespace {
 
 // Newell's data as published (1-based in the original; zero-based here), z up.
 // Four points (205, 206, 216, 223 one-based) are in the data but used by no patch.
+// clang-format off
 const std::array<Vec3, kTeapotControlPointCount> kControlPoints = {{
     Vec3{1.4f, 0.0f, 2.4f}, Vec3{1.4f, -0.784f, 2.4f}, Vec3{0.784f, -1.4f, 2.4f}, Vec3{0.0f, -1.4f, 2.4f},
     Vec3{1.3375f, 0.0f, 2.53125f}, Vec3{1.3375f, -0.749f, 2.53125f}, Vec3{0.749f, -1.3375f, 2.53125f}, Vec3{0.0f, -1.3375f, 2.53125f},
@@ -124,12 +125,14 @@ const std::array<std::array<int, 16>, kTeapotPatchCount> kPatches = {{
     {{269, 269, 269, 269, 290, 297, 298, 299, 287, 294, 295, 296, 284, 291, 292, 293}},  // 30 bottom
     {{269, 269, 269, 269, 299, 304, 305, 278, 296, 302, 303, 274, 293, 300, 301, 270}},  // 31 bottom
 }};
+// clang-format on
 
 // Cubic Bernstein basis and its derivative at t.
 void bernstein(double t, double b[4], double db[4]) {
   const double s = 1.0 - t;
   b[0] = s * s * s, b[1] = 3.0 * t * s * s, b[2] = 3.0 * t * t * s, b[3] = t * t * t;
-  db[0] = -3.0 * s * s, db[1] = 3.0 * s * s - 6.0 * t * s, db[2] = 6.0 * t * s - 3.0 * t * t, db[3] = 3.0 * t * t;
+  db[0] = -3.0 * s * s, db[1] = 3.0 * s * s - 6.0 * t * s, db[2] = 6.0 * t * s - 3.0 * t * t,
+  db[3] = 3.0 * t * t;
 }
 
 // Joins positions that adjoining patches evaluate to within kWeldDistance of each other (they
@@ -227,7 +230,8 @@ TeapotPart teapot_part(int patch) {
 }
 
 Mesh make_teapot(int level, std::vector<std::uint8_t>* triangle_patch) {
-  if (level < 1 || level > 512) throw InvalidArgument(concat("make_teapot: level must be in [1, 512], got ", level));
+  if (level < 1 || level > 512)
+    throw InvalidArgument(concat("make_teapot: level must be in [1, 512], got ", level));
   Welder welder;
   if (triangle_patch) triangle_patch->clear();
   std::vector<double> b(4 * (level + 1)), db(4 * (level + 1));
@@ -247,13 +251,16 @@ Mesh make_teapot(int level, std::vector<std::uint8_t>* triangle_patch) {
         for (int r = 0; r < 4; ++r)
           for (int s = 0; s < 4; ++s) {
             const DVec3& q = c[4 * r + s];
-            p += bu[r] * bv[s] * q, pu += dbu[r] * bv[s] * q, pv += bu[r] * dbv[s] * q, puv += dbu[r] * dbv[s] * q;
+            p += bu[r] * bv[s] * q, pu += dbu[r] * bv[s] * q, pv += bu[r] * dbv[s] * q,
+                puv += dbu[r] * dbv[s] * q;
           }
         // In Newell's data ∂P/∂u × ∂P/∂v points into the teapot on every patch; outward is ∂v × ∂u.
         // Poles (a row of control points collapsed to one point): there ∂P/∂v vanishes (up to
         // rounding) like u·∂²P/∂u∂v, so the limit normal is ∂²P/∂u∂v × ∂P/∂u; likewise for columns.
         const double lu = glm::length(pu), lv = glm::length(pv);
-        const DVec3 n = lv <= 1e-7 * lu ? glm::cross(puv, pu) : lu <= 1e-7 * lv ? glm::cross(pv, puv) : glm::cross(pv, pu);
+        const DVec3 n = lv <= 1e-7 * lu   ? glm::cross(puv, pu)
+                        : lu <= 1e-7 * lv ? glm::cross(pv, puv)
+                                          : glm::cross(pv, pu);
         grid[i * (level + 1) + j] =
             welder.add(p, Vec2(float(double(i) / level), float(double(j) / level)), glm::normalize(n));
       }
@@ -267,7 +274,8 @@ Mesh make_teapot(int level, std::vector<std::uint8_t>* triangle_patch) {
         for (const IVec3 tri : {IVec3(a, cc, bb), IVec3(a, d, cc)}) {
           const Vec3 p0 = mesh.positions[tri.x];
           // Exactly zero area only where welding collapsed a pole edge: those are dropped.
-          if (glm::length(glm::cross(mesh.positions[tri.y] - p0, mesh.positions[tri.z] - p0)) == 0.0f) continue;
+          if (glm::length(glm::cross(mesh.positions[tri.y] - p0, mesh.positions[tri.z] - p0)) == 0.0f)
+            continue;
           mesh.triangles.push_back(tri);
           if (triangle_patch) triangle_patch->push_back(std::uint8_t(patch));
         }

@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "envmap/core/error.h"
+#include "envmap/core/memory_budget.h"
 
 namespace envmap {
 
@@ -11,6 +12,8 @@ Image::Image(int width, int height, int channels, float fill) {
     throw InvalidArgument(concat("image size must be at least 1x1x1, got width ", width, ", height ",
                                  height, ", channels ", channels));
   }
+  check_allocation(double(width) * double(height) * double(channels) * sizeof(float),
+                   concat("a ", width, "x", height, "x", channels, " float image"));
   // Guard the multiplication before allocating: a wrapped size would allocate too little.
   const std::size_t n = std::size_t(width) * std::size_t(height);
   if (n > std::numeric_limits<std::size_t>::max() / sizeof(float) / std::size_t(channels)) {

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "envmap/core/error.h"
+#include "envmap/core/memory_budget.h"
 #include "envmap/image/srgb.h"
 
 namespace envmap {
@@ -39,17 +40,24 @@ Format format_of(const std::string& path) {
   if (ext == ".jpg" || ext == ".jpeg") return Format::Jpeg;
   if (ext == ".tif" || ext == ".tiff") return Format::Tiff;
   if (ext == ".bmp") return Format::Bmp;
-  throw InvalidArgument(concat(path, ": unsupported image file extension '", ext, "'; supported: ", kSupported));
+  throw InvalidArgument(
+      concat(path, ": unsupported image file extension '", ext, "'; supported: ", kSupported));
 }
 
 const char* format_name(Format f) {
   switch (f) {
-    case Format::Exr: return "openexr";
-    case Format::Hdr: return "hdr";
-    case Format::Png: return "png";
-    case Format::Jpeg: return "jpeg";
-    case Format::Tiff: return "tiff";
-    case Format::Bmp: return "bmp";
+    case Format::Exr:
+      return "openexr";
+    case Format::Hdr:
+      return "hdr";
+    case Format::Png:
+      return "png";
+    case Format::Jpeg:
+      return "jpeg";
+    case Format::Tiff:
+      return "tiff";
+    case Format::Bmp:
+      return "bmp";
   }
   return "";
 }
@@ -111,15 +119,19 @@ struct Decoding {
 
 // Float data is linear whatever its tag (the contract: EXR, HDR, float TIFF stay linear).
 // Integer data follows the colour space OpenImageIO reports: names that say linear
-// ("Linear", "lin_srgb", "lin_rec709", "scene_linear") are kept as they are; "GammaX.Y"
-// (a PNG gAMA chunk without sRGB) is decoded with the power law of oiio:Gamma; everything
+// ("Linear", "lin_srgb", "lin_rec709", "scene_linear") are kept as they are; "GammaX.Y" or
+// "gXY_..." (a PNG gAMA chunk without sRGB) is decoded with the power law of oiio:Gamma; everything
 // else, including "sRGB" and no tag at all, is decoded with the sRGB curve.
 Decoding decoding_of(const OIIO::ImageSpec& spec) {
   if (spec.format.is_floating_point()) return {Transfer::Linear, 1.0};
   const std::string cs = lower(std::string(spec.get_string_attribute("oiio:ColorSpace")));
   if (cs.find("linear") != std::string::npos || cs.rfind("lin_", 0) == 0) return {Transfer::Linear, 1.0};
-  if (cs.rfind("gamma", 0) == 0) {
-    const double gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+  // OpenImageIO 2.x says "Gamma2.2", 3.x "g22_rec709".
+  const bool short_name = cs.size() >= 3 && cs[0] == 'g' && std::isdigit((unsigned char)cs[1]) &&
+                          std::isdigit((unsigned char)cs[2]);
+  if (cs.rfind("gamma", 0) == 0 || short_name) {
+    double gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
+    if (!(gamma > 0.0) && short_name) gamma = (cs[1] - '0') + (cs[2] - '0') / 10.0;
     if (gamma > 0.0) return {std::abs(gamma - 1.0) < 1e-6 ? Transfer::Linear : Transfer::Gamma, gamma};
   }
   return {Transfer::Srgb, 1.0};
@@ -127,9 +139,12 @@ Decoding decoding_of(const OIIO::ImageSpec& spec) {
 
 double decode_value(double v, const Decoding& d) {
   switch (d.transfer) {
-    case Transfer::Linear: return v;
-    case Transfer::Srgb: return srgb_to_linear(v);
-    case Transfer::Gamma: return std::pow(v, d.gamma);
+    case Transfer::Linear:
+      return v;
+    case Transfer::Srgb:
+      return srgb_to_linear(v);
+    case Transfer::Gamma:
+      return std::pow(v, d.gamma);
   }
   return v;
 }
@@ -149,8 +164,10 @@ template <typename T>
 std::vector<float> build_table(const Decoding& d) {
   const std::size_t n = std::size_t(1) << (8 * sizeof(T));
   if (d.transfer == Transfer::Srgb) {
-    if constexpr (sizeof(T) == 1) return {decode_table_8().begin(), decode_table_8().end()};
-    else return decode_table_16();
+    if constexpr (sizeof(T) == 1)
+      return {decode_table_8().begin(), decode_table_8().end()};
+    else
+      return decode_table_16();
   }
   std::vector<float> t(n);
   for (std::size_t k = 0; k < n; ++k) t[k] = float(decode_value(double(k) / double(n - 1), d));
@@ -186,8 +203,17 @@ NamedImage read_image_with_names(const std::string& path) {
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.deep || spec.depth > 1) throw IoError(concat(path, ": deep and volume images are not supported"));
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1) {
-    throw IoError(concat(path, ": image has no pixels (", spec.width, "x", spec.height, "x", spec.nchannels, ")"));
+    throw IoError(
+        concat(path, ": image has no pixels (", spec.width, "x", spec.height, "x", spec.nchannels, ")"));
   }
+  // A corrupt header can claim any size; refuse before allocating rather than fail in bad_alloc.
+  constexpr double kMaxValues = double(std::size_t(1) << 31);  // 8 GiB of floats
+  if (double(spec.width) * spec.height * spec.nchannels > kMaxValues) {
+    throw IoError(concat(path, ": image of ", spec.width, "x", spec.height, "x", spec.nchannels,
+                         " values is larger than envmap reads (2^31 values)"));
+  }
+  check_allocation(double(spec.width) * spec.height * spec.nchannels * sizeof(float),
+                   concat(path, ": reading its ", spec.width, "x", spec.height, "x", spec.nchannels, " values"));
   NamedImage result{Image(spec.width, spec.height, spec.nchannels), spec.channelnames};
   Image& image = result.image;
   const Decoding decoding = decoding_of(spec);
@@ -222,7 +248,8 @@ namespace {
 
 void check_channels(const std::string& path, Format f, int channels) {
   auto fail = [&](const char* accepted) {
-    throw InvalidArgument(concat(path, ": cannot store ", channels, " channels in this format; it accepts ", accepted));
+    throw InvalidArgument(
+        concat(path, ": cannot store ", channels, " channels in this format; it accepts ", accepted));
   };
   switch (f) {
     case Format::Png:
@@ -238,27 +265,34 @@ void check_channels(const std::string& path, Format f, int channels) {
       if (channels != 1 && channels != 3) fail("3 (RGB) or 1 (grey, stored as RGB)");
       break;
     case Format::Exr:
-    case Format::Tiff: break;
+    case Format::Tiff:
+      break;
   }
 }
 
 std::vector<std::string> default_channel_names(int channels) {
   switch (channels) {
-    case 1: return {"Y"};
-    case 2: return {"Y", "A"};
-    case 3: return {"R", "G", "B"};
-    default: break;
+    case 1:
+      return {"Y"};
+    case 2:
+      return {"Y", "A"};
+    case 3:
+      return {"R", "G", "B"};
+    default:
+      break;
   }
   std::vector<std::string> names{"R", "G", "B", "A"};
   for (int c = 4; c < channels; ++c) names.push_back(concat("channel", c));
   return names;
 }
 
-void check_channel_names(const std::string& path, Format f, int channels, const std::vector<std::string>& names) {
+void check_channel_names(const std::string& path, Format f, int channels,
+                         const std::vector<std::string>& names) {
   if (names.empty()) return;
   if (f != Format::Exr) throw InvalidArgument(concat(path, ": only EXR files store channel names"));
   if (int(names.size()) != channels) {
-    throw InvalidArgument(concat(path, ": got ", names.size(), " channel names for an image of ", channels, " channels"));
+    throw InvalidArgument(
+        concat(path, ": got ", names.size(), " channel names for an image of ", channels, " channels"));
   }
   std::set<std::string> seen;
   for (const std::string& n : names) {
@@ -345,7 +379,8 @@ void write_image(const std::string& path, const Image& image, const std::vector<
   auto out = OIIO::ImageOutput::create(format_name(f));
   if (!out) throw IoError(concat(path, ": no OpenImageIO writer: ", one_line(OIIO::geterror())));
   if (!out->open(temp.path().string(), spec)) {
-    throw IoError(concat(path, ": cannot write in folder '", folder.string(), "': ", one_line(out->geterror())));
+    throw IoError(
+        concat(path, ": cannot write in folder '", folder.string(), "': ", one_line(out->geterror())));
   }
   if (!out->write_image(spec.format, pixels) || !out->close()) {
     throw IoError(concat(path, ": cannot write image: ", one_line(out->geterror())));

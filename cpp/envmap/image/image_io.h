@@ -11,10 +11,11 @@
 /// reorders them, R, G, B first: use read_image_with_names to find an AOV by name).
 /// Float files (EXR, HDR, float TIFF) are returned as stored. Integer files follow the colour
 /// space OpenImageIO reports (oiio:ColorSpace): a linear one ("Linear", "lin_rec709", ...) is
-/// only normalised to [0, 1]; "GammaX" (a PNG gAMA chunk) is decoded as v^gamma; "sRGB",
-/// no tag or any other tag is decoded with the exact sRGB curve (image/srgb.h). An alpha
-/// channel is never decoded, only normalised, and alpha is never (un)premultiplied: values are
-/// kept as the file stores them (PNG, TIFF 8-bit: straight alpha; EXR: premultiplied).
+/// only normalised to [0, 1]; "GammaX" / "gXY_rec709" (a PNG gAMA chunk) is decoded as
+/// v^gamma; "sRGB", no tag or any other tag is decoded with the exact sRGB curve
+/// (image/srgb.h). An alpha channel is never decoded, only normalised, and never
+/// (un)premultiplied: values are kept as the file stores them (PNG: straight alpha; EXR:
+/// premultiplied by convention).
 ///
 /// Writing. PNG, JPEG, BMP: 8-bit, code = round(255 * srgb_encode(clamp(v, 0, 1))) (NaN -> 0),
 /// alpha linearly; tagged sRGB. PNG takes 1 (grey), 2 (grey, alpha), 3 or 4 channels; BMP 1, 3
@@ -33,7 +34,7 @@ namespace envmap {
 
 /// Reads an image file. Throws InvalidArgument for an unsupported extension, FileNotFound if the
 /// file does not exist, IoError (naming the file and OpenImageIO's reason) if it cannot be
-/// decoded (empty, truncated, corrupt).
+/// decoded (empty, truncated, corrupt, or more than 2^31 values).
 Image read_image(const std::string& path);
 
 /// An image with the names of its channels as the file gives them.

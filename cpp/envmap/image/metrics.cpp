@@ -10,8 +10,8 @@ namespace {
 
 void check_same_shape(const Image& a, const Image& b) {
   if (a.width() != b.width() || a.height() != b.height() || a.channels() != b.channels()) {
-    throw InvalidArgument(concat("images differ in shape: ", a.height(), "x", a.width(), "x", a.channels(), " vs ",
-                                 b.height(), "x", b.width(), "x", b.channels(), " (H x W x C)"));
+    throw InvalidArgument(concat("images differ in shape: ", a.height(), "x", a.width(), "x", a.channels(),
+                                 " vs ", b.height(), "x", b.width(), "x", b.channels(), " (H x W x C)"));
   }
   if (a.empty()) throw InvalidArgument("cannot compare empty images");
 }
@@ -39,8 +39,8 @@ Image pixel_error(const Image& a, const Image& b) {
 
 ErrorStats error_stats(const Image& error, double threshold) {
   if (error.channels() != 1 || error.empty()) {
-    throw InvalidArgument(concat("error_stats: expected a one-channel error image, got ", error.channels(),
-                                 " channels"));
+    throw InvalidArgument(
+        concat("error_stats: expected a one-channel error image, got ", error.channels(), " channels"));
   }
   ErrorStats s;
   s.threshold = threshold;
@@ -73,8 +73,8 @@ bool ErrorStats::passes(const Tolerance& tol) const {
 }
 
 std::string ErrorStats::describe() const {
-  return concat("mean error ", mean, ", max ", max, " at (x ", max_x, ", y ", max_y, "), ", fraction_above * 100.0,
-                "% of pixels above ", threshold);
+  return concat("mean error ", mean, ", max ", max, " at (x ", max_x, ", y ", max_y, "), ",
+                fraction_above * 100.0, "% of pixels above ", threshold);
 }
 
 ErrorStats compare_images(const Image& a, const Image& b, const Tolerance& tol) {

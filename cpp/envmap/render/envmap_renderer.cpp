@@ -24,6 +24,11 @@ Color EnvmapRenderer::environment(const Vec3& direction, float cone_angle) const
   return m_environment.sample(direction, m_options.filter, cone_angle);
 }
 
+Color EnvmapRenderer::lookup(const Vec3& point, const Vec3& direction, float cone_angle) const {
+  if (m_options.probe) return m_options.probe->sample(point, direction, m_options.filter, cone_angle);
+  return environment(direction, cone_angle);
+}
+
 ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit) const {
   ShadedSample out;
   const Vec3& d = ray.direction;
@@ -43,7 +48,7 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
 
   if (const auto* mirror = std::get_if<Mirror>(&object.material)) {
     out.direction = reflect(d, n);
-    out.color = mirror->tint * environment(out.direction, m_spread + 2.0f * sp.curvature * width);
+    out.color = mirror->tint * lookup(sp.position, out.direction, m_spread + 2.0f * sp.curvature * width);
   } else if (const auto* glass = std::get_if<Glass>(&object.material)) {
     // Entering from outside: eta = 1 / ior; a ray that hits a back face is leaving the glass.
     const float n1 = sp.front_face ? 1.0f : glass->ior, n2 = sp.front_face ? glass->ior : 1.0f;
@@ -51,10 +56,10 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
     const Vec3 reflected = reflect(d, n);
     const Refraction<float> refracted = refract(d, n, n1 / n2);
     const float f = refracted.tir ? 1.0f : fresnel(cos_i, n1, n2);
-    out.color = f * environment(reflected, m_spread + 2.0f * sp.curvature * width);
+    out.color = f * lookup(sp.position, reflected, m_spread + 2.0f * sp.curvature * width);
     if (!refracted.tir) {
       const float spread = m_spread + std::abs(1.0f - n1 / n2) * sp.curvature * width;
-      out.color += (1.0f - f) * glass->tint * environment(refracted.direction, spread);
+      out.color += (1.0f - f) * glass->tint * lookup(sp.position, refracted.direction, spread);
     }
     out.direction = refracted.tir ? reflected : refracted.direction;
   } else if (const auto* phong = std::get_if<Phong>(&object.material)) {
@@ -63,7 +68,7 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
     out.color = lit;
     if (phong->texgen == TexGen::Reflection) {
       out.direction = reflect(d, n);
-      const Color env = environment(out.direction, m_spread + 2.0f * sp.curvature * width);
+      const Color env = lookup(sp.position, out.direction, m_spread + 2.0f * sp.curvature * width);
       out.color = apply_tex_env(phong->texenv, lit, Vec4(env, 1.0f), phong->blend_color);
     } else if (phong->texture) {
       const bool sphere = phong->texgen == TexGen::Sphere;

@@ -35,6 +35,8 @@ class EnvmapRenderer {
 
  private:
   Color environment(const Vec3& direction, float cone_angle) const;
+  /// A secondary lookup from `point`: options.probe (parallax-corrected) if set, else environment().
+  Color lookup(const Vec3& point, const Vec3& direction, float cone_angle) const;
 
   const Scene& m_scene;
   const Camera& m_camera;

@@ -35,6 +35,7 @@ struct Validator {
       throw InvalidArgument(concat(what, ".ior must be finite and > 0, got ", g.ior));
     }
     check_color(g.tint, what, "tint");
+    check_color(g.absorption, what, "absorption");
   }
   void operator()(const Phong& p) const {
     check_color(p.color, what, "color");

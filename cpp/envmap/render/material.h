@@ -26,10 +26,13 @@ struct Mirror {
 };
 
 /// A dielectric of index of refraction `ior` (finite, > 0) in vacuum; `tint` multiplies the
-/// transmitted radiance.
+/// transmitted radiance. `absorption` (per unit length, RGB, finite, >= 0; raytrace mode only,
+/// which knows path lengths): Beer-Lambert attenuation exp(-absorption * length) of light
+/// travelling inside.
 struct Glass {
   float ior = 1.5f;
   Color tint{1.0f};
+  Color absorption{0.0f};
 };
 
 /// A surface texture mapping (DESIGN.md §3), evaluated in object space: UV reads the mesh's

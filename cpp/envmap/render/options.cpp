@@ -6,10 +6,14 @@
 namespace envmap {
 namespace {
 
-constexpr detail::NameTable<Mode, 2> kModes = {{"envmap", Mode::EnvMap}, {"fixed-function", Mode::FixedFunction}};
+constexpr detail::NameTable<Mode, 4> kModes = {{"envmap", Mode::EnvMap},
+                                               {"fixed-function", Mode::FixedFunction},
+                                               {"raytrace", Mode::Raytrace},
+                                               {"compare", Mode::Compare}};
 constexpr detail::NameTable<Aov, kAovCount> kAovs = {{"depth", Aov::Depth},         {"normal", Aov::Normal},
                                                      {"position", Aov::Position},   {"object_id", Aov::ObjectId},
-                                                     {"direction", Aov::Direction}, {"uv", Aov::Uv}};
+                                                     {"direction", Aov::Direction}, {"uv", Aov::Uv},
+                                                     {"label", Aov::Label},         {"flags", Aov::Flags}};
 
 }  // namespace
 
@@ -22,6 +26,8 @@ int aov_channels(Aov aov) {
   switch (aov) {
     case Aov::Depth:
     case Aov::ObjectId:
+    case Aov::Label:
+    case Aov::Flags:
       return 1;
     case Aov::Uv:
       return 2;
@@ -38,6 +44,15 @@ void validate(const RenderOptions& options) {
     throw InvalidArgument(concat("threads must be 0 (all) or in [1, 1024], got ", options.threads));
   }
   if (options.aovs.bits() >> kAovCount) throw InvalidArgument("unknown AOV bit set in options.aovs");
+  if (options.max_depth < 1 || options.max_depth > kMaxRaytraceDepth) {
+    throw InvalidArgument(concat("max_depth must be in [1, ", kMaxRaytraceDepth, "], got ", options.max_depth));
+  }
+  for (const Aov aov : {Aov::Label, Aov::Flags}) {
+    if (options.aovs.contains(aov) && options.mode != Mode::Raytrace) {
+      throw InvalidArgument(concat("AOV '", aov_name(aov), "' needs mode 'raytrace', got mode '",
+                                   mode_name(options.mode), "'"));
+    }
+  }
 }
 
 }  // namespace envmap

@@ -3,18 +3,24 @@
 /// auxiliary images) to produce beside the colour image.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "envmap/environment/environment_map.h"
+#include "envmap/render/probe.h"
 
 namespace envmap {
 
+/// Largest RenderOptions::max_depth (the raytracer's fixed stack holds one frame per level).
+constexpr int kMaxRaytraceDepth = 64;
+
 /// EnvMap: classic per-pixel environment mapping (DESIGN.md §4.1). FixedFunction: per-vertex
 /// texgen and lighting interpolated across triangles, as OpenGL 1.x (DESIGN.md §4.2).
-/// (Raytrace and Compare are to come; their names are reserved.)
-enum class Mode { EnvMap, FixedFunction };
+/// Raytrace: true multi-bounce (Whitted) ray tracing (DESIGN.md §4.3, raytrace_renderer.h).
+/// Compare: reserved for the comparison (compare.h); render() rejects it.
+enum class Mode { EnvMap, FixedFunction, Raytrace, Compare };
 
-/// "envmap" | "fixed-function"; throws InvalidArgument listing them otherwise.
+/// "envmap" | "fixed-function" | "raytrace" | "compare"; throws InvalidArgument listing them otherwise.
 Mode parse_mode(const std::string& name);
 const char* mode_name(Mode mode);
 
@@ -29,10 +35,12 @@ const char* mode_name(Mode mode);
 ///   mode the interpolated (unnormalised) vector; 0 where nothing is looked up.
 /// - Uv (2): the texture coordinates (s, t) of a textured Phong material (surface mapping or
 ///   sphere-map texgen; interpolated per vertex in fixed-function mode); 0 elsewhere.
-enum class Aov : std::uint32_t { Depth, Normal, Position, ObjectId, Direction, Uv };
-constexpr int kAovCount = 6;
+/// - Label (1): raytrace mode only: the path label code (path_label.h, 0..7) as float.
+/// - Flags (1): raytrace mode only: the path flag bits (path_label.h) as float (exact: < 2^24).
+enum class Aov : std::uint32_t { Depth, Normal, Position, ObjectId, Direction, Uv, Label, Flags };
+constexpr int kAovCount = 8;
 
-/// "depth" | "normal" | "position" | "object_id" | "direction" | "uv"; throws InvalidArgument
+/// "depth" | "normal" | "position" | "object_id" | "direction" | "uv" | "label" | "flags"; throws InvalidArgument
 /// listing them otherwise.
 Aov parse_aov(const std::string& name);
 const char* aov_name(Aov aov);
@@ -65,9 +73,16 @@ struct RenderOptions {
   /// for every value.
   int threads = 0;
   AovSet aovs;
+  /// Raytrace mode: most surface interactions of a path (the primary hit is the first), in
+  /// [1, kMaxRaytraceDepth].
+  int max_depth = 8;
+  /// Envmap mode: if set, secondary lookups read this probe (parallax-corrected) instead of
+  /// the scene's environment; primary misses still read the scene's environment.
+  std::shared_ptr<const Probe> probe;
 };
 
-/// Throws InvalidArgument naming the field unless spp and threads are in range.
+/// Throws InvalidArgument naming the field unless spp, threads and max_depth are in range and
+/// the label/flags AOVs are asked of the raytrace mode only.
 void validate(const RenderOptions& options);
 
 }  // namespace envmap

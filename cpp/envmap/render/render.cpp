@@ -5,9 +5,11 @@
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
+#include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
 #include "envmap/render/envmap_renderer.h"
 #include "envmap/render/fixed_function_renderer.h"
+#include "envmap/render/raytrace_renderer.h"
 
 namespace envmap {
 namespace {
@@ -33,6 +35,8 @@ void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
   put(Aov::ObjectId, {s.object_id});
   put(Aov::Direction, {s.direction.x, s.direction.y, s.direction.z});
   put(Aov::Uv, {s.uv.x, s.uv.y});
+  put(Aov::Label, {float(s.label)});
+  put(Aov::Flags, {float(s.flags)});
 }
 
 // One tile: for each sample index, the tile's rays are generated, intersected together
@@ -91,6 +95,12 @@ void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOp
 
 RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options, Progress* progress) {
   validate(options);
+  int floats_per_pixel = 3;
+  for (int a = 0; a < kAovCount; ++a)
+    if (options.aovs.contains(Aov(a))) floats_per_pixel += aov_channels(Aov(a));
+  check_allocation(double(camera.width()) * camera.height() * floats_per_pixel * sizeof(float),
+                   concat("a ", camera.width(), "x", camera.height(), " render (", floats_per_pixel,
+                          " floats per pixel with its AOVs)"));
   if (progress) progress->start(std::size_t(camera.width()) * std::size_t(camera.height()));
   RenderResult result;
   result.image = Image(camera.width(), camera.height(), 3);
@@ -109,6 +119,11 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
     case Mode::FixedFunction:
       render_tiles(FixedFunctionRenderer(scene, camera, options), camera, options, result, progress);
       break;
+    case Mode::Raytrace:
+      render_tiles(RaytraceRenderer(scene, camera, options), camera, options, result, progress);
+      break;
+    case Mode::Compare:
+      throw InvalidArgument("mode 'compare' renders two images; use compare(), not render()");
   }
   return result;
 }

@@ -30,7 +30,8 @@ std::vector<std::string> write_render(const std::string& path, const RenderResul
                                    ", the image ", width, "x", height));
     }
     const char* const suffixes[3][3] = {{""}, {".U", ".V"}, {".X", ".Y", ".Z"}};
-    for (int c = 0; c < aov.channels(); ++c) names.push_back(concat(aov_name(Aov(a)), suffixes[aov.channels() - 1][c]));
+    for (int c = 0; c < aov.channels(); ++c)
+      names.push_back(concat(aov_name(Aov(a)), suffixes[aov.channels() - 1][c]));
     for (int y = 0; y < height; ++y) {
       for (int x = 0; x < width; ++x) {
         for (int c = 0; c < aov.channels(); ++c) packed.at(x, y, offset + c) = aov.at(x, y, c);

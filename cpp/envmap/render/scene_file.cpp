@@ -46,9 +46,20 @@ const Names kRoles{"object", "environment"};
 const Names kMappings{"uv", "cylindrical", "spherical", "cubic"};
 const Names kTexEnvs{"modulate", "decal", "blend"};
 const Names kTexGens{"none", "sphere", "reflection"};
-const Names kModes{"envmap", "fixed-function"};
 const Names kFilters{"nearest", "bilinear", "trilinear"};
-const Names kAovs{"depth", "normal", "position", "object_id", "direction", "uv"};
+
+// Mode and AOV names come from options.h, so a mode or AOV added there is accepted here too
+// (and the schema test notices that docs/scene.schema.json lacks it).
+Names mode_names() {
+  Names names;
+  for (int k = 0; k < 32 && std::string(mode_name(Mode(k))) != "?"; ++k) names.push_back(mode_name(Mode(k)));
+  return names;
+}
+Names aov_names() {
+  Names names;
+  for (int k = 0; k < kAovCount; ++k) names.push_back(aov_name(Aov(k)));
+  return names;
+}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -176,12 +187,14 @@ class Node {
   template <int N>
   glm::vec<N, float> vector(bool non_negative = false) const {
     const char* what = non_negative ? (N == 3 ? "an array of 3 numbers >= 0" : "an array of numbers >= 0")
-                                    : (N == 2 ? "an array of 2 numbers" : N == 3 ? "an array of 3 numbers"
-                                                                                 : "an array of numbers");
+                                    : (N == 2   ? "an array of 2 numbers"
+                                       : N == 3 ? "an array of 3 numbers"
+                                                : "an array of numbers");
     if (!m_value->is_array() || m_value->size() != std::size_t(N)) expected(what);
     glm::vec<N, float> v;
     for (int k = 0; k < N; ++k) {
-      v[k] = float((*this)[std::size_t(k)].number(non_negative ? 0.0 : -kHuge, kHuge, false, non_negative ? "a number >= 0" : "a finite number"));
+      v[k] = float((*this)[std::size_t(k)].number(non_negative ? 0.0 : -kHuge, kHuge, false,
+                                                  non_negative ? "a number >= 0" : "a finite number"));
     }
     return v;
   }
@@ -219,12 +232,14 @@ class Node {
 
   std::string child_pointer(const std::string& key) const {
     std::string escaped;  // RFC 6901: '~' -> "~0", '/' -> "~1"
-    for (char c : key) escaped += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+    for (char c : key)
+      escaped += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
     return concat(m_pointer, "/", escaped);
   }
   std::string prefixed(const std::string& message) const {
     const std::string head = concat(m_context->name, ": ");
-    return message.rfind(head, 0) == 0 ? message : concat(head, m_pointer.empty() ? "/" : m_pointer, ": ", message);
+    return message.rfind(head, 0) == 0 ? message
+                                       : concat(head, m_pointer.empty() ? "/" : m_pointer, ": ", message);
   }
 
   const Json* m_value;
@@ -240,8 +255,9 @@ class SourceRegistry {
  public:
   void remember(const std::shared_ptr<const void>& object, const ImageSource& source) {
     std::lock_guard<std::mutex> lock(m_mutex);
-    m_entries.erase(std::remove_if(m_entries.begin(), m_entries.end(), [](const Entry& e) { return e.object.expired(); }),
-                    m_entries.end());
+    m_entries.erase(
+        std::remove_if(m_entries.begin(), m_entries.end(), [](const Entry& e) { return e.object.expired(); }),
+        m_entries.end());
     m_entries.push_back({object, source});
   }
   std::optional<ImageSource> find(const void* object) const {
@@ -279,7 +295,8 @@ ImageSource parse_image_source(const Node& node, bool texture) {
       source.width = node["width"].integer(8, 16384);
       if (source.width % 2) node["width"].expected("an even width (the height is width / 2)");
     }
-    source.layout = node.has("layout") ? node["layout"].name(texture ? kTextureLayouts : kBuiltinLayouts) : "latlong";
+    source.layout =
+        node.has("layout") ? node["layout"].name(texture ? kTextureLayouts : kBuiltinLayouts) : "latlong";
   } else if (node.has("file")) {
     if (texture) {
       node.object({"file"}, {"file"});
@@ -290,9 +307,10 @@ ImageSource parse_image_source(const Node& node, bool texture) {
       source.mirror = node.has("mirror") && node["mirror"].boolean();
     }
     // A "{face}" pattern names six files, which the loader checks itself.
-    source.file = node["file"].string().find("{face}") != std::string::npos
-                      ? (node.context().base_dir / fs::path(node["file"].string())).lexically_normal().string()
-                      : node["file"].existing_file();
+    source.file =
+        node["file"].string().find("{face}") != std::string::npos
+            ? (node.context().base_dir / fs::path(node["file"].string())).lexically_normal().string()
+            : node["file"].existing_file();
   } else {
     node.object({"builtin", "file"}, {"file"});
   }
@@ -303,7 +321,8 @@ Camera parse_camera(const Node& node) {
   node.object({"eye", "target", "up", "fov_y", "width", "height"}, {"eye", "target"});
   const Vec3 eye = node["eye"].vec3(), target = node["target"].vec3();
   const Vec3 up = node.has("up") ? node["up"].vec3() : Vec3(0.0f, 1.0f, 0.0f);
-  const float fov_y = node.has("fov_y") ? float(node["fov_y"].number(0.0, 180.0, true, "a number in (0, 180)")) : 45.0f;
+  const float fov_y =
+      node.has("fov_y") ? float(node["fov_y"].number(0.0, 180.0, true, "a number in (0, 180)")) : 45.0f;
   const int width = node.has("width") ? node["width"].integer(1, 65536) : 512;
   const int height = node.has("height") ? node["height"].integer(1, 65536) : 512;
   return node.checked([&] { return Camera::look_at(eye, target, up, fov_y, width, height); });
@@ -336,11 +355,13 @@ Material parse_material(const Node& node) {
     return m;
   }
   if (type == "phong") {
-    node.object({"type", "color", "specular", "shininess", "texture", "mapping", "texenv", "blend_color", "texgen"});
+    node.object(
+        {"type", "color", "specular", "shininess", "texture", "mapping", "texenv", "blend_color", "texgen"});
     Phong m;
     if (node.has("color")) m.color = node["color"].color();
     if (node.has("specular")) m.specular = node["specular"].color();
-    if (node.has("shininess")) m.shininess = float(node["shininess"].number(0.0, 128.0, false, "a number in [0, 128]"));
+    if (node.has("shininess"))
+      m.shininess = float(node["shininess"].number(0.0, 128.0, false, "a number in [0, 128]"));
     if (node.has("texture")) {
       const Node texture = node["texture"];
       const ImageSource source = parse_image_source(texture, true);
@@ -361,7 +382,8 @@ Material parse_material(const Node& node) {
 // Steps compose like calls on the OpenGL matrix stack: the first step is outermost.
 Mat4 parse_transform(const Node& node) {
   Mat4 world_from_object(1.0f);
-  const std::size_t count = node.array(0, "an array of {\"translate\"|\"rotate\"|\"scale\"|\"matrix\": ...} steps");
+  const std::size_t count =
+      node.array(0, "an array of {\"translate\"|\"rotate\"|\"scale\"|\"matrix\": ...} steps");
   for (std::size_t k = 0; k < count; ++k) {
     const Node step = node[k];
     if (!step.json().is_object() || step.json().size() != 1) {
@@ -379,7 +401,8 @@ Mat4 parse_transform(const Node& node) {
       const Vec4 r = value.vector<4>();
       m = value.checked([&] { return rotate(double(r[0]), Vec3(r[1], r[2], r[3])); });
     } else {
-      if (!value.json().is_array() || value.json().size() != 16) value.expected("an array of 16 numbers (row-major)");
+      if (!value.json().is_array() || value.json().size() != 16)
+        value.expected("an array of 16 numbers (row-major)");
       for (int row = 0; row < 4; ++row) {
         for (int col = 0; col < 4; ++col) m[col][row] = value[std::size_t(4 * row + col)].real();
       }
@@ -400,19 +423,22 @@ Mesh parse_inline_mesh(const Node& node) {
   const std::size_t triangle_count = indices.array(1, "an array of at least 1 [i, j, k] triangle");
   for (std::size_t k = 0; k < triangle_count; ++k) {
     const Node triangle = indices[k];
-    if (!triangle.json().is_array() || triangle.json().size() != 3) triangle.expected("an array of 3 vertex indices");
+    if (!triangle.json().is_array() || triangle.json().size() != 3)
+      triangle.expected("an array of 3 vertex indices");
     IVec3 t;
     for (int c = 0; c < 3; ++c) t[c] = triangle[std::size_t(c)].integer(0, int(vertex_count) - 1);
     mesh.triangles.push_back(t);
   }
   if (node.has("normals")) {
     const Node normals = node["normals"];
-    if (normals.array() != vertex_count) normals.expected(concat("an array of ", vertex_count, " normals (one per vertex)"));
+    if (normals.array() != vertex_count)
+      normals.expected(concat("an array of ", vertex_count, " normals (one per vertex)"));
     for (std::size_t k = 0; k < vertex_count; ++k) mesh.normals.push_back(normals[k].vec3());
   }
   if (node.has("uvs")) {
     const Node uvs = node["uvs"];
-    if (uvs.array() != vertex_count) uvs.expected(concat("an array of ", vertex_count, " [u, v] (one per vertex)"));
+    if (uvs.array() != vertex_count)
+      uvs.expected(concat("an array of ", vertex_count, " [u, v] (one per vertex)"));
     for (std::size_t k = 0; k < vertex_count; ++k) mesh.uvs.push_back(uvs[k].vector<2>());
   }
   return mesh;
@@ -423,7 +449,8 @@ void parse_object(const Node& node, Scene& scene) {
   const std::string type = node["type"].name(kObjectTypes);
   Names keys{"type", "material", "role", "transform"};
   Names required{"material"};
-  const auto add = [&](std::initializer_list<const char*> own, std::initializer_list<const char*> own_required) {
+  const auto add = [&](std::initializer_list<const char*> own,
+                       std::initializer_list<const char*> own_required) {
     keys.insert(keys.end(), own.begin(), own.end());
     required.insert(required.end(), own_required.begin(), own_required.end());
   };
@@ -450,7 +477,8 @@ void parse_object(const Node& node, Scene& scene) {
     source = TorusSource{node["major_radius"].positive(), node["minor_radius"].positive()};
   } else if (type == "box") {
     const Vec3 lo = node["min"].vec3(), hi = node["max"].vec3();
-    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z)) node["max"].expected("a corner above \"min\" on every axis");
+    if (!(lo.x < hi.x && lo.y < hi.y && lo.z < hi.z))
+      node["max"].expected("a corner above \"min\" on every axis");
     source = BoxSource{lo, hi};
   } else if (type == "plane") {
     const Vec2 size = node["size"].vector<2>();
@@ -465,16 +493,20 @@ void parse_object(const Node& node, Scene& scene) {
 RenderOptions parse_options(const Node& node) {
   node.object({"mode", "filter", "spp", "threads", "max_depth", "aovs"});
   RenderOptions options;
-  if (node.has("mode")) options.mode = parse_mode(node["mode"].name(kModes));
+  if (node.has("mode")) options.mode = parse_mode(node["mode"].name(mode_names()));
   if (node.has("filter")) options.filter = parse_filter(node["filter"].name(kFilters));
   if (node.has("spp")) options.spp = node["spp"].integer(1, 4096);
   if (node.has("threads")) options.threads = node["threads"].integer(0, 1024);
-  if (node.has("max_depth")) node["max_depth"].integer(1, 64);  // reserved for the raytrace mode
+  if (node.has("max_depth")) options.max_depth = node["max_depth"].integer(1, kMaxRaytraceDepth);
   if (node.has("aovs")) {
     const Node aovs = node["aovs"];
     const std::size_t count = aovs.array(0, "an array of AOV names");
-    for (std::size_t k = 0; k < count; ++k) options.aovs.add(parse_aov(aovs[k].name(kAovs)));
+    for (std::size_t k = 0; k < count; ++k) options.aovs.add(parse_aov(aovs[k].name(aov_names())));
   }
+  node.checked([&] {
+    validate(options);
+    return 0;
+  });
   return options;
 }
 
@@ -533,8 +565,9 @@ struct Writer {
   // An environment or texture not made from a description is written beside the scene file.
   std::string side_file(const std::string& suffix, const std::string& what) const {
     if (side_file_stem.empty()) {
-      throw InvalidArgument(concat("cannot save the scene: ", what,
-                                   " was not loaded from a file or a built-in, and no side file was allowed"));
+      throw InvalidArgument(
+          concat("cannot save the scene: ", what,
+                 " was not loaded from a file or a built-in, and no side file was allowed"));
     }
     return concat(side_file_stem, ".", suffix, ".exr");
   }
@@ -574,7 +607,8 @@ struct Writer {
           using S = std::decay_t<decltype(s)>;
           if constexpr (std::is_same_v<S, SphereSource>) j["center"] = out(s.center), j["radius"] = s.radius;
           if constexpr (std::is_same_v<S, MeshFileSource>) j["path"] = relative(s.path);
-          if constexpr (std::is_same_v<S, TorusSource>) j["major_radius"] = s.major_radius, j["minor_radius"] = s.minor_radius;
+          if constexpr (std::is_same_v<S, TorusSource>)
+            j["major_radius"] = s.major_radius, j["minor_radius"] = s.minor_radius;
           if constexpr (std::is_same_v<S, BoxSource>) j["min"] = out(s.min), j["max"] = out(s.max);
           if constexpr (std::is_same_v<S, PlaneSource>) j["size"] = out(s.size), j["divisions"] = s.divisions;
           if constexpr (std::is_same_v<S, TeapotSource>) j["level"] = s.level;
@@ -611,10 +645,13 @@ struct Writer {
 // For callers other than the parser (which checks each field with its pointer).
 void check_source(const ImageSource& source, bool texture) {
   const bool builtin = !source.builtin.empty();
-  const Names& layouts = builtin ? (texture ? kTextureLayouts : kBuiltinLayouts) : (texture ? kTextureLayouts : kFileLayouts);
-  if (builtin == !source.file.empty()) throw InvalidArgument("an image source names exactly one of builtin and file");
+  const Names& layouts =
+      builtin ? (texture ? kTextureLayouts : kBuiltinLayouts) : (texture ? kTextureLayouts : kFileLayouts);
+  if (builtin == !source.file.empty())
+    throw InvalidArgument("an image source names exactly one of builtin and file");
   if (builtin && std::find(kBuiltins.begin(), kBuiltins.end(), source.builtin) == kBuiltins.end()) {
-    throw InvalidArgument(concat("unknown built-in environment \"", source.builtin, "\"; expected one of ", quoted_list(kBuiltins)));
+    throw InvalidArgument(concat("unknown built-in environment \"", source.builtin, "\"; expected one of ",
+                                 quoted_list(kBuiltins)));
   }
   if (std::find(layouts.begin(), layouts.end(), source.layout) == layouts.end()) {
     throw InvalidArgument(concat("layout \"", source.layout, "\"; expected one of ", quoted_list(layouts)));
@@ -665,10 +702,14 @@ SceneFile parse_scene(const std::string& text, const std::string& name, const st
   const Camera camera = parse_camera(top["camera"]);
   const Node environment = top["environment"];
   const ImageSource env_source = parse_image_source(environment, false);
-  SceneFile file{Scene(environment.checked([&] { return make_environment(env_source); })), camera, RenderOptions{}};
+  SceneFile file{Scene(environment.checked([&] { return make_environment(env_source); })), camera,
+                 RenderOptions{}};
   if (top.has("light")) {
     const Light light = parse_light(top["light"]);
-    top["light"].checked([&] { file.scene.set_light(light); return 0; });
+    top["light"].checked([&] {
+      file.scene.set_light(light);
+      return 0;
+    });
   }
   const Node objects = top["objects"];
   const std::size_t count = objects.array(0, "an array of objects");
@@ -718,19 +759,23 @@ std::string scene_to_json(const Scene& scene, const Camera& camera, const Render
         {"filter", filter_name(options.filter)},
         {"spp", options.spp},
         {"threads", options.threads},
+        {"max_depth", options.max_depth},
         {"aovs", aovs}}},
   };
   return root.dump(2) + "\n";
 }
 
-void save_scene(const std::string& path, const Scene& scene, const Camera& camera, const RenderOptions& options) {
+void save_scene(const std::string& path, const Scene& scene, const Camera& camera,
+                const RenderOptions& options) {
   const fs::path target = fs::absolute(path);
   std::error_code error;
   if (!fs::is_directory(target.parent_path(), error)) {
-    throw IoError(concat(path, ": cannot write the scene file: folder ", target.parent_path().string(), " does not exist"));
+    throw IoError(concat(path, ": cannot write the scene file: folder ", target.parent_path().string(),
+                         " does not exist"));
   }
   const fs::path stem = target.parent_path() / target.stem();
-  const std::string text = scene_to_json(scene, camera, options, target.parent_path().string(), stem.string());
+  const std::string text =
+      scene_to_json(scene, camera, options, target.parent_path().string(), stem.string());
   const fs::path temporary = fs::path(target.string() + ".tmp");
   {
     std::ofstream outfile(temporary, std::ios::binary | std::ios::trunc);

@@ -24,17 +24,22 @@ std::shared_ptr<LatLongMap> smooth_latlong(int w) {
   return std::make_shared<LatLongMap>(std::move(img));
 }
 
-// Largest |map(d) - smooth(d)| over random directions; sphere maps skip the rim (eye r.z < -0.8),
-// where the map's own resolution vanishes.
-float worst_error(const EnvironmentMap& map, bool skip_sphere_rim) {
+// Largest |map(d) - smooth(d)| over random directions, away from the lat-long poles
+// (|d.y| < 0.99, 8 degrees) and from the sphere map's rim (eye r.z > -0.8), and over all directions.
+struct Errors {
+  float away = 0.0f, everywhere = 0.0f;
+};
+Errors worst_error(const EnvironmentMap& map, bool skip_sphere_rim) {
   std::mt19937 rng(11);
   std::normal_distribution<float> g;
-  float worst = 0.0f;
-  for (int k = 0; k < 20000; ++k) {
+  Errors worst;
+  for (int k = 0; k < 40000; ++k) {
     const Vec3 d = glm::normalize(Vec3(g(rng), g(rng), g(rng)));
     if (skip_sphere_rim && d.z < -0.8f) continue;
     const Vec3 e = glm::abs(map.sample(d, Filter::Bilinear) - smooth(d));
-    worst = std::max({worst, e.x, e.y, e.z});
+    const float m = std::max({e.x, e.y, e.z});
+    worst.everywhere = std::max(worst.everywhere, m);
+    if (std::abs(d.y) < 0.99f) worst.away = std::max(worst.away, m);
   }
   return worst;
 }
@@ -56,25 +61,39 @@ TEST(EnvConvert, ConstantStaysConstantInEveryConversion) {
 }
 
 TEST(EnvConvert, SmoothEnvironmentSurvivesEveryPairOfLayouts) {
-  // Source lat-long 512 wide (texel 0.7 degrees). Each conversion reads the source at the output's
-  // footprint, so the error is the blur of a box about one output texel wide on a function whose
-  // second derivative is <= ~1.5: (texel angle)^2 * 1.5 / 8 ~ 3e-4 for 64^2 faces, plus the
-  // bilinear error of the final read; 4e-3 leaves room for the sphere map's coarser texels
-  // near its rim (we skip r.z < -0.8) and for two conversions in a row.
+  // Source lat-long 512 wide (texel 0.7 degrees). Each conversion reads the source over the
+  // output texel's footprint (a blur about one output texel wide) and the check reads the result
+  // bilinearly; on a function with second derivative <= ~1.5 both are O(h^2): with h <= 0.05 rad
+  // (2 texels of a 64^2 face near its centre) h^2 * 1.5 / 8 < 5e-4 per step. Within a texel of
+  // a cube corner the missing fourth texel is the mean of the three that meet there (sampling.h):
+  // a first-order term, about a quarter weight times |grad f| <= 0.6 times the corner texel's
+  // 1.7 texel-widths of 0.0137 rad, ~ 2e-3 for N = 64; 3e-3 bounds both after two conversions.
+  // That holds more than 8 degrees from the lat-long poles. Nearer, two things are first order
+  // in the texel size: the read clamps v (DESIGN.md) and interpolates along the first ring of
+  // texels, whose values differ from the pole's by |grad f| * (half a texel) <= 0.6 * pi / 256
+  // = 7.4e-3; and a lat-long SOURCE's mip level comes from the geometric mean of its texels'
+  // two sides (mapping.h), so near the pole it blurs along meridians over up to
+  // 1/sqrt(sin theta) ~ 13 texels (0.08 rad at the first rows of the 512-wide source), where f
+  // changes by up to 0.6 * 0.08 ~ 0.05: 6e-2 bounds that.
   const auto latlong = smooth_latlong(512);
   const auto cube = to_cube(*latlong, 64);
   const auto sphere = to_sphere(*latlong, 256);
-  const auto cube_from_sphere = to_cube(*sphere, 64);
-  const auto latlong_from_cube = to_latlong(*cube, 256);
-  const auto sphere_from_cube = to_sphere(*cube, 256);
-  const auto latlong_from_sphere = to_latlong(*sphere, 256);
-  EXPECT_LT(worst_error(*latlong, false), 4e-3f);
-  EXPECT_LT(worst_error(*cube, false), 4e-3f);
-  EXPECT_LT(worst_error(*latlong_from_cube, false), 4e-3f);
-  EXPECT_LT(worst_error(*sphere, true), 4e-3f);
-  EXPECT_LT(worst_error(*sphere_from_cube, true), 4e-3f);
-  EXPECT_LT(worst_error(*cube_from_sphere, true), 4e-3f);
-  EXPECT_LT(worst_error(*latlong_from_sphere, true), 4e-3f);
+  const struct {
+    const char* name;
+    std::shared_ptr<EnvironmentMap> map;
+    bool sphere;
+  } cases[] = {{"latlong", latlong, false},
+               {"cube", cube, false},
+               {"sphere", sphere, true},
+               {"cube from sphere", to_cube(*sphere, 64), true},
+               {"latlong from cube", to_latlong(*cube, 256), false},
+               {"sphere from cube", to_sphere(*cube, 256), true},
+               {"latlong from sphere", to_latlong(*sphere, 256), true}};
+  for (const auto& c : cases) {
+    const Errors e = worst_error(*c.map, c.sphere);
+    EXPECT_LT(e.away, 3e-3f) << c.name;
+    EXPECT_LT(e.everywhere, 6e-2f) << c.name;
+  }
 }
 
 TEST(EnvConvert, SameSizeLatLongRoundTripIsNearlyExact) {
@@ -91,7 +110,7 @@ TEST(EnvConvert, SphereMapViewRotatesTheEnvironment) {
   // A view turned 90 degrees about y (eye -z = world +x): the sphere-map centre (eye +z, back
   // towards the viewer) then shows world -x.
   const auto latlong = smooth_latlong(256);
-  const Mat3 eye_from_world = Mat3(glm::rotate(glm::mat4(1.0f), -kPi / 2, Vec3(0, 1, 0)));
+  const Mat3 eye_from_world = Mat3(glm::rotate(glm::mat4(1.0f), kPi / 2, Vec3(0, 1, 0)));
   ASSERT_NEAR(glm::length(eye_from_world * Vec3(1, 0, 0) - Vec3(0, 0, -1)), 0.0f, 1e-6f);
   const auto sphere = to_sphere(*latlong, 128, eye_from_world);
   const Color centre = sphere->image().rgb(64, 64);  // near s = t = 0.5

@@ -16,7 +16,8 @@ std::string data(const char* name) { return std::string(ENVMAP_TEST_DATA_DIR) + 
 float total_area(const Mesh& m) {
   float area = 0.0f;
   for (const IVec3& t : m.triangles) {
-    area += 0.5f * glm::length(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
+    area += 0.5f *
+            glm::length(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
   }
   return area;
 }
@@ -49,8 +50,10 @@ TEST(MeshIoTest, StlKeepsItsFacetNormals) {
   const Mesh m = load_mesh(data("tetra.stl"));
   EXPECT_EQ(m.triangle_count(), 4u);
   for (const IVec3& t : m.triangles) {
-    const Vec3 face = glm::normalize(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
-    for (int k = 0; k < 3; ++k) EXPECT_NEAR(glm::dot(m.normals[t[k]], face), 1.0f, 1e-5f);  // flat: facet normal
+    const Vec3 face =
+        glm::normalize(glm::cross(m.positions[t.y] - m.positions[t.x], m.positions[t.z] - m.positions[t.x]));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(glm::dot(m.normals[t[k]], face), 1.0f, 1e-5f);  // flat: facet normal
   }
 }
 

@@ -41,11 +41,12 @@ TEST_P(ShapeTest, ValidUnitNormalsUvsInRangeAndOutwardWinding) {
 
 INSTANTIATE_TEST_SUITE_P(
     Shapes, ShapeTest,
-    testing::Values(ShapeCase{"sphere", [] { return make_uv_sphere(2.0f, 12, 6); }},
-                    ShapeCase{"torus", [] { return make_torus(1.0f, 0.3f, 16, 8); }},
-                    ShapeCase{"box", [] { return make_box(Vec3(-1, 0, 2), Vec3(3, 1, 2.5f)); }},
-                    ShapeCase{"floor", [] { return make_plane(Vec3(0, -1, 0), Vec3(0, 3, 0), Vec2(4, 2), 3); }},
-                    ShapeCase{"wall", [] { return make_plane(Vec3(5, 0, 0), Vec3(-1, 0, 0), Vec2(1, 1), 1); }}),
+    testing::Values(
+        ShapeCase{"sphere", [] { return make_uv_sphere(2.0f, 12, 6); }},
+        ShapeCase{"torus", [] { return make_torus(1.0f, 0.3f, 16, 8); }},
+        ShapeCase{"box", [] { return make_box(Vec3(-1, 0, 2), Vec3(3, 1, 2.5f)); }},
+        ShapeCase{"floor", [] { return make_plane(Vec3(0, -1, 0), Vec3(0, 3, 0), Vec2(4, 2), 3); }},
+        ShapeCase{"wall", [] { return make_plane(Vec3(5, 0, 0), Vec3(-1, 0, 0), Vec2(1, 1), 1); }}),
     [](const testing::TestParamInfo<ShapeCase>& info) { return std::string(info.param.name); });
 
 TEST(ShapesTest, SphereVerticesLieOnTheSphereWithExactNormalsAndDocumentedUvs) {

@@ -114,8 +114,8 @@ TEST(TeapotTest, WeldedMeshIsConsistentlyOrientedAcrossPatchSeams) {
   // Every edge is used at most twice, and twice only in opposite directions: the winding is
   // consistent across patch seams, and welding left no cracks (coincident edges are shared).
   const Mesh mesh = make_teapot(8);
-  std::map<std::pair<Vec3, Vec3>, int, bool (*)(const std::pair<Vec3, Vec3>&, const std::pair<Vec3, Vec3>&)> directed(
-      [](const std::pair<Vec3, Vec3>& a, const std::pair<Vec3, Vec3>& b) {
+  std::map<std::pair<Vec3, Vec3>, int, bool (*)(const std::pair<Vec3, Vec3>&, const std::pair<Vec3, Vec3>&)>
+      directed([](const std::pair<Vec3, Vec3>& a, const std::pair<Vec3, Vec3>& b) {
         const auto key = [](const std::pair<Vec3, Vec3>& e) {
           return std::make_tuple(e.first.x, e.first.y, e.first.z, e.second.x, e.second.y, e.second.z);
         };
@@ -128,13 +128,17 @@ TEST(TeapotTest, WeldedMeshIsConsistentlyOrientedAcrossPatchSeams) {
   std::size_t shared = 0, boundary = 0;
   for (const auto& [edge, count] : directed) {
     ASSERT_EQ(count, 1) << "an edge is used twice in the same direction: inconsistent winding";
-    if (directed.count({edge.second, edge.first})) ++shared; else ++boundary;
+    if (directed.count({edge.second, edge.first}))
+      ++shared;
+    else
+      ++boundary;
   }
   EXPECT_GT(shared, 20u * boundary);  // boundaries only at the rim/lid gap, spout tip, handle and spout ends
 }
 
 // Orthographic occupancy mask of the teapot, rays along -axis_w; returns rows of 0/1.
-std::vector<std::vector<int>> occupancy(const EmbreeScene& scene, Vec3 right, Vec3 up, Vec3 toward_viewer, int n) {
+std::vector<std::vector<int>> occupancy(const EmbreeScene& scene, Vec3 right, Vec3 up, Vec3 toward_viewer,
+                                        int n) {
   std::vector<std::vector<int>> mask(n, std::vector<int>(n, 0));
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {
@@ -172,7 +176,8 @@ Components components(const std::vector<std::vector<int>>& mask, int value) {
         sum += i, ++cells;
         for (auto [dj, di] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
           const int a = j + dj, b = i + di;
-          if (a >= 0 && b >= 0 && a < n && b < n && mask[a][b] == value && !seen[a][b]) seen[a][b] = 1, q.push({a, b});
+          if (a >= 0 && b >= 0 && a < n && b < n && mask[a][b] == value && !seen[a][b])
+            seen[a][b] = 1, q.push({a, b});
         }
       }
       if (!border) out.inner_mean_column.push_back(sum / cells);
@@ -206,16 +211,18 @@ TEST(TeapotTest, SideSilhouetteIsOneShapeWhoseOnlyHoleIsInsideTheHandle) {
 
 TEST(TeapotTest, RaysAimedAtTheBodyFromAllDirectionsHitAndMostlyFromTheFront) {
   // Seen from outside, an outward-oriented surface shows its front (dot(d, n) < 0) except through
-  // openings into the inside: the rim/lid gap, the spout's mouth. We allow 1% for those.
+  // openings into the inside: the rim/lid gap, the spout's mouth. We allow 1% for those (measured:
+  // 0.13% of 200,000 such rays see the inside).
   const EmbreeScene scene = teapot_scene(12);
   std::mt19937 rng(3);
   std::normal_distribution<float> normal;
+  std::uniform_real_distribution<float> box(-0.5f, 0.5f);
   int front = 0;
   const int count = 4000;
   for (int k = 0; k < count; ++k) {
     const Vec3 d = glm::normalize(Vec3(normal(rng), normal(rng), normal(rng)));
     const Vec3 centre(0.0f, 1.2f, 0.0f);
-    const Vec3 target = centre + Vec3(normal(rng), normal(rng), normal(rng)) * 0.3f;
+    const Vec3 target = centre + Vec3(box(rng), box(rng), box(rng));  // well inside the body
     const auto hit = scene.intersect(Ray{target - 10.0f * d, d});
     ASSERT_TRUE(hit) << "ray " << k << " aimed at the body missed";
     front += glm::dot(hit->geometric_normal, d) < 0.0f;

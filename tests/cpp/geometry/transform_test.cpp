@@ -21,13 +21,15 @@ void gl_rotate_reference(double angle_degrees, double x, double y, double z, dou
 }
 
 TEST(TransformTest, RotateIsGlRotatesPublishedMatrix) {
-  const double cases[][4] = {{90, 0, 0, 1}, {-30, 1, 0, 0}, {45, 0, 2, 0}, {123.4, 1, -2, 3}, {0, 1, 1, 1}, {360, 0, 1, 0}};
+  const double cases[][4] = {{90, 0, 0, 1},     {-30, 1, 0, 0}, {45, 0, 2, 0},
+                             {123.4, 1, -2, 3}, {0, 1, 1, 1},   {360, 0, 1, 0}};
   for (const auto& k : cases) {
     double ref[3][3];
     gl_rotate_reference(k[0], k[1], k[2], k[3], ref);
     const glm::dmat4 m = rotate(k[0], DVec3(k[1], k[2], k[3]));
     for (int r = 0; r < 3; ++r) {
-      for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c][r], ref[r][c], 1e-15) << "angle " << k[0] << " row " << r << " col " << c;
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(m[c][r], ref[r][c], 1e-15) << "angle " << k[0] << " row " << r << " col " << c;
       EXPECT_EQ(m[3][r], 0.0);
       EXPECT_EQ(m[r][3], 0.0);
     }
@@ -37,9 +39,12 @@ TEST(TransformTest, RotateIsGlRotatesPublishedMatrix) {
 
 TEST(TransformTest, RotationsAreCounterClockwiseAboutTheAxis) {
   // float: products of cos(90°) ~ 6e-17 rounding; 1e-6 is many ulps of 1.
-  EXPECT_NEAR(glm::length(transform_point(rotate(90.0, Vec3(0, 0, 1)), Vec3(1, 0, 0)) - Vec3(0, 1, 0)), 0.0f, 1e-6f);
-  EXPECT_NEAR(glm::length(transform_point(rotate(90.0, Vec3(1, 0, 0)), Vec3(0, 1, 0)) - Vec3(0, 0, 1)), 0.0f, 1e-6f);
-  EXPECT_NEAR(glm::length(transform_point(rotate(90.0, Vec3(0, 1, 0)), Vec3(0, 0, 1)) - Vec3(1, 0, 0)), 0.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(transform_point(rotate(90.0, Vec3(0, 0, 1)), Vec3(1, 0, 0)) - Vec3(0, 1, 0)), 0.0f,
+              1e-6f);
+  EXPECT_NEAR(glm::length(transform_point(rotate(90.0, Vec3(1, 0, 0)), Vec3(0, 1, 0)) - Vec3(0, 0, 1)), 0.0f,
+              1e-6f);
+  EXPECT_NEAR(glm::length(transform_point(rotate(90.0, Vec3(0, 1, 0)), Vec3(0, 0, 1)) - Vec3(1, 0, 0)), 0.0f,
+              1e-6f);
 }
 
 TEST(TransformTest, TranslateRotateScaleComposeLikeTheMatrixStack) {

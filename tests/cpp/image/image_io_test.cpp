@@ -28,7 +28,8 @@ class ImageIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    m_dir = fs::temp_directory_path() / ("envmap_image_io_" + std::to_string(::getpid()) + "_" + info->name());
+    m_dir =
+        fs::temp_directory_path() / ("envmap_image_io_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(m_dir);
     fs::create_directories(m_dir);
   }
@@ -190,7 +191,8 @@ TEST_F(ImageIoTest, EightBitRoundTripWithinHalfACodeInSrgb) {
       for (std::size_t i = 0; i < image.size(); ++i) {
         const double v = std::clamp(double(image.data()[i]), 0.0, 1.0);
         const bool alpha = c == 4 && i % 4 == 3;  // linear 8-bit, not sRGB
-        const double want = alpha ? v : linear_to_srgb(v), got = alpha ? back.data()[i] : linear_to_srgb(back.data()[i]);
+        const double want = alpha ? v : linear_to_srgb(v),
+                     got = alpha ? back.data()[i] : linear_to_srgb(back.data()[i]);
         ASSERT_NEAR(got * 255.0, want * 255.0, 0.5 + 1e-4) << name << " channels " << c << " value " << i;
       }
     }
@@ -202,7 +204,7 @@ TEST_F(ImageIoTest, PngGreyAlphaKeepsStraightAlpha) {
   image.at(0, 0, 0) = 0.5f;
   image.at(0, 0, 1) = 0.25f;  // a premultiplying reader would return 0.125 colour
   image.at(1, 0, 0) = 1.0f;
-  image.at(1, 0, 1) = 0.0f;   // an unpremultiplying writer would lose this colour
+  image.at(1, 0, 1) = 0.0f;  // an unpremultiplying writer would lose this colour
   write_image(path("ga.png"), image);
   const Image back = read_image(path("ga.png"));
   EXPECT_NEAR(back.at(0, 0, 0), srgb_to_linear(std::round(linear_to_srgb(0.5) * 255) / 255), 1e-6);
@@ -254,7 +256,8 @@ TEST_F(ImageIoTest, DecodesEveryEightBitCodeWithTheSrgbCurve) {
   write_with_oiio(path("ramp.tif"), 256, 1, 1, codes, OIIO::TypeDesc::UINT8, nullptr);
   for (const char* name : {"ramp.png", "ramp.tif"}) {
     const Image back = read_image(path(name));
-    for (int k = 0; k < 256; ++k) ASSERT_NEAR(back.at(k, 0, 0), srgb_to_linear(k / 255.0), 1e-7) << name << " " << k;
+    for (int k = 0; k < 256; ++k)
+      ASSERT_NEAR(back.at(k, 0, 0), srgb_to_linear(k / 255.0), 1e-7) << name << " " << k;
   }
 }
 
@@ -267,7 +270,8 @@ TEST_F(ImageIoTest, DecodesSixteenBitFilesWithTheSrgbCurve) {
     write_with_oiio(path(name), n, 1, 1, codes, OIIO::TypeDesc::UINT16, "sRGB");
     const Image back = read_image(path(name));
     for (int k = 0; k < n; ++k) {
-      ASSERT_NEAR(back.at(k, 0, 0), srgb_to_linear(codes[std::size_t(k)] / 65535.0), 1e-7) << name << " " << k;
+      ASSERT_NEAR(back.at(k, 0, 0), srgb_to_linear(codes[std::size_t(k)] / 65535.0), 1e-7)
+          << name << " " << k;
     }
   }
 }
@@ -325,6 +329,14 @@ TEST_F(ImageIoTest, EmptyCorruptAndTruncatedFilesAreIoErrors) {
   }
 }
 
+TEST_F(ImageIoTest, AbsurdSizeInAHeaderIsAnIoErrorNotAnAllocation) {
+  // A valid Radiance header claiming 100000 x 100000 pixels (3e10 values), and no pixels.
+  write_bytes(path("huge.hdr"), "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 100000 +X 100000\n");
+  const std::string msg = message_of([&] { read_image(path("huge.hdr")); });
+  EXPECT_NE(msg.find("larger than envmap reads"), std::string::npos) << msg;
+  EXPECT_THROW(read_image(path("huge.hdr")), IoError);
+}
+
 TEST_F(ImageIoTest, UnsupportedExtensionListsTheSupportedOnes) {
   const Image image(2, 2, 3);
   for (const std::string name : {"a.gif", "a", "a.exr.bak"}) {
@@ -340,7 +352,8 @@ TEST_F(ImageIoTest, UnsupportedExtensionListsTheSupportedOnes) {
 TEST_F(ImageIoTest, ChannelCountsAndNamesTheFormatCannotHoldAreRejected) {
   const std::vector<std::pair<std::string, int>> bad{{"a.png", 5}, {"a.bmp", 2}, {"a.jpg", 4},
                                                      {"a.jpg", 2}, {"a.hdr", 4}, {"a.hdr", 2}};
-  for (const auto& [name, c] : bad) EXPECT_THROW(write_image(path(name), Image(2, 2, c)), InvalidArgument) << name << c;
+  for (const auto& [name, c] : bad)
+    EXPECT_THROW(write_image(path(name), Image(2, 2, c)), InvalidArgument) << name << c;
   EXPECT_THROW(write_image(path("n.png"), Image(2, 2, 3), {"R", "G", "B"}), InvalidArgument);
   EXPECT_THROW(write_image(path("n.exr"), Image(2, 2, 3), {"R", "G"}), InvalidArgument);
   EXPECT_THROW(write_image(path("n.exr"), Image(2, 2, 2), {"R", "R"}), InvalidArgument);

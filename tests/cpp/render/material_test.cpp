@@ -40,7 +40,8 @@ TEST(RenderMaterial, UnknownNamesListTheValidOnes) {
   EXPECT_NE(texenv.find("'replace'"), std::string::npos) << texenv;
   EXPECT_NE(texenv.find("'modulate', 'decal' or 'blend'"), std::string::npos) << texenv;
   const std::string mode = error_of([] { parse_mode("raytrace!"); });
-  EXPECT_NE(mode.find("'envmap' or 'fixed-function'"), std::string::npos) << mode;
+  EXPECT_NE(mode.find("'raytrace!'"), std::string::npos) << mode;
+  EXPECT_NE(mode.find("'envmap', 'fixed-function'"), std::string::npos) << mode;
   EXPECT_NE(error_of([] { parse_role("wall"); }).find("'environment'"), std::string::npos);
   EXPECT_NE(error_of([] { parse_aov("albedo"); }).find("'uv'"), std::string::npos);
   EXPECT_NE(error_of([] { parse_tex_gen("Sphere"); }).find("'sphere'"), std::string::npos);  // case matters

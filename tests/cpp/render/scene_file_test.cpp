@@ -106,29 +106,39 @@ std::string with_object(const std::string& object) {
 }
 
 TEST(SceneFileErrors, WrongTypeNamesTheJsonPointer) {
-  EXPECT_EQ(error_of<InvalidArgument>(with_object(R"({"type": "sphere", "radius": 1, "material": {"type": "glass", "ior": "glass"}})")),
+  EXPECT_EQ(error_of<InvalidArgument>(with_object(
+                R"({"type": "sphere", "radius": 1, "material": {"type": "glass", "ior": "glass"}})")),
             R"(scene.json: /objects/2/material/ior: expected a number > 0, got "glass")");
-  EXPECT_EQ(error_of<InvalidArgument>(with_object(R"({"type": "sphere", "radius": -1, "material": {"type": "mirror"}})")),
+  EXPECT_EQ(error_of<InvalidArgument>(
+                with_object(R"({"type": "sphere", "radius": -1, "material": {"type": "mirror"}})")),
             "scene.json: /objects/2/radius: expected a number > 0, got -1");
-  EXPECT_EQ(error_of<InvalidArgument>(with_object(R"({"type": "teapot", "level": 2.5, "material": {"type": "mirror"}})")),
+  EXPECT_EQ(error_of<InvalidArgument>(
+                with_object(R"({"type": "teapot", "level": 2.5, "material": {"type": "mirror"}})")),
             "scene.json: /objects/2/level: expected an integer in [1, 64], got 2.5");
-  EXPECT_EQ(error_of<InvalidArgument>(with_object(R"({"type": "sphere", "radius": 1, "center": [1, 2], "material": {"type": "mirror"}})")),
+  EXPECT_EQ(error_of<InvalidArgument>(with_object(
+                R"({"type": "sphere", "radius": 1, "center": [1, 2], "material": {"type": "mirror"}})")),
             "scene.json: /objects/2/center: expected an array of 3 numbers, got [1,2]");
 }
 
 TEST(SceneFileErrors, UnknownFieldSuggestsTheNearestName) {
-  const std::string message =
-      error_of<InvalidArgument>(with_object(R"({"type": "sphere", "raduis": 1, "material": {"type": "mirror"}})"));
-  EXPECT_EQ(message.rfind(R"(scene.json: /objects/2/raduis: unknown field "raduis" (did you mean 'radius'?))", 0), 0u)
+  const std::string message = error_of<InvalidArgument>(
+      with_object(R"({"type": "sphere", "raduis": 1, "material": {"type": "mirror"}})"));
+  EXPECT_EQ(
+      message.rfind(R"(scene.json: /objects/2/raduis: unknown field "raduis" (did you mean 'radius'?))", 0),
+      0u)
       << message;
   const std::string top = error_of<InvalidArgument>(
       R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]}, "environment": {"builtin": "axes"}, "objets": []})");
-  EXPECT_NE(top.find(R"(scene.json: /objets: unknown field "objets" (did you mean 'objects'?))"), std::string::npos) << top;
+  EXPECT_NE(top.find(R"(scene.json: /objets: unknown field "objets" (did you mean 'objects'?))"),
+            std::string::npos)
+      << top;
 }
 
 TEST(SceneFileErrors, UnknownNameSuggestsTheNearestOne) {
-  EXPECT_EQ(error_of<InvalidArgument>(with_object(R"({"type": "sphere", "radius": 1, "material": {"type": "mirorr"}})")),
-            R"(scene.json: /objects/2/material/type: expected one of "mirror", "glass", "phong", "diffuse", "emissive", got "mirorr" (did you mean 'mirror'?))");
+  EXPECT_EQ(
+      error_of<InvalidArgument>(
+          with_object(R"({"type": "sphere", "radius": 1, "material": {"type": "mirorr"}})")),
+      R"(scene.json: /objects/2/material/type: expected one of "mirror", "glass", "phong", "diffuse", "emissive", got "mirorr" (did you mean 'mirror'?))");
 }
 
 TEST(SceneFileErrors, MissingRequiredField) {
@@ -146,8 +156,7 @@ TEST(SceneFileErrors, LibraryValidationIsLabelledWithThePointer) {
 }
 
 TEST(SceneFileErrors, MissingFilesAreFileNotFound) {
-  const std::string message =
-      error_of<FileNotFound>(R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+  const std::string message = error_of<FileNotFound>(R"({"camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
                                  "environment": {"file": "no_such_map.exr"}, "objects": []})");
   EXPECT_EQ(message.rfind("scene.json: /environment/file: file not found: ", 0), 0u) << message;
   EXPECT_NE(message.find("no_such_map.exr"), std::string::npos) << message;
@@ -167,8 +176,9 @@ TEST(SceneFile, SaveWritesAFileThatLoadsBack) {
   const SceneFile second = load_scene((dir / "saved.json").string());
   EXPECT_EQ(save_text(first), save_text(second));
   EXPECT_FALSE(fs::exists(dir / "saved.json.tmp"));
-  EXPECT_THROW(save_scene((dir / "missing_folder" / "x.json").string(), first.scene, first.camera, first.options),
-               IoError);
+  EXPECT_THROW(
+      save_scene((dir / "missing_folder" / "x.json").string(), first.scene, first.camera, first.options),
+      IoError);
   fs::remove_all(dir);
 }
 

@@ -1,0 +1,127 @@
+// Bindings of render/probe.h, render/capture.h and the path labels of render/path_label.h
+// (the C++ side of python/envmap/probe.py).
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+
+#include "bindings.h"
+#include "envmap/core/error.h"
+#include "envmap/render/capture.h"
+#include "envmap/render/path_label.h"
+#include "envmap/render/probe.h"
+#include "job.h"
+#include "numpy_convert.h"
+
+namespace py = pybind11;
+
+namespace envmap::bindings {
+namespace {
+
+// Three numbers (any sequence or array); finiteness is the C++ constructors' to check, so that
+// their messages name the field.
+Vec3 three(const py::handle& value, const char* what) {
+  py::array_t<double, py::array::c_style | py::array::forcecast> a;
+  try {
+    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  } catch (const py::error_already_set&) {
+  }
+  if (!a || a.ndim() != 1 || a.size() != 3) {
+    throw InvalidArgument(concat(what, ": expected 3 numbers, got ", std::string(py::repr(value))));
+  }
+  return Vec3(float(a.at(0)), float(a.at(1)), float(a.at(2)));
+}
+
+py::tuple tuple3(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
+
+py::array lookup_directions(const Probe& probe, const py::array& points, const py::array& dirs) {
+  auto p = vec3_array<float>(points, "points");
+  auto d = vec3_array<float>(dirs, "dirs");
+  if (p.ndim() != d.ndim() || !std::equal(p.shape(), p.shape() + p.ndim(), d.shape())) {
+    throw InvalidArgument("points and dirs must have the same shape (..., 3)");
+  }
+  py::array_t<float> out(shape_with_last(p, 3));
+  const float* pp = p.data();
+  const float* pd = d.data();
+  float* po = out.mutable_data();
+  const py::ssize_t n = p.size() / 3;
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const Vec3 r = probe.lookup_direction(Vec3(pp[3 * k], pp[3 * k + 1], pp[3 * k + 2]),
+                                            Vec3(pd[3 * k], pd[3 * k + 1], pd[3 * k + 2]));
+      po[3 * k] = r.x;
+      po[3 * k + 1] = r.y;
+      po[3 * k + 2] = r.z;
+    }
+  }
+  return std::move(out);
+}
+
+}  // namespace
+
+void bind_probe(py::module_& m) {
+  py::tuple labels(kLabelCount);
+  for (int k = 0; k < kLabelCount; ++k) labels[std::size_t(k)] = label_name(Label(k));
+  m.attr("LABELS") = labels;
+
+  py::class_<Probe, std::shared_ptr<Probe>>(m, "Probe", "A captured map, its capture point and parallax proxy.")
+      .def_static(
+          "none",
+          [](std::shared_ptr<EnvironmentMap> map, const py::object& at) {
+            return std::make_shared<Probe>(std::move(map), three(at, "at"));
+          },
+          py::arg("map"), py::arg("at"))
+      .def_static(
+          "box",
+          [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& lo, const py::object& hi) {
+            return std::make_shared<Probe>(std::move(map), three(at, "at"),
+                                           BoxProxy{three(lo, "proxy min"), three(hi, "proxy max")});
+          },
+          py::arg("map"), py::arg("at"), py::arg("min"), py::arg("max"))
+      .def_static(
+          "sphere",
+          [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& center, double radius) {
+            return std::make_shared<Probe>(std::move(map), three(at, "at"),
+                                           SphereProxy{three(center, "proxy center"), float(radius)});
+          },
+          py::arg("map"), py::arg("at"), py::arg("center"), py::arg("radius"))
+      .def_property_readonly("map", [](const Probe& p) { return std::const_pointer_cast<EnvironmentMap>(p.map()); })
+      .def_property_readonly("at", [](const Probe& p) { return tuple3(p.at()); })
+      .def_property_readonly("parallax", [](const Probe& p) { return parallax_name(p.parallax()); })
+      .def_property_readonly("proxy",
+                             [](const Probe& p) -> py::object {
+                               switch (p.parallax()) {
+                                 case Parallax::Box:
+                                   return py::make_tuple(tuple3(p.box().min), tuple3(p.box().max));
+                                 case Parallax::Sphere:
+                                   return py::make_tuple(tuple3(p.sphere().center), p.sphere().radius);
+                                 default:
+                                   return py::none();
+                               }
+                             })
+      .def("lookup_direction", &lookup_directions, py::arg("points"), py::arg("dirs"),
+           "(..., 3) points and directions -> (..., 3) float32 (unnormalised) lookup directions.");
+
+  m.def(
+      "capture",
+      [](const Scene& scene, const py::object& at, int size, bool exclude_objects, const std::string& filter,
+         int max_depth, int spp, int threads, const py::object& progress) {
+        RenderOptions options;
+        options.mode = Mode::Raytrace;
+        options.filter = parse_filter(filter);
+        options.max_depth = max_depth;
+        options.spp = spp;
+        options.threads = threads;
+        const Vec3 point = three(at, "at");
+        validate(options);
+        return run_job([&](Progress& p) { return capture(scene, point, size, exclude_objects, options, &p); },
+                       progress);
+      },
+      py::arg("scene"), py::arg("at"), py::arg("size"), py::arg("exclude_objects") = true,
+      py::arg("filter") = "bilinear", py::arg("max_depth") = 8, py::arg("spp") = 1, py::arg("threads") = 0,
+      py::arg("progress") = py::none(), "A size x size x 6 cube map of the scene raytraced from `at`.");
+}
+
+}  // namespace envmap::bindings

@@ -1,0 +1,70 @@
+#pragma once
+/// Path labels and flags (DESIGN.md §4 mode 4): which assumption of environment mapping the
+/// true (raytraced) light path of a pixel breaks. The raytrace renderer classifies every path
+/// as it traces it; they come out as the `label` and `flags` AOVs of a raytrace render
+/// (options.h), always of the pixel-centre ray (deterministic, whatever spp).
+///
+/// CLASSIFICATION RULES. Let A be the object the primary ray hits first.
+///   - The primary ray hits no role=object geometry (it misses, or hits environment geometry
+///     first): BACKGROUND, flags 0.
+///   - A is not specular (Diffuse, Phong, Emissive): AGREE, flags 0 — both modes shade it
+///     directly. (The raytrace mode casts a shadow ray the envmap mode does not; that
+///     difference is not labelled.)
+///   - A is a Mirror or Glass: the path is followed through every branch. Each later hit of a
+///     branch is an EVENT, classified by where the ray travels before the hit:
+///       outside every object (A's reflected branch, or any ray after it left a glass):
+///         hits the object it leaves (for the first bounce: A) -> SELF, another role=object
+///         object -> INTER (so A -> B -> A is INTER twice), environment geometry ->
+///         PARALLAX; nothing -> no event (the ray escapes to the map; for A's first
+///         reflection this is exactly what environment mapping assumes: AGREE);
+///       inside a glass object G (transmitted through G's surface):
+///         reaches G's surface again -> REFRACTION (the second interface the map ignores),
+///         and if that interface totally reflects -> TIR as well (the event's code is then
+///         TIR); hits another role=object object -> INTER, environment geometry -> PARALLAX.
+///     A branch whose ray reaches the max_depth-th interaction's successor — it is
+///     intersected, and it HITS something, but may not interact any more — is cut by max_depth:
+///     the hit's event as above, then DEPTH; it reads the environment map in its direction.
+///     (A cut ray that would escape anyway is not a DEPTH event: reading the map there is exact.)
+///     Branches of weight < 1e-3 (max RGB component of the product of tints and Fresnel
+///     factors) are not traced, read the map, and take part in no classification.
+///   - LABEL: the code of the first event along the DOMINANT branch (at each glass split the
+///     child of larger weight, ties to the reflected one), AGREE if it has none.
+///   - FLAGS: bit (1 << code) of every event on every branch of weight >= 1e-3, at any depth
+///     (so light that leaves a glass sphere and then hits a wall sets REFRACTION | PARALLAX).
+///     Only the bits of SELF..DEPTH are ever set; BACKGROUND and AGREE pixels have flags 0.
+/// TIR is only an event at an interface left from the inside; TIR at the primary hit (glass of
+/// ior < 1 seen from outside) is what the envmap mode does too (all reflected).
+
+#include <cstdint>
+#include <string>
+
+namespace envmap {
+
+/// The codes of DESIGN.md §4 mode 4 (stable: files and Python use the numbers).
+enum class Label : std::uint8_t {
+  Background = 0,  ///< no role=object geometry hit by the primary ray
+  Agree = 1,       ///< the true path escapes to the map after the same first bounce
+  Self = 2,        ///< a secondary ray hits the same object (self-reflection / occlusion)
+  Inter = 3,       ///< it hits another object
+  Parallax = 4,    ///< it hits local environment geometry (the map is not at infinity)
+  Refraction = 5,  ///< a transmitted ray meets a second interface
+  Tir = 6,         ///< total internal reflection at a second interface
+  Depth = 7,       ///< the true path was cut by max_depth
+};
+constexpr int kLabelCount = 8;
+
+/// The flag bit of a label: 1 << code.
+constexpr std::uint32_t label_bit(Label label) { return 1u << unsigned(label); }
+
+/// "background" | "agree" | "self" | "inter" | "parallax" | "refraction" | "tir" | "depth".
+const char* label_name(Label label);
+/// The inverse of label_name; throws InvalidArgument listing the names otherwise.
+Label parse_label(const std::string& name);
+
+/// The classification of one pixel's true path.
+struct PathLabel {
+  Label label = Label::Background;
+  std::uint32_t flags = 0;  ///< OR of label_bit() of every event (see the rules above)
+};
+
+}  // namespace envmap

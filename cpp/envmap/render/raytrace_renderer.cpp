@@ -1,0 +1,268 @@
+#include "envmap/render/raytrace_renderer.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "envmap/core/transform.h"
+#include "envmap/material/optics.h"
+#include "envmap/render/lighting.h"
+#include "envmap/render/surface.h"
+#include "envmap/render/texturing.h"
+
+namespace envmap {
+namespace {
+
+constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
+
+float max_component(const Color& c) { return std::max({c.r, c.g, c.b}); }
+
+bool is_specular(const Material& m) { return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m); }
+
+// The offset of a secondary ray's origin from the hit point p (see the header): float hit points
+// carry an error of a few ulps of the largest of |p|, the distance travelled and the origin.
+float ray_offset(const Vec3& p, const Ray& ray, float t) {
+  const Vec3 a = glm::abs(p), o = glm::abs(ray.origin);
+  const float scale = std::max({1.0f, a.x, a.y, a.z, o.x, o.y, o.z, t});
+  return kRayOffset * scale;
+}
+
+// Accumulates the classification of one path (path_label.h's rules).
+struct Classifier {
+  PathLabel result;
+  void event(Label code, bool dominant) {
+    result.flags |= label_bit(code);
+    if (code == Label::Tir) result.flags |= label_bit(Label::Refraction);
+    if (dominant && result.label == Label::Agree) result.label = code;
+  }
+};
+
+}  // namespace
+
+// One pending ray of a path. `width` is the ray cone's width at the origin, `spread` its angle.
+struct RaytraceRenderer::Frame {
+  Ray ray;
+  Color weight{1.0f};
+  float width = 0.0f;
+  float spread = 0.0f;
+  std::uint32_t inside = kOutside;  // the glass object the ray travels in
+  std::uint32_t from = kOutside;    // the object the ray leaves
+  int depth = 0;                    // interactions before this ray
+  bool dominant = true;
+};
+
+RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
+    : RaytraceRenderer(scene, options, camera.pixel_spread_angle(), false) {
+  m_eye_from_world = camera.eye_from_world();
+}
+
+RaytraceRenderer::RaytraceRenderer(const Scene& scene, const RenderOptions& options, float primary_spread,
+                                   bool exclude_objects)
+    : m_scene(scene), m_options(options), m_spread(primary_spread) {
+  validate(options);
+  if (!exclude_objects && !scene.objects().empty()) {
+    m_accel = &scene.embree_scene(false);
+    return;
+  }
+  // An Embree scene of the visible objects only (possibly none), with its id table.
+  m_own_accel = std::make_unique<EmbreeScene>();
+  for (const SceneObject& object : scene.objects()) {
+    if (exclude_objects && object.role == Role::Object) continue;
+    if (object.is_sphere) {
+      m_own_accel->add_sphere(object.center, object.radius);
+    } else {
+      m_own_accel->add_mesh(object.mesh);
+    }
+    m_object_of_geometry.push_back(object.id);
+  }
+  m_own_accel->commit();
+  m_accel = m_own_accel.get();
+}
+
+RaytraceRenderer::~RaytraceRenderer() = default;
+
+std::optional<Hit> RaytraceRenderer::intersect(const Ray& ray) const { return m_accel->intersect(ray); }
+
+Color RaytraceRenderer::environment(const Vec3& direction, float cone_angle) const {
+  return m_scene.environment()->sample(direction, m_options.filter, cone_angle);
+}
+
+ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& hit) const {
+  ShadedSample out;
+  const TracedPath path = trace_from(ray, hit, m_spread, &out);
+  out.color = path.color;
+  out.label = std::uint8_t(path.label.label);
+  out.flags = path.label.flags;
+  return out;
+}
+
+TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle) const {
+  return trace_from(ray, intersect(ray), spread_angle, nullptr);
+}
+
+TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
+                                        float spread, ShadedSample* primary) const {
+  TracedPath out;
+  const auto& objects = m_scene.objects();
+  const int max_depth = m_options.max_depth;
+  // A stack of at most one pending sibling per depth plus the current ray (binary splits).
+  std::array<Frame, kMaxRaytraceDepth + 2> stack;
+  int top = 0;
+  Frame first;
+  first.ray = primary_ray;
+  first.spread = spread;
+  stack[top++] = first;
+
+  Classifier classifier;
+  bool classify = false;
+
+  // A child ray: traced later, or, below the weight threshold, the map now.
+  auto push = [&](const Frame& child) {
+    if (max_component(child.weight) < kMinBranchWeight) {
+      out.color += child.weight * environment(child.ray.direction, child.spread);
+    } else {
+      stack[top++] = child;
+    }
+  };
+
+  while (top > 0) {
+    const Frame f = stack[--top];
+    const Vec3& d = f.ray.direction;
+    // A ray past the last interaction is intersected only to classify what it misses.
+    if (f.depth == max_depth && !classify) {
+      out.color += f.weight * environment(d, f.spread);
+      continue;
+    }
+    const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
+    if (!hit) {
+      out.color += f.weight * environment(d, f.spread);
+      if (f.depth == 0 && primary) primary->direction = d;
+      continue;
+    }
+    const std::uint32_t id = m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];
+    const SceneObject& object = objects[id];
+    Color weight = f.weight;  // Beer-Lambert along a segment inside glass
+    if (const auto* medium = f.inside != kOutside ? std::get_if<Glass>(&objects[f.inside].material) : nullptr) {
+      if (medium->absorption != Color(0.0f)) weight *= glm::exp(-medium->absorption * hit->t);
+    }
+
+    Label event = Label::Agree;  // Agree = no event
+    if (f.depth == 0) {
+      classify = object.role == Role::Object && is_specular(object.material);
+      classifier.result.label = object.role == Role::Object ? Label::Agree : Label::Background;
+    } else if (classify) {
+      const bool is_object = object.role == Role::Object;
+      if (f.inside != kOutside) {
+        event = id == f.inside ? Label::Refraction : is_object ? Label::Inter : Label::Parallax;
+      } else {
+        event = id == f.from ? Label::Self : is_object ? Label::Inter : Label::Parallax;
+      }
+    }
+    if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
+      if (event != Label::Agree) classifier.event(event, f.dominant);
+      classifier.event(Label::Depth, f.dominant);
+      out.color += weight * environment(d, f.spread);
+      continue;
+    }
+
+    const SurfacePoint sp = surface_point(object, f.ray, *hit, true);
+    const Vec3& n = sp.normal;
+    const float width = f.width + f.spread * hit->t;
+    const Vec3 facing_ng = glm::dot(hit->geometric_normal, d) < 0.0f ? hit->geometric_normal : -hit->geometric_normal;
+    const float offset = ray_offset(sp.position, f.ray, hit->t);
+    if (f.depth == 0 && primary) {
+      primary->depth = hit->t;
+      primary->position = sp.position;
+      primary->normal = n;
+      primary->object_id = float(id);
+    }
+    auto child = [&](const Vec3& direction, const Color& child_weight, float spread, bool same_side) {
+      Frame c;
+      c.ray.origin = sp.position + (same_side ? offset : -offset) * facing_ng;
+      c.ray.direction = direction;
+      c.weight = child_weight;
+      c.width = width;
+      c.spread = spread;
+      c.inside = f.inside;
+      c.from = id;
+      c.depth = f.depth + 1;
+      c.dominant = f.dominant;
+      return c;
+    };
+
+    if (const auto* mirror = std::get_if<Mirror>(&object.material)) {
+      const Vec3 r = reflect(d, n);
+      if (f.depth == 0 && primary) primary->direction = r;
+      if (event != Label::Agree) classifier.event(event, f.dominant);
+      push(child(r, weight * mirror->tint, f.spread + 2.0f * sp.curvature * width, true));
+    } else if (const auto* glass = std::get_if<Glass>(&object.material)) {
+      const float n1 = sp.front_face ? 1.0f : glass->ior, n2 = sp.front_face ? glass->ior : 1.0f;
+      const float cos_i = std::clamp(-glm::dot(n, d), 0.0f, 1.0f);
+      const Vec3 r = reflect(d, n);
+      const Refraction<float> t = refract(d, n, n1 / n2);
+      if (f.depth == 0 && primary) primary->direction = t.tir ? r : t.direction;
+      // TIR leaving the glass the ray travels in: the second interface totally reflects.
+      if (event == Label::Refraction && t.tir) event = Label::Tir;
+      if (event != Label::Agree) classifier.event(event, f.dominant);
+      const float fr = t.tir ? 1.0f : fresnel(cos_i, n1, n2);
+      Frame reflected = child(r, weight * fr, f.spread + 2.0f * sp.curvature * width, true);
+      if (t.tir) {
+        push(reflected);
+      } else {
+        Frame transmitted = child(t.direction, weight * (1.0f - fr) * (sp.front_face ? glass->tint : Color(1.0f)),
+                                  f.spread + std::abs(1.0f - n1 / n2) * sp.curvature * width, false);
+        transmitted.inside = sp.front_face ? id : kOutside;
+        const bool reflected_dominant = max_component(reflected.weight) >= max_component(transmitted.weight);
+        reflected.dominant = f.dominant && reflected_dominant;
+        transmitted.dominant = f.dominant && !reflected_dominant;
+        push(transmitted);
+        push(reflected);
+      }
+    } else {
+      if (event != Label::Agree) classifier.event(event, f.dominant);
+      Color c(0.0f);
+      if (const auto* emissive = std::get_if<Emissive>(&object.material)) {
+        c = emissive->color;
+      } else {
+        const auto* phong = std::get_if<Phong>(&object.material);
+        const auto* diffuse = std::get_if<Diffuse>(&object.material);
+        const LitSurface surface = phong ? LitSurface{phong->color, phong->specular, phong->shininess}
+                                         : LitSurface{diffuse->color, Color(0.0f), 0.0f};
+        const Light& light = m_scene.light();
+        // The shadow ray: only where the light is in front of the surface (else only ambient anyway).
+        const Vec3 to_light = light.position - sp.position;
+        const float distance = glm::length(to_light);
+        bool lit = distance > 0.0f && glm::dot(n, to_light) > 0.0f;
+        if (lit) {
+          Ray shadow;
+          shadow.origin = sp.position + offset * facing_ng;
+          shadow.direction = to_light / distance;
+          shadow.t_max = distance - offset;
+          lit = !m_accel->occluded(shadow);
+        }
+        c = lit ? fixed_function_lighting(surface, light, light.position, sp.position, n, -d)
+                : surface.ambient_diffuse * light.ambient;
+        if (phong && phong->texgen == TexGen::Reflection) {
+          const Vec3 r = reflect(d, n);
+          if (f.depth == 0 && primary) primary->direction = r;
+          const Color env = environment(r, f.spread + 2.0f * sp.curvature * width);
+          c = apply_tex_env(phong->texenv, c, Vec4(env, 1.0f), phong->blend_color);
+        } else if (phong && phong->texture) {
+          const bool sphere = phong->texgen == TexGen::Sphere;
+          const Vec2 uv =
+              sphere ? sphere_map_texgen(transform_point(m_eye_from_world, sp.position), Mat3(m_eye_from_world) * n)
+                     : surface_uv(object, phong->mapping, sp.object_position, sp.object_normal, sp.mesh_uv);
+          if (f.depth == 0 && primary) primary->uv = uv;
+          c = apply_tex_env(phong->texenv, c, sample_texture(*phong->texture, uv, !sphere), phong->blend_color);
+        }
+      }
+      out.color += weight * c;
+    }
+  }
+  out.label = classifier.result;
+  if (!classify) out.label.flags = 0;
+  return out;
+}
+
+}  // namespace envmap

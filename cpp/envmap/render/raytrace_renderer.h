@@ -1,0 +1,106 @@
+#pragma once
+/// True multi-bounce (Whitted) ray tracing, DESIGN.md §4 mode 3, with the path classification
+/// of path_label.h.
+///
+/// What a path does at a hit, by material (`weight` = product of tints and Fresnel factors so
+/// far, RGB; the ray's radiance is added to the pixel times its weight):
+///   - Mirror: continues along reflect(d, n), weight *= tint.
+///   - Glass: eta = 1/ior entering (front face), ior leaving, the normal turned to face the ray;
+///     splits into the reflected branch (weight *= F, the exact unpolarised Fresnel reflectance)
+///     and the transmitted one (weight *= 1 - F, and *= tint when ENTERING the glass: tint is
+///     the transmittance of one passage through it, so a ray through a sphere is tinted once,
+///     as in the envmap mode). Under total internal reflection everything is reflected.
+///     Inside, weight *= exp(-absorption * length) per segment (Beer-Lambert; Glass::absorption)
+///     that ends at a hit (a ray leaving an open mesh through nothing is not attenuated).
+///   - Emissive: its colour. Diffuse and Phong: the fixed-function lighting of lighting.h with
+///     the scene's Light (ambient always; diffuse and specular only if a shadow ray from the
+///     point to the light is unoccluded), textured as in the envmap mode (surface mappings;
+///     texgen Sphere with the camera's eye space; texgen Reflection reads the environment map,
+///     it being a texture lookup, not a ray). The path ends there.
+///   - Nothing hit: the environment map in the ray's direction.
+/// A branch of weight < kMinBranchWeight (max RGB component) is not traced: it reads the map
+/// in its direction. A path has at most max_depth interactions (the primary hit is the first);
+/// the ray after the last one is still intersected, for the DEPTH classification, and reads
+/// the map in its direction. So a white furnace (Mirror/Glass of tint 1 in a uniform map of
+/// radiance 1) renders exactly 1 (up to float rounding of F + (1 - F)).
+///
+/// Sampling and filtering are the envmap mode's: the same primary rays (render.cpp's tile loop
+/// with Camera::sample_offset) and every map lookup through options.filter with the ray-cone
+/// spread of envmap_renderer.h, carried along each branch (reflection adds 2 k w, refraction
+/// |1 - eta| k w at each interface), so a comparison measures the approximation, not aliasing.
+///
+/// Self-intersection: a secondary ray starts at the hit point moved along the geometric normal
+/// (to the side the ray leaves into) by kRayOffset * max(1, |p|_inf, t), |p|_inf the hit
+/// point's largest coordinate and t the distance it was reached at: float hit points are
+/// accurate to a few 1e-7 of these.
+///
+/// The tracer is iterative over a fixed-size stack (max_depth <= kMaxRaytraceDepth), no heap
+/// allocation per ray. Thread-safe and deterministic.
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "envmap/accel/embree_scene.h"
+#include "envmap/render/camera.h"
+#include "envmap/render/options.h"
+#include "envmap/render/path_label.h"
+#include "envmap/render/scene.h"
+#include "envmap/render/shaded_sample.h"
+
+namespace envmap {
+
+/// Branches of smaller weight (max RGB component) end by reading the map.
+constexpr float kMinBranchWeight = 1e-3f;
+/// Relative origin offset of secondary rays (see the top of the file).
+constexpr float kRayOffset = 1e-4f;
+
+/// The radiance and classification of one traced ray.
+struct TracedPath {
+  Color color{0.0f};
+  PathLabel label;
+};
+
+class RaytraceRenderer {
+ public:
+  /// For render(): primary rays from `camera` (its pixel spread angle starts the ray cones,
+  /// its eye space drives texgen Sphere). Keeps references to its arguments, which must
+  /// outlive it; builds the scene's exact Embree scene if needed. options.max_depth is used.
+  RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options);
+  /// For capture and other tracers with no camera: `primary_spread` is the cone spread angle
+  /// (radians) of the primary rays given to trace(); texgen Sphere uses the identity view.
+  /// With `exclude_objects`, role=object geometry is invisible (the rays see only the
+  /// environment geometry, for probe capture). Works for a scene with no (visible) objects.
+  RaytraceRenderer(const Scene& scene, const RenderOptions& options, float primary_spread, bool exclude_objects);
+  ~RaytraceRenderer();
+  RaytraceRenderer(const RaytraceRenderer&) = delete;
+  RaytraceRenderer& operator=(const RaytraceRenderer&) = delete;
+
+  /// The Embree scene primary rays are intersected with (the tile loop uses it).
+  const EmbreeScene& accel() const { return *m_accel; }
+  /// Shades one primary ray given its closest hit in accel() (nullopt = miss): the colour,
+  /// the AOVs of the primary hit as the envmap mode (direction: the first reflected direction
+  /// for Mirror, the transmitted one for Glass, the reflected one under TIR) and label/flags.
+  /// Thread-safe, no allocation.
+  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit) const;
+  /// Traces a ray from scratch (intersects it first) whose cone starts with `spread_angle`
+  /// (radians; width 0 at the origin). Thread-safe, no allocation.
+  TracedPath trace(const Ray& ray, float spread_angle) const;
+
+ private:
+  struct Frame;
+  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary) const;
+  std::optional<Hit> intersect(const Ray& ray) const;
+  Color environment(const Vec3& direction, float cone_angle) const;
+
+  const Scene& m_scene;
+  const RenderOptions& m_options;
+  Mat4 m_eye_from_world{1.0f};
+  float m_spread;
+  std::unique_ptr<EmbreeScene> m_own_accel;  // exclude_objects / empty scenes
+  std::vector<std::uint32_t> m_object_of_geometry;  // Embree id -> object id (empty: the same)
+  const EmbreeScene* m_accel = nullptr;
+};
+
+}  // namespace envmap

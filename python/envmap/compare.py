@@ -1,0 +1,233 @@
+"""Where and why environment mapping departs from ray tracing, pixel by pixel (DESIGN.md §4.4).
+
+:func:`compare` renders the same pixels twice, in ``envmap`` mode (classic environment mapping)
+and in ``raytrace`` mode (true multi-bounce ray tracing), with the same samples per pixel and
+the same environment filter in both, so the difference measures the approximation, not
+aliasing. Per pixel it reports:
+
+- ``error``: the mean over R, G, B of ``|envmap - raytrace|`` (linear radiance);
+- ``label``: the first assumption of environment mapping the true path breaks (:class:`Label`);
+- ``flags``: a bit mask, bit ``1 << label``, of every assumption broken anywhere along the true
+  path (branches of weight below 1e-3 ignored);
+
+and, per label, the pixel count, the fraction of object pixels (labels other than
+``BACKGROUND``; 0 for ``BACKGROUND`` itself), and the mean and max error (0 for no pixels).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable
+from dataclasses import dataclass
+from enum import IntEnum
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from envmap import _core
+from envmap.errors import EnvmapIOError, InvalidInputError
+from envmap.probe import Probe
+from envmap.scene import Camera, Scene
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+
+__all__ = ["LABEL_MEANINGS", "STAT_FIELDS", "Comparison", "Label", "compare"]
+
+
+class Label(IntEnum):
+    """Per-pixel label codes: the first assumption of environment mapping the true path breaks."""
+
+    BACKGROUND = 0
+    AGREE = 1
+    SELF = 2
+    INTER = 3
+    PARALLAX = 4
+    REFRACTION = 5
+    TIR = 6
+    DEPTH = 7
+
+    @property
+    def bit(self) -> int:
+        """This label's bit in ``Comparison.flags``."""
+        return 1 << int(self)
+
+
+LABEL_MEANINGS: dict[Label, str] = {
+    Label.BACKGROUND: "no object hit",
+    Label.AGREE: "the true path escapes to the map after the same first bounce: "
+    "differences are filtering only",
+    Label.SELF: "the secondary ray hits the same object (self-reflection, self-occlusion)",
+    Label.INTER: "the secondary ray hits another object",
+    Label.PARALLAX: "the secondary ray hits local environment geometry: the map is not "
+    "infinitely far",
+    Label.REFRACTION: "the transmitted ray meets a second interface the map ignores",
+    Label.TIR: "total internal reflection inside the object",
+    Label.DEPTH: "the true path was cut by max_depth",
+}
+"""What each label means (DESIGN.md §4)."""
+
+STAT_FIELDS = ("pixels", "fraction", "mean_error", "max_error")
+"""The per-label statistics, in table order."""
+
+ERROR_PNG_NOTE = (
+    "error.png: mean |envmap - raytrace| over RGB (linear), log scale 1e-4 (and below, "
+    "including 0: darkest) to 1 (and above: brightest), matplotlib 'inferno'"
+)
+
+
+@dataclass(frozen=True, eq=False)
+class Comparison:
+    """The result of :func:`compare`.
+
+    Attributes:
+        envmap: H x W x 3 float32, the ``envmap``-mode render (linear RGB).
+        raytrace: H x W x 3 float32, the ``raytrace``-mode render.
+        error: H x W float32, mean absolute RGB difference.
+        labels: H x W uint8, :class:`Label` codes.
+        flags: H x W uint32, bit masks ``sum(1 << label)`` of every broken assumption.
+        stats: label name -> {"pixels": int, "fraction": float, "mean_error": float,
+            "max_error": float}, for every label in code order.
+    """
+
+    envmap: np.ndarray
+    raytrace: np.ndarray
+    error: np.ndarray
+    labels: np.ndarray
+    flags: np.ndarray
+    stats: dict[str, dict[str, Any]]
+
+    @property
+    def object_pixels(self) -> int:
+        """Pixels whose label is not BACKGROUND."""
+        return int(np.count_nonzero(self.labels != Label.BACKGROUND))
+
+    def table(self) -> str:
+        """The stats as a text table (labels with no pixels left out)."""
+        lines = [f"{'label':<12}{'pixels':>10}{'of object':>11}{'mean error':>13}{'max error':>12}"]
+        for name, s in self.stats.items():
+            if s["pixels"]:
+                lines.append(
+                    f"{name:<12}{s['pixels']:>10d}{100 * s['fraction']:>10.2f}%"
+                    f"{s['mean_error']:>13.4g}{s['max_error']:>12.4g}"
+                )
+        return "\n".join(lines)
+
+    def figure(self, title: str | None = None, exposure: float = 1.0) -> Figure:
+        """A matplotlib figure (Agg, no display): both renders tone-mapped alike, the error
+        heat map with its colour bar, the label map with a legend, the stats table."""
+        from envmap.plot import report_figure
+
+        return report_figure(
+            self.envmap,
+            self.raytrace,
+            self.error,
+            self.labels,
+            self.stats,
+            tuple(label.name for label in Label),
+            title=title,
+            exposure=exposure,
+        )
+
+    def save(self, folder: str | os.PathLike[str], title: str | None = None) -> list[Path]:
+        """Writes into ``folder`` (created if needed) ``envmap.exr``, ``raytrace.exr`` (linear),
+        ``envmap.png``, ``raytrace.png`` (sRGB, clipped), ``error.png`` (the heat map of
+        :mod:`envmap.plot`), ``labels.png`` (:data:`envmap.plot.LABEL_COLORS`), ``stats.json``
+        and ``report.png`` (:meth:`figure`). Each file is written whole or not at all.
+        Returns the paths written."""
+        from envmap.imageio import imwrite
+        from envmap.plot import error_colors, label_colors, srgb_decode
+
+        out = Path(folder)
+        try:
+            out.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise EnvmapIOError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+        paths = [out / n for n in ("envmap.exr", "raytrace.exr", "envmap.png", "raytrace.png")]
+        for path, image in zip(paths, (self.envmap, self.raytrace) * 2):
+            imwrite(path, image)
+        # The PNG writer sRGB-encodes linear values: hand it the decoded display colours, so
+        # the file holds exactly the documented 8-bit colours.
+        for name, colors in (("error.png", error_colors(self.error)),
+                             ("labels.png", label_colors(self.labels))):  # fmt: skip
+            imwrite(out / name, srgb_decode(colors).astype(np.float32))
+            paths.append(out / name)
+        stats = {
+            "labels": {label.name: int(label) for label in Label},
+            "object_pixels": self.object_pixels,
+            "stats": self.stats,
+            "error_png": ERROR_PNG_NOTE,
+        }
+        paths.append(_write_atomic(out / "stats.json", json.dumps(stats, indent=2) + "\n"))
+        figure = self.figure(title=title)
+        paths.append(_write_atomic(out / "report.png", figure, dpi=100))
+        return paths
+
+
+def _write_atomic(path: Path, content: Any, dpi: int = 100) -> Path:
+    """Writes text or a matplotlib figure to a temporary file renamed over ``path``."""
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    try:
+        if isinstance(content, str):
+            tmp.write_text(content, encoding="utf-8")
+        else:
+            content.savefig(tmp, dpi=dpi, format=path.suffix.lstrip("."))
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise EnvmapIOError(f"{path}: cannot write: {exc.strerror}") from None
+    return path
+
+
+def _int(value: object, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise InvalidInputError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
+
+
+def compare(
+    scene: Scene,
+    camera: Camera,
+    max_depth: int = 8,
+    probe: Probe | None = None,
+    *,
+    filter: str = "bilinear",
+    spp: int = 1,
+    threads: int = 0,
+    progress: Callable[[float], object] | None = None,
+) -> Comparison:
+    """Renders ``scene`` in ``envmap`` and ``raytrace`` mode with the same ``filter`` and ``spp``
+    and compares them pixel by pixel (see the module docstring).
+
+    Args:
+        max_depth: bounces of the ray tracer, 1..64; a path cut there reads the map.
+        probe: an :class:`envmap.Probe` the ``envmap`` mode looks up instead of the scene's
+            environment (with its parallax correction); None: the scene's environment.
+        filter, spp, threads: as :func:`envmap.render`, shared by both renders.
+        progress: called with the fraction done of both renders together.
+
+    Raises:
+        InvalidInputError: bad options or an empty scene.
+        KeyboardInterrupt: Ctrl-C (both renders stop within a fraction of a second).
+    """
+    if not isinstance(scene, Scene):
+        raise InvalidInputError(f"scene: expected an envmap.Scene, got {type(scene).__name__}")
+    if not isinstance(camera, _core.Camera):
+        raise InvalidInputError(f"camera: expected an envmap.Camera, got {type(camera).__name__}")
+    if progress is not None and not callable(progress):
+        raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
+    if probe is not None and not isinstance(probe, Probe):
+        raise InvalidInputError(f"probe: expected an envmap.Probe or None, got {type(probe).__name__}")
+    result = _core.compare(
+        scene._scene,
+        camera,
+        filter=filter,
+        spp=_int(spp, "spp"),
+        threads=_int(threads, "threads"),
+        max_depth=_int(max_depth, "max_depth"),
+        probe=None if probe is None else probe._probe,
+        progress=progress,
+    )
+    return Comparison(**result)

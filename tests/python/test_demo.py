@@ -1,0 +1,103 @@
+"""``envmap demo --quick``: every file is written and holds what it should, checked with the
+independent OpenImageIO wheel: each EXR is the scene's render, each contact-sheet tile is
+exactly its PNG, and the environment previews put the axes' hues on the right cube faces."""
+
+from __future__ import annotations
+
+import contextlib
+import io
+from pathlib import Path
+
+import envmap
+import numpy as np
+import OpenImageIO as oiio
+import pytest
+from envmap import cli, scenes
+from envmap.demo import CAPTION_HEIGHT, SHEET_COLUMNS
+
+QUICK_SIZE, QUICK_ENV_WIDTH = 128, 256
+
+
+def wheel_read(path: Path, fmt: str = "float") -> np.ndarray:
+    inp = oiio.ImageInput.open(str(path))
+    assert inp is not None, oiio.geterror()
+    spec = inp.spec()
+    pixels = np.asarray(inp.read_image(fmt)).reshape(spec.height, spec.width, spec.nchannels)
+    inp.close()
+    return pixels
+
+
+@pytest.fixture(scope="module")
+def demo(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
+    folder = tmp_path_factory.mktemp("demo")
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        status = cli.main(["demo", "--output", str(folder), "--quick"])
+    assert status == 0
+    return folder, out.getvalue()
+
+
+def expected_files() -> list[str]:
+    names = [f"{n}.{ext}" for n in scenes.NAMES for ext in ("exr", "png")]
+    names.append("contact_sheet.png")
+    names += [f"env_{e}_{kind}.png" for e in ("sky", "axes") for kind in ("cross", "sphere")]
+    return names
+
+
+def test_every_file_is_written_and_printed_with_its_time(demo: tuple[Path, str]) -> None:
+    folder, printed = demo
+    assert sorted(p.name for p in folder.iterdir()) == sorted(expected_files())
+    for name in expected_files():
+        line = next((ln for ln in printed.splitlines() if ln.startswith(str(folder / name))), None)
+        assert line is not None and line.endswith(" s)"), (name, printed)
+
+
+@pytest.mark.parametrize("name", scenes.NAMES)
+def test_exr_is_the_scene_render(demo: tuple[Path, str], name: str) -> None:
+    scene, camera, options = scenes.build(name, QUICK_SIZE, QUICK_SIZE, QUICK_ENV_WIDTH)
+    expected = envmap.render(scene, camera, **options)
+    image = wheel_read(demo[0] / f"{name}.exr")
+    assert np.array_equal(image, expected)
+    assert image[..., :3].std() > 0.05, "a flat image"
+
+
+@pytest.mark.parametrize("index", range(len(scenes.NAMES)))
+def test_contact_sheet_tile_is_the_png(demo: tuple[Path, str], index: int) -> None:
+    folder = demo[0]
+    sheet = wheel_read(folder / "contact_sheet.png", "uint8")[..., :3]
+    tile = wheel_read(folder / f"{scenes.NAMES[index]}.png", "uint8")[..., :3]
+    h, w = tile.shape[:2]
+    top = (index // SHEET_COLUMNS) * (CAPTION_HEIGHT + h) + CAPTION_HEIGHT
+    left = (index % SHEET_COLUMNS) * w
+    assert np.array_equal(sheet[top : top + h, left : left + w], tile)
+    caption = sheet[top - CAPTION_HEIGHT : top, left : left + w]
+    assert caption.max() > 200 and np.median(caption) < 60, "a caption: light text on dark grey"
+
+
+# The axes environment's hue per face (environments.axis_hues), and where each face sits in a
+# horizontal cross of 4 x 3 cells (DESIGN.md §3: +Y above +Z; -X +Z +X -Z; -Y below +Z).
+CROSS_CELLS = {"+x": (2, 1), "-x": (0, 1), "+y": (1, 0), "-y": (1, 2), "+z": (1, 1), "-z": (3, 1)}
+
+
+def test_axes_cross_has_each_hue_on_its_face(demo: tuple[Path, str]) -> None:
+    cross = wheel_read(demo[0] / "env_axes_cross.png")
+    n = QUICK_ENV_WIDTH // 4
+    assert cross.shape[:2] == (3 * n, 4 * n)
+    for face, (cx, cy) in CROSS_CELLS.items():
+        # A point off the face centre (which lies on a grid line); grid lines only darken the
+        # hue to a quarter (sRGB ~0.54), so channels read as on (> 0.3) or off (< 0.05).
+        pixel = cross[cy * n + n // 3, cx * n + n // 3, :3]
+        hue = np.array(envmap.environments.axis_hues()[face])
+        assert np.array_equal(pixel > 0.3, hue > 0) and (pixel[hue == 0] < 0.05).all(), (
+            face,
+            pixel,
+        )
+
+
+def test_axes_sphere_map_centre_looks_back_at_the_viewer(demo: tuple[Path, str]) -> None:
+    # Identity view: the sphere map's centre reflects straight back, toward +z (blue).
+    sphere = wheel_read(demo[0] / "env_axes_sphere.png")
+    s = QUICK_ENV_WIDTH // 2
+    assert sphere.shape[:2] == (s, s)
+    centre = sphere[s // 2 - s // 8, s // 2 + s // 8, :3]
+    assert np.array_equal(centre > 0.3, np.array([False, False, True])), centre
