@@ -27,7 +27,8 @@ py::array plane(const std::vector<T>& values, int width, int height) {
 
 // The Python enum's spelling: envmap.Label.AGREE.
 std::string upper(std::string name) {
-  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+  std::transform(name.begin(), name.end(), name.begin(),
+                 [](unsigned char c) { return char(std::toupper(c)); });
   return name;
 }
 
@@ -36,8 +37,8 @@ std::string upper(std::string name) {
 void bind_compare(py::module_& m) {
   m.def(
       "compare",
-      [](const Scene& scene, const Camera& camera, const std::string& filter, int spp, int threads, int max_depth,
-         const py::object& probe, const py::object& progress) {
+      [](const Scene& scene, const Camera& camera, const std::string& filter, int spp, int threads,
+         int max_depth, const py::object& probe, const py::object& progress) {
         RenderOptions options;
         options.filter = parse_filter(filter);
         options.spp = spp;
@@ -51,7 +52,8 @@ void bind_compare(py::module_& m) {
           if (progress.is_none()) return py::none();
           return py::cpp_function([progress, offset](double f) { progress(offset + 0.5 * f); });
         };
-        RenderResult first = run_job([&](Progress& p) { return render(scene, camera, envmap_options, &p); }, half(0.0));
+        RenderResult first =
+            run_job([&](Progress& p) { return render(scene, camera, envmap_options, &p); }, half(0.0));
         RenderResult second =
             run_job([&](Progress& p) { return render(scene, camera, raytrace_options, &p); }, half(0.5));
         Comparison c = compare_renders(std::move(first), std::move(second));
@@ -72,9 +74,11 @@ void bind_compare(py::module_& m) {
         out["stats"] = stats;
         return out;
       },
-      py::arg("scene"), py::arg("camera"), py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
-      py::arg("max_depth") = 8, py::arg("probe") = py::none(), py::arg("progress") = py::none(),
-      "Renders envmap and raytrace modes alike and compares them (render/compare.h); returns a dict of envmap, "
+      py::arg("scene"), py::arg("camera"), py::arg("filter") = "bilinear", py::arg("spp") = 1,
+      py::arg("threads") = 0, py::arg("max_depth") = 8, py::arg("probe") = py::none(),
+      py::arg("progress") = py::none(),
+      "Renders envmap and raytrace modes alike and compares them (render/compare.h); returns a dict of "
+      "envmap, "
       "raytrace (H x W x 3), error (H x W float32), labels (H x W uint8), flags (H x W uint32) and stats "
       "(label name -> pixels, fraction, mean_error, max_error). The GIL is released while it runs; progress "
       "receives the fraction done of both renders (the envmap render is the first half).");

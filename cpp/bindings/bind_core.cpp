@@ -1,6 +1,8 @@
 // Errors, version and threads; exception translation to the classes in envmap/errors.py.
 #include <pybind11/pybind11.h>
 
+#include <string>
+
 #include "bindings.h"
 #include "envmap/core/error.h"
 #include "envmap/core/parallel.h"
@@ -14,7 +16,13 @@ namespace {
 // EnvmapError and the builtin ValueError/OSError); looked up only when an error is raised.
 void raise_as(const char* class_name, const std::exception& e) {
   py::object cls = py::module_::import("envmap.errors").attr(class_name);
-  PyErr_SetString(cls.ptr(), e.what());
+  // Messages can quote bytes from a file (a JSON parser's "last read", a path); decoding them
+  // strictly would replace the error with a UnicodeDecodeError, so escape what is not UTF-8.
+  const std::string what = e.what();
+  py::object message = py::reinterpret_steal<py::object>(
+      PyUnicode_DecodeUTF8(what.data(), py::ssize_t(what.size()), "backslashreplace"));
+  if (!message) throw py::error_already_set();
+  PyErr_SetObject(cls.ptr(), message.ptr());
 }
 
 }  // namespace

@@ -210,6 +210,9 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
 
 std::string cube_layout_arg(const py::object& layout) { return layout.is_none() ? std::string() : py::cast<std::string>(layout); }
 
+// str or os.PathLike -> path string.
+std::string path_arg(const py::object& path) { return py::cast<std::string>(py::module_::import("os").attr("fspath")(path)); }
+
 }  // namespace
 
 void bind_environment(py::module_& m) {
@@ -276,12 +279,14 @@ void bind_environment(py::module_& m) {
           py::arg("size"), py::arg("view") = py::none(), py::arg("progress") = py::none(), py::arg("threads") = 0)
       .def(
           "save",
-          [](const EnvironmentMap& e, const std::string& path, const py::object& layout, bool mirror) {
-            const std::string name = cube_layout_arg(layout);
+          [](const EnvironmentMap& e, const py::object& path_in, const py::object& layout, bool mirror) {
+            const std::string name = cube_layout_arg(layout), path = path_arg(path_in);
             py::gil_scoped_release release;
             save_environment(e, path, name, mirror);
           },
-          py::arg("path"), py::arg("layout") = py::none(), py::arg("mirror") = false);
+          py::arg("path"), py::arg("layout") = py::none(), py::arg("mirror") = false,
+          "Writes the map to `path` (str or os.PathLike) in `layout` (None: latlong / cross, or faces for a "
+          "'{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face left-right.");
 
   py::class_<LatLongMap, EnvironmentMap, std::shared_ptr<LatLongMap>>(m, "LatLongMap")
       .def(py::init([](const py::array& image) { return std::make_shared<LatLongMap>(image_from_array(image, "image")); }),

@@ -66,7 +66,8 @@ void bind_probe(py::module_& m) {
   for (int k = 0; k < kLabelCount; ++k) labels[std::size_t(k)] = label_name(Label(k));
   m.attr("LABELS") = labels;
 
-  py::class_<Probe, std::shared_ptr<Probe>>(m, "Probe", "A captured map, its capture point and parallax proxy.")
+  py::class_<Probe, std::shared_ptr<Probe>>(m, "Probe",
+                                            "A captured map, its capture point and parallax proxy.")
       .def_static(
           "none",
           [](std::shared_ptr<EnvironmentMap> map, const py::object& at) {
@@ -75,19 +76,22 @@ void bind_probe(py::module_& m) {
           py::arg("map"), py::arg("at"))
       .def_static(
           "box",
-          [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& lo, const py::object& hi) {
+          [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& lo,
+             const py::object& hi) {
             return std::make_shared<Probe>(std::move(map), three(at, "at"),
                                            BoxProxy{three(lo, "proxy min"), three(hi, "proxy max")});
           },
           py::arg("map"), py::arg("at"), py::arg("min"), py::arg("max"))
       .def_static(
           "sphere",
-          [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& center, double radius) {
+          [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& center,
+             double radius) {
             return std::make_shared<Probe>(std::move(map), three(at, "at"),
                                            SphereProxy{three(center, "proxy center"), float(radius)});
           },
           py::arg("map"), py::arg("at"), py::arg("center"), py::arg("radius"))
-      .def_property_readonly("map", [](const Probe& p) { return std::const_pointer_cast<EnvironmentMap>(p.map()); })
+      .def_property_readonly("map",
+                             [](const Probe& p) { return std::const_pointer_cast<EnvironmentMap>(p.map()); })
       .def_property_readonly("at", [](const Probe& p) { return tuple3(p.at()); })
       .def_property_readonly("parallax", [](const Probe& p) { return parallax_name(p.parallax()); })
       .def_property_readonly("proxy",

@@ -32,7 +32,8 @@ std::vector<double> numbers(const py::handle& value, std::size_t n, const char* 
   }
   std::vector<double> out(a.data(), a.data() + n);
   for (double v : out) {
-    if (!std::isfinite(v)) throw InvalidArgument(concat(what, ": expected finite numbers, got ", std::string(py::repr(value))));
+    if (!std::isfinite(v))
+      throw InvalidArgument(concat(what, ": expected finite numbers, got ", std::string(py::repr(value))));
   }
   return out;
 }
@@ -58,7 +59,8 @@ Mat4 transform(const py::object& value) {
   if (value.is_none()) return Mat4(1.0f);
   auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
   if (!a || a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) {
-    throw InvalidArgument(concat("transform: expected a 4x4 matrix or None, got ", std::string(py::repr(value))));
+    throw InvalidArgument(
+        concat("transform: expected a 4x4 matrix or None, got ", std::string(py::repr(value))));
   }
   Mat4 m;
   for (int r = 0; r < 4; ++r) {
@@ -86,7 +88,8 @@ Mesh mesh_from_arrays(const py::array& vertices, const py::array& indices, const
   auto v = vec3_array<float>(vertices, "vertices");
   if (v.ndim() != 2) throw InvalidArgument("vertices: expected an array of shape (N, 3)");
   const float* pv = v.data();
-  for (py::ssize_t k = 0; k < v.shape(0); ++k) mesh.positions.emplace_back(pv[3 * k], pv[3 * k + 1], pv[3 * k + 2]);
+  for (py::ssize_t k = 0; k < v.shape(0); ++k)
+    mesh.positions.emplace_back(pv[3 * k], pv[3 * k + 1], pv[3 * k + 2]);
   if (indices.ndim() != 2 || indices.shape(1) != 3 || indices.dtype().kind() == 'f') {
     throw InvalidArgument("indices: expected an integer array of shape (M, 3)");
   }
@@ -98,10 +101,12 @@ Mesh mesh_from_arrays(const py::array& vertices, const py::array& indices, const
                                    mesh.positions.size(), ")"));
     }
   }
-  for (py::ssize_t k = 0; k < t.shape(0); ++k) mesh.triangles.emplace_back(pt[3 * k], pt[3 * k + 1], pt[3 * k + 2]);
+  for (py::ssize_t k = 0; k < t.shape(0); ++k)
+    mesh.triangles.emplace_back(pt[3 * k], pt[3 * k + 1], pt[3 * k + 2]);
   if (!normals.is_none()) {
     auto n = vec3_array<float>(normals.cast<py::array>(), "normals");
-    if (n.ndim() != 2 || n.shape(0) != v.shape(0)) throw InvalidArgument("normals: expected one (x, y, z) per vertex");
+    if (n.ndim() != 2 || n.shape(0) != v.shape(0))
+      throw InvalidArgument("normals: expected one (x, y, z) per vertex");
     const float* pn = n.data();
     for (py::ssize_t k = 0; k < n.shape(0); ++k) {
       const Vec3 normal(pn[3 * k], pn[3 * k + 1], pn[3 * k + 2]);
@@ -132,9 +137,12 @@ void bind_materials(py::module_& m) {
            }),
            py::arg("tint") = py::make_tuple(1.0, 1.0, 1.0))
       .def_property_readonly("tint", [](const Mirror& x) { return tuple3(x.tint); })
-      .def("__repr__", [](const Mirror& x) { return concat("Mirror(tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, "))"); });
+      .def("__repr__", [](const Mirror& x) {
+        return concat("Mirror(tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, "))");
+      });
 
-  py::class_<Glass>(m, "Glass", "A dielectric of index of refraction ior (> 0) in vacuum; tint multiplies transmission.")
+  py::class_<Glass>(m, "Glass",
+                    "A dielectric of index of refraction ior (> 0) in vacuum; tint multiplies transmission.")
       .def(py::init([](double ior, const py::object& tint, const py::object& absorption) {
              Glass glass{float(ior), color(tint, "Glass tint"), color(absorption, "Glass absorption")};
              validate(Material(glass), "Glass");
@@ -149,10 +157,11 @@ void bind_materials(py::module_& m) {
         return concat("Glass(ior=", x.ior, ", tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, "))");
       });
 
-  py::class_<Phong>(m, "Phong", "OpenGL fixed-function material, optionally textured (see render/material.h).")
-      .def(py::init([](const py::object& c, const py::object& specular, double shininess, const py::object& tex,
-                       const std::string& mapping, const std::string& texenv, const py::object& texgen,
-                       const py::object& blend_color) {
+  py::class_<Phong>(m, "Phong",
+                    "OpenGL fixed-function material, optionally textured (see render/material.h).")
+      .def(py::init([](const py::object& c, const py::object& specular, double shininess,
+                       const py::object& tex, const std::string& mapping, const std::string& texenv,
+                       const py::object& texgen, const py::object& blend_color) {
              Phong phong;
              phong.color = color(c, "Phong color");
              phong.specular = color(specular, "Phong specular");
@@ -165,10 +174,10 @@ void bind_materials(py::module_& m) {
              validate(Material(phong), "Phong");
              return phong;
            }),
-           py::arg("color") = py::make_tuple(0.8, 0.8, 0.8), py::arg("specular") = py::make_tuple(0.0, 0.0, 0.0),
-           py::arg("shininess") = 32.0, py::arg("texture") = py::none(), py::arg("mapping") = "uv",
-           py::arg("texenv") = "modulate", py::arg("texgen") = py::none(),
-           py::arg("blend_color") = py::make_tuple(0.0, 0.0, 0.0))
+           py::arg("color") = py::make_tuple(0.8, 0.8, 0.8),
+           py::arg("specular") = py::make_tuple(0.0, 0.0, 0.0), py::arg("shininess") = 32.0,
+           py::arg("texture") = py::none(), py::arg("mapping") = "uv", py::arg("texenv") = "modulate",
+           py::arg("texgen") = py::none(), py::arg("blend_color") = py::make_tuple(0.0, 0.0, 0.0))
       .def_property_readonly("color", [](const Phong& x) { return tuple3(x.color); })
       .def_property_readonly("specular", [](const Phong& x) { return tuple3(x.specular); })
       .def_property_readonly("shininess", [](const Phong& x) { return x.shininess; })
@@ -180,15 +189,16 @@ void bind_materials(py::module_& m) {
                              })
       .def_property_readonly("mapping", [](const Phong& x) { return surface_mapping_name(x.mapping); })
       .def_property_readonly("texenv", [](const Phong& x) { return tex_env_name(x.texenv); })
-      .def_property_readonly("texgen", [](const Phong& x) -> py::object {
-        if (x.texgen == TexGen::None) return py::none();
-        return py::str(tex_gen_name(x.texgen));
-      })
+      .def_property_readonly("texgen",
+                             [](const Phong& x) -> py::object {
+                               if (x.texgen == TexGen::None) return py::none();
+                               return py::str(tex_gen_name(x.texgen));
+                             })
       .def_property_readonly("blend_color", [](const Phong& x) { return tuple3(x.blend_color); })
       .def("__repr__", [](const Phong& x) {
-        return concat("Phong(color=(", x.color.r, ", ", x.color.g, ", ", x.color.b, "), shininess=", x.shininess,
-                      ", texture=", x.texture ? "<image>" : "None", ", texenv='", tex_env_name(x.texenv),
-                      "', texgen='", tex_gen_name(x.texgen), "')");
+        return concat("Phong(color=(", x.color.r, ", ", x.color.g, ", ", x.color.b,
+                      "), shininess=", x.shininess, ", texture=", x.texture ? "<image>" : "None",
+                      ", texenv='", tex_env_name(x.texenv), "', texgen='", tex_gen_name(x.texgen), "')");
       });
 
   py::class_<Diffuse>(m, "Diffuse", "Lambertian reflectance lit by the scene's light.")
@@ -199,7 +209,9 @@ void bind_materials(py::module_& m) {
            }),
            py::arg("color") = py::make_tuple(0.8, 0.8, 0.8))
       .def_property_readonly("color", [](const Diffuse& x) { return tuple3(x.color); })
-      .def("__repr__", [](const Diffuse& x) { return concat("Diffuse(color=(", x.color.r, ", ", x.color.g, ", ", x.color.b, "))"); });
+      .def("__repr__", [](const Diffuse& x) {
+        return concat("Diffuse(color=(", x.color.r, ", ", x.color.g, ", ", x.color.b, "))");
+      });
 
   py::class_<Emissive>(m, "Emissive", "Constant radiance.")
       .def(py::init([](const py::object& c) {
@@ -209,7 +221,9 @@ void bind_materials(py::module_& m) {
            }),
            py::arg("color") = py::make_tuple(1.0, 1.0, 1.0))
       .def_property_readonly("color", [](const Emissive& x) { return tuple3(x.color); })
-      .def("__repr__", [](const Emissive& x) { return concat("Emissive(color=(", x.color.r, ", ", x.color.g, ", ", x.color.b, "))"); });
+      .def("__repr__", [](const Emissive& x) {
+        return concat("Emissive(color=(", x.color.r, ", ", x.color.g, ", ", x.color.b, "))");
+      });
 
   py::class_<Light>(m, "Light", "One positional light like GL_LIGHT0, in world space.")
       .def(py::init([](const py::object& position, const py::object& ambient, const py::object& diffuse,
@@ -219,8 +233,10 @@ void bind_materials(py::module_& m) {
              validate(light, "Light");
              return light;
            }),
-           py::arg("position") = py::make_tuple(5.0, 5.0, 5.0), py::arg("ambient") = py::make_tuple(0.2, 0.2, 0.2),
-           py::arg("diffuse") = py::make_tuple(1.0, 1.0, 1.0), py::arg("specular") = py::make_tuple(1.0, 1.0, 1.0))
+           py::arg("position") = py::make_tuple(5.0, 5.0, 5.0),
+           py::arg("ambient") = py::make_tuple(0.2, 0.2, 0.2),
+           py::arg("diffuse") = py::make_tuple(1.0, 1.0, 1.0),
+           py::arg("specular") = py::make_tuple(1.0, 1.0, 1.0))
       .def_property_readonly("position", [](const Light& x) { return tuple3(x.position); })
       .def_property_readonly("ambient", [](const Light& x) { return tuple3(x.ambient); })
       .def_property_readonly("diffuse", [](const Light& x) { return tuple3(x.diffuse); })
@@ -233,11 +249,11 @@ void bind_camera(py::module_& m) {
           "look_at",
           [](const py::object& eye, const py::object& target, const py::object& up, double fov_y, int width,
              int height) {
-            return Camera::look_at(vec3(eye, "eye"), vec3(target, "target"), vec3(up, "up"), float(fov_y), width,
-                                   height);
+            return Camera::look_at(vec3(eye, "eye"), vec3(target, "target"), vec3(up, "up"), float(fov_y),
+                                   width, height);
           },
-          py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 1.0, 0.0), py::arg("fov_y") = 45.0,
-          py::arg("width") = 512, py::arg("height") = 512,
+          py::arg("eye"), py::arg("target"), py::arg("up") = py::make_tuple(0.0, 1.0, 0.0),
+          py::arg("fov_y") = 45.0, py::arg("width") = 512, py::arg("height") = 512,
           "fov_y: full vertical angle in degrees, in (0, 180); width, height in pixels.")
       .def_property_readonly("width", &Camera::width)
       .def_property_readonly("height", &Camera::height)
@@ -248,31 +264,37 @@ void bind_camera(py::module_& m) {
       .def_property_readonly("right", [](const Camera& c) { return tuple3(c.right()); })
       .def_property_readonly("true_up", [](const Camera& c) { return tuple3(c.true_up()); })
       .def_property_readonly("back", [](const Camera& c) { return tuple3(c.back()); })
-      .def_property_readonly("eye_from_world", [](const Camera& c) { return matrix_array(c.eye_from_world()); })
+      .def_property_readonly("eye_from_world",
+                             [](const Camera& c) { return matrix_array(c.eye_from_world()); })
       .def_property_readonly("pixel_spread_angle", &Camera::pixel_spread_angle)
       .def("__repr__", [](const Camera& c) {
-        return concat("Camera(eye=(", c.eye().x, ", ", c.eye().y, ", ", c.eye().z, "), target=(", c.target().x, ", ",
-                      c.target().y, ", ", c.target().z, "), fov_y=", c.fov_y_degrees(), ", width=", c.width(),
-                      ", height=", c.height(), ")");
+        return concat("Camera(eye=(", c.eye().x, ", ", c.eye().y, ", ", c.eye().z, "), target=(",
+                      c.target().x, ", ", c.target().y, ", ", c.target().z, "), fov_y=", c.fov_y_degrees(),
+                      ", width=", c.width(), ", height=", c.height(), ")");
       });
 }
 
 void bind_scene(py::module_& m) {
   auto role = [](const std::string& name) { return parse_role(name); };
   py::class_<Scene>(m, "Scene", "Objects, a light and an environment map (render/scene.h).")
-      .def(py::init([](std::shared_ptr<EnvironmentMap> environment) { return Scene(std::move(environment)); }),
-           py::arg("environment"))
+      .def(
+          py::init([](std::shared_ptr<EnvironmentMap> environment) { return Scene(std::move(environment)); }),
+          py::arg("environment"))
       .def(
           "add_sphere",
-          [role](Scene& s, const py::object& center, double radius, const Material& material, const std::string& r,
-                 const py::object& t) { return s.add_sphere(vec3(center, "center"), float(radius), material, role(r), transform(t)); },
+          [role](Scene& s, const py::object& center, double radius, const Material& material,
+                 const std::string& r, const py::object& t) {
+            return s.add_sphere(vec3(center, "center"), float(radius), material, role(r), transform(t));
+          },
           py::arg("center"), py::arg("radius"), py::arg("material"), py::arg("role") = "object",
           py::arg("transform") = py::none())
       .def(
           "add_mesh",
           [role](Scene& s, const py::array& vertices, const py::array& indices, const Material& material,
-                 const py::object& normals, const py::object& uvs, const std::string& r, const py::object& t) {
-            return s.add_mesh(mesh_from_arrays(vertices, indices, normals, uvs), material, role(r), transform(t));
+                 const py::object& normals, const py::object& uvs, const std::string& r,
+                 const py::object& t) {
+            return s.add_mesh(mesh_from_arrays(vertices, indices, normals, uvs), material, role(r),
+                              transform(t));
           },
           py::arg("vertices"), py::arg("indices"), py::arg("material"), py::arg("normals") = py::none(),
           py::arg("uvs") = py::none(), py::arg("role") = "object", py::arg("transform") = py::none())
@@ -284,19 +306,25 @@ void bind_scene(py::module_& m) {
       .def(
           "add_torus",
           [role](Scene& s, double major, double minor, const Material& material, const std::string& r,
-                 const py::object& t) { return s.add_torus(float(major), float(minor), material, role(r), transform(t)); },
+                 const py::object& t) {
+            return s.add_torus(float(major), float(minor), material, role(r), transform(t));
+          },
           py::arg("major_radius"), py::arg("minor_radius"), py::arg("material"), py::arg("role") = "object",
           py::arg("transform") = py::none())
       .def(
           "add_box",
-          [role](Scene& s, const py::object& lo, const py::object& hi, const Material& material, const std::string& r,
-                 const py::object& t) { return s.add_box(vec3(lo, "min"), vec3(hi, "max"), material, role(r), transform(t)); },
+          [role](Scene& s, const py::object& lo, const py::object& hi, const Material& material,
+                 const std::string& r, const py::object& t) {
+            return s.add_box(vec3(lo, "min"), vec3(hi, "max"), material, role(r), transform(t));
+          },
           py::arg("min"), py::arg("max"), py::arg("material"), py::arg("role") = "object",
           py::arg("transform") = py::none())
       .def(
           "add_plane",
-          [role](Scene& s, const py::object& size, int divisions, const Material& material, const std::string& r,
-                 const py::object& t) { return s.add_plane(vec2(size, "size"), divisions, material, role(r), transform(t)); },
+          [role](Scene& s, const py::object& size, int divisions, const Material& material,
+                 const std::string& r, const py::object& t) {
+            return s.add_plane(vec2(size, "size"), divisions, material, role(r), transform(t));
+          },
           py::arg("size"), py::arg("divisions"), py::arg("material"), py::arg("role") = "object",
           py::arg("transform") = py::none())
       .def(
@@ -304,27 +332,37 @@ void bind_scene(py::module_& m) {
           [role](Scene& s, int level, const Material& material, const std::string& r, const py::object& t) {
             return s.add_teapot(level, material, role(r), transform(t));
           },
-          py::arg("level"), py::arg("material"), py::arg("role") = "object", py::arg("transform") = py::none())
+          py::arg("level"), py::arg("material"), py::arg("role") = "object",
+          py::arg("transform") = py::none())
       .def("__len__", [](const Scene& s) { return s.objects().size(); })
-      .def("material", [](const Scene& s, std::uint32_t id) { return s.object(id).material; }, py::arg("id"))
+      .def(
+          "material", [](const Scene& s, std::uint32_t id) { return s.object(id).material; }, py::arg("id"))
       .def("set_material", &Scene::set_material, py::arg("id"), py::arg("material"))
-      .def("role", [](const Scene& s, std::uint32_t id) { return role_name(s.object(id).role); }, py::arg("id"))
-      .def("kind", [](const Scene& s, std::uint32_t id) { return source_kind(s.object(id).source); }, py::arg("id"))
-      .def("transform", [](const Scene& s, std::uint32_t id) { return matrix_array(s.object(id).world_from_object); },
-           py::arg("id"))
+      .def(
+          "role", [](const Scene& s, std::uint32_t id) { return role_name(s.object(id).role); },
+          py::arg("id"))
+      .def(
+          "kind", [](const Scene& s, std::uint32_t id) { return source_kind(s.object(id).source); },
+          py::arg("id"))
+      .def(
+          "transform",
+          [](const Scene& s, std::uint32_t id) { return matrix_array(s.object(id).world_from_object); },
+          py::arg("id"))
       .def_property("light", &Scene::light, &Scene::set_light)
       .def_property(
           "environment",
           [](const Scene& s) { return std::const_pointer_cast<EnvironmentMap>(s.environment()); },
-          [](Scene& s, std::shared_ptr<EnvironmentMap> environment) { s.set_environment(std::move(environment)); });
+          [](Scene& s, std::shared_ptr<EnvironmentMap> environment) {
+            s.set_environment(std::move(environment));
+          });
 }
 
 void bind_render_function(py::module_& m) {
   m.def(
       "render",
-      [](const Scene& scene, const Camera& camera, const std::string& mode, const std::string& filter, int spp,
-         int threads, const std::vector<std::string>& aovs, const py::object& progress, int max_depth,
-         std::shared_ptr<Probe> probe) {
+      [](const Scene& scene, const Camera& camera, const std::string& mode, const std::string& filter,
+         int spp, int threads, const std::vector<std::string>& aovs, const py::object& progress,
+         int max_depth, std::shared_ptr<Probe> probe) {
         RenderOptions options;
         options.max_depth = max_depth;
         options.probe = std::move(probe);
@@ -335,7 +373,8 @@ void bind_render_function(py::module_& m) {
         for (const std::string& name : aovs) options.aovs.add(parse_aov(name));
         validate(options);
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to render");
-        RenderResult result = run_job([&](Progress& p) { return render(scene, camera, options, &p); }, progress);
+        RenderResult result =
+            run_job([&](Progress& p) { return render(scene, camera, options, &p); }, progress);
         py::dict arrays;
         for (int a = 0; a < kAovCount; ++a) {
           if (!options.aovs.contains(Aov(a))) continue;

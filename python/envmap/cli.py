@@ -310,9 +310,7 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--probe-at", metavar="X,Y,Z", help="capture a probe at this point")
     p.add_argument("--probe-size", type=_pixels, default=128, help="probe cube face size")
     p.add_argument("--parallax", choices=("none", "box", "sphere"), default="none")
-    p.add_argument(
-        "--proxy", metavar="NUMBERS", help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R"
-    )
+    p.add_argument("--proxy", metavar="NUMBERS", help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R")
     p.set_defaults(run=_run_compare)
 
 

@@ -219,7 +219,9 @@ def compare(
     if progress is not None and not callable(progress):
         raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
     if probe is not None and not isinstance(probe, Probe):
-        raise InvalidInputError(f"probe: expected an envmap.Probe or None, got {type(probe).__name__}")
+        raise InvalidInputError(
+            f"probe: expected an envmap.Probe or None, got {type(probe).__name__}"
+        )
     result = _core.compare(
         scene._scene,
         camera,

@@ -7,6 +7,8 @@ Writes into one folder, printing each file and how long it took:
   its PNG), three to a row, each under a caption strip;
 - ``env_<name>_cross.png`` and ``env_<name>_sphere.png`` for the built-in environments ``sky``
   and ``axes``: a horizontal cube cross (DESIGN.md §3) and a sphere map seen from +z.
+- ``compare_<name>/`` for every scene of :mod:`envmap.compare_scenes`: both renders, the
+  error heat map, the label map, ``stats.json`` and the ``report.png`` figure.
 """
 
 from __future__ import annotations
@@ -117,4 +119,7 @@ def run_demo(
         written.append(
             _timed(echo, sphere, lambda s=sphere, m=latlong: m.to_sphere(sphere_size).save(str(s)))
         )
+    from envmap import compare_scenes  # issue 4: envmap mode against raytrace mode
+
+    written += compare_scenes.run_demo(folder, quick=quick, echo=echo)
     return written

@@ -155,8 +155,13 @@ def report_figure(
 def _stats_table(ax: Any, stats: Mapping[str, Mapping[str, float]]) -> None:
     ax.set_axis_off()
     rows = [
-        [name, f"{s['pixels']:d}", f"{100 * s['fraction']:.2f}%", f"{s['mean_error']:.3g}",
-         f"{s['max_error']:.3g}"]  # fmt: skip
+        [
+            name,
+            f"{s['pixels']:d}",
+            f"{100 * s['fraction']:.2f}%",
+            f"{s['mean_error']:.3g}",
+            f"{s['max_error']:.3g}",
+        ]
         for name, s in stats.items()
         if s["pixels"] > 0
     ]

@@ -223,3 +223,39 @@ def test_cli_bad_input_one_line_status_2(
     assert len(lines) == 1 and lines[0].startswith("envmap: error: "), proc.stderr
     assert needle in lines[0] and "Traceback" not in proc.stderr
     assert not out.exists(), "nothing is written on bad input"
+
+
+# ---- the built-in comparison scenes show what they are named after ----
+
+SHOWS = {
+    "two_mirror_spheres": "INTER",
+    "mirror_teapot_self": "SELF",
+    "room_probe": "PARALLAX",
+    "room_probe_box": "PARALLAX",
+    "glass_sphere_true": "REFRACTION",
+    "glass_teapot": "TIR",
+}
+
+
+@pytest.fixture(scope="module")
+def scene_results() -> dict[str, envmap.Comparison]:
+    from envmap import compare_scenes
+
+    out = {}
+    for name in compare_scenes.NAMES:
+        scene, camera, options, probe = compare_scenes.build(name, 96, 96, 128, probe_size=64)
+        out[name] = envmap.compare(scene, camera, probe=probe, **options)
+    return out
+
+
+@pytest.mark.parametrize("name", list(SHOWS))
+def test_comparison_scene_shows_its_label(scene_results, name: str) -> None:
+    stats = scene_results[name].stats[SHOWS[name]]
+    assert stats["fraction"] >= 0.01, (name, scene_results[name].table())
+    assert name == "room_probe_box" or stats["mean_error"] > 1e-2, "a broken assumption costs"
+
+
+def test_box_parallax_correction_removes_most_room_error(scene_results) -> None:
+    plain = scene_results["room_probe"].stats["PARALLAX"]["mean_error"]
+    box = scene_results["room_probe_box"].stats["PARALLAX"]["mean_error"]
+    assert box * 10 <= plain, (plain, box)

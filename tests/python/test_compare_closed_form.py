@@ -154,7 +154,7 @@ def _glass_reference(
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(radiance, judged mask, primary hit mask) of the raytrace mode's glass sphere."""
     shape = d.shape[:-1]
-    color = np.zeros(shape + (3,))
+    color = np.zeros((*shape, 3))
     edge_ok = np.ones(shape, dtype=bool)
 
     def read(active: np.ndarray, w: np.ndarray, direction: np.ndarray) -> None:
@@ -216,7 +216,9 @@ def test_glass_sphere_raytrace_matches_two_interface_closed_form(latlong, ior: f
     eye, target, w, h = np.array([0.0, 0.3, 4.0]), np.zeros(3), 160, 160
     scene = envmap.Scene(env)
     scene.add_sphere(GLASS_CENTER, GLASS_RADIUS, envmap.Glass(ior=ior))
-    result = envmap.compare(scene, _camera(eye, target, w, h), max_depth=MAX_DEPTH, filter="nearest")
+    result = envmap.compare(
+        scene, _camera(eye, target, w, h), max_depth=MAX_DEPTH, filter="nearest"
+    )
 
     reference, judged, hit = _glass_reference(texels, eye, _primary(eye, target, w, h), ior)
     assert judged.sum() > 0.8 * hit.sum(), f"too many pixels excluded: {judged.sum()}/{hit.sum()}"

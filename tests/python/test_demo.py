@@ -12,7 +12,7 @@ import envmap
 import numpy as np
 import OpenImageIO as oiio
 import pytest
-from envmap import cli, scenes
+from envmap import cli, compare_scenes, scenes
 from envmap.demo import CAPTION_HEIGHT, SHEET_COLUMNS
 
 QUICK_SIZE, QUICK_ENV_WIDTH = 128, 256
@@ -41,6 +41,7 @@ def expected_files() -> list[str]:
     names = [f"{n}.{ext}" for n in scenes.NAMES for ext in ("exr", "png")]
     names.append("contact_sheet.png")
     names += [f"env_{e}_{kind}.png" for e in ("sky", "axes") for kind in ("cross", "sphere")]
+    names += [f"compare_{n}" for n in compare_scenes.NAMES]  # issue 4's comparisons
     return names
 
 

@@ -43,6 +43,7 @@ inline void occluded1(RTCScene scene, RTCRay& ray) {
 }
 
 /// Closest hits of a packet of 16 rays; valid[k] = -1 marks active lanes, 0 inactive ones.
+/// `valid` and `rayhits` must be 64-byte aligned.
 inline void intersect16(const int* valid, RTCScene scene, RTCRayHit16& rayhits) {
 #if ENVMAP_EMBREE_MAJOR == 4
   rtcIntersect16(valid, scene, &rayhits, nullptr);

@@ -184,7 +184,7 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
   for (std::size_t base = 0; base < count; base += 16) {
     const std::size_t n = std::min<std::size_t>(16, count - base);
     RTCRayHit16 rh;
-    int valid[16];
+    alignas(64) int valid[16];  // Embree requires the mask, like the packet, 64-byte aligned
     for (std::size_t k = 0; k < 16; ++k) {
       const Ray& r = rays[base + std::min(k, n - 1)];  // inactive lanes copy a real ray: no garbage
       valid[k] = k < n ? -1 : 0;

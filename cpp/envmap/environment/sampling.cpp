@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "envmap/core/error.h"
+#include "envmap/core/parallel.h"
 #include "envmap/environment/mapping.h"
 
 namespace envmap {
@@ -27,8 +28,30 @@ std::vector<std::vector<Tap>> box_taps(int src, int dst) {
   return taps;
 }
 
+// The common case, both sizes even: each target texel is the mean of 2 x 2 source texels.
+// Rows are independent, so they run in parallel (deterministic: one writer per row).
+void halve_raw(const float* src, int src_w, int channels, float* dst, int dst_w, int dst_h) {
+  const std::size_t c = std::size_t(channels), in_row = std::size_t(src_w) * c, out_row = std::size_t(dst_w) * c;
+  parallel_for(std::size_t(dst_h), std::max<std::size_t>(1, 65536 / out_row), 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t y = begin; y < end; ++y) {
+      const float* a = src + 2 * y * in_row;
+      const float* b = a + in_row;
+      float* out = dst + y * out_row;
+      for (std::size_t x = 0; x < std::size_t(dst_w); ++x)
+        for (std::size_t k = 0; k < c; ++k) {
+          const std::size_t i = 2 * x * c + k;
+          out[x * c + k] = 0.25f * ((a[i] + a[i + c]) + (b[i] + b[i + c]));
+        }
+    }
+  });
+}
+
 // Separable box filter: rows first (src_w -> dst_w), then columns (src_h -> dst_h).
 void box_downsample_raw(const float* src, int src_w, int src_h, int channels, float* dst, int dst_w, int dst_h) {
+  if (src_w == 2 * dst_w && src_h == 2 * dst_h) {
+    halve_raw(src, src_w, channels, dst, dst_w, dst_h);
+    return;
+  }
   const auto tx = box_taps(src_w, dst_w), ty = box_taps(src_h, dst_h);
   const std::size_t c = std::size_t(channels);
   std::vector<float> rows(std::size_t(src_h) * std::size_t(dst_w) * c, 0.0f);

@@ -31,6 +31,20 @@ void validate(const Mesh& mesh, const char* what) {
       }
     }
   }
+  // A mesh of zero-area triangles only has no surface: every ray would miss it, silently.
+  bool has_area = false;
+  for (const IVec3& tri : mesh.triangles) {
+    const Vec3 p0 = mesh.positions[std::size_t(tri.x)];
+    const Vec3 c = glm::cross(mesh.positions[std::size_t(tri.y)] - p0, mesh.positions[std::size_t(tri.z)] - p0);
+    if (glm::dot(c, c) > 0.0f) {
+      has_area = true;
+      break;
+    }
+  }
+  if (!has_area) {
+    throw InvalidArgument(
+        concat(what, ": all ", mesh.triangles.size(), " triangles have zero area (a degenerate mesh has no surface)"));
+  }
   if (!mesh.normals.empty() && mesh.normals.size() != n) {
     throw InvalidArgument(concat(what, ": ", mesh.normals.size(), " normals for ", n,
                                  " vertices (expected none or one per vertex)"));

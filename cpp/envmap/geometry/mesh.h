@@ -20,7 +20,9 @@ struct Mesh {
 };
 
 /// Throws InvalidArgument (naming `what`, the offending index and value) unless the mesh has at
-/// least one triangle, indices in range, finite positions, and normals/uvs empty or one per vertex.
+/// least one triangle of non-zero area, indices in range, finite positions, and normals/uvs empty
+/// or one per vertex. Zero-area triangles beside others, non-manifold edges and duplicate
+/// triangles are accepted (rays simply never hit a zero-area triangle).
 void validate(const Mesh& mesh, const char* what = "mesh");
 
 /// Area-weighted vertex normals from the triangles (smooth shading), unit length; a vertex no

@@ -29,7 +29,8 @@ Camera Camera::look_at(const Vec3& eye, const Vec3& target, const Vec3& up, floa
   if (!(fov_y_degrees > 0.0f && fov_y_degrees < 180.0f)) {
     throw InvalidArgument(concat("camera fov_y must be in (0, 180) degrees, got ", fov_y_degrees));
   }
-  if (width < 1 || width > 65536) throw InvalidArgument(concat("camera width must be in [1, 65536], got ", width));
+  if (width < 1 || width > 65536)
+    throw InvalidArgument(concat("camera width must be in [1, 65536], got ", width));
   if (height < 1 || height > 65536) {
     throw InvalidArgument(concat("camera height must be in [1, 65536], got ", height));
   }

@@ -19,8 +19,8 @@ class Camera {
   /// Throws InvalidArgument (naming the argument and value) unless eye, target, up are finite,
   /// eye != target, up is non-zero and not parallel to target - eye, fov_y_degrees (full vertical
   /// angle, degrees) is in (0, 180), and width, height are in [1, 65536].
-  static Camera look_at(const Vec3& eye, const Vec3& target, const Vec3& up, float fov_y_degrees,
-                        int width, int height);
+  static Camera look_at(const Vec3& eye, const Vec3& target, const Vec3& up, float fov_y_degrees, int width,
+                        int height);
 
   int width() const { return m_width; }
   int height() const { return m_height; }

@@ -7,7 +7,8 @@
 
 namespace envmap {
 
-std::array<LabelStats, kLabelCount> label_stats(const std::vector<float>& error, const std::vector<std::uint8_t>& labels) {
+std::array<LabelStats, kLabelCount> label_stats(const std::vector<float>& error,
+                                                const std::vector<std::uint8_t>& labels) {
   if (error.size() != labels.size()) {
     throw InvalidArgument(concat("label_stats: ", error.size(), " errors but ", labels.size(), " labels"));
   }
@@ -15,7 +16,8 @@ std::array<LabelStats, kLabelCount> label_stats(const std::vector<float>& error,
   std::array<double, kLabelCount> sums{};
   for (std::size_t p = 0; p < labels.size(); ++p) {
     const unsigned code = labels[p];
-    if (code >= unsigned(kLabelCount)) throw InvalidArgument(concat("label_stats: label ", code, " at pixel ", p));
+    if (code >= unsigned(kLabelCount))
+      throw InvalidArgument(concat("label_stats: label ", code, " at pixel ", p));
     LabelStats& s = stats[code];
     ++s.pixels;
     sums[code] += double(error[p]);
@@ -46,7 +48,8 @@ std::pair<RenderOptions, RenderOptions> comparison_options(const RenderOptions& 
 Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace) {
   const Image* label = raytrace.aov(Aov::Label);
   const Image* flags = raytrace.aov(Aov::Flags);
-  if (!label || !flags) throw InvalidArgument("compare_renders: the raytrace render lacks the label/flags AOVs");
+  if (!label || !flags)
+    throw InvalidArgument("compare_renders: the raytrace render lacks the label/flags AOVs");
   const int w = envmap.image.width(), h = envmap.image.height();
   if (raytrace.image.width() != w || raytrace.image.height() != h || envmap.image.channels() != 3 ||
       raytrace.image.channels() != 3) {
@@ -77,7 +80,8 @@ Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace) {
   return out;
 }
 
-Comparison compare(const Scene& scene, const Camera& camera, const RenderOptions& options, Progress* progress) {
+Comparison compare(const Scene& scene, const Camera& camera, const RenderOptions& options,
+                   Progress* progress) {
   // Both validated before the first render starts, so bad options cost no rendering.
   const auto [envmap, raytrace] = comparison_options(options);
   RenderResult first = render(scene, camera, envmap, progress);

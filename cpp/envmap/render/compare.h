@@ -31,19 +31,21 @@
 
 namespace envmap {
 
+/// The statistics of one label (see the top of the file).
 struct LabelStats {
   std::size_t pixels = 0;
-  double fraction = 0.0;    ///< of object pixels, in [0, 1]
+  double fraction = 0.0;  ///< of object pixels, in [0, 1]
   double mean_error = 0.0;
   double max_error = 0.0;
 };
 
+/// Both renders and the per-pixel and per-label comparison of DESIGN.md §4 mode 4.
 struct Comparison {
-  Image envmap;    ///< height x width x 3, linear RGB
-  Image raytrace;  ///< height x width x 3, linear RGB
-  Image error;     ///< height x width x 1
-  std::vector<std::uint8_t> labels;  ///< width * height Label codes, row-major
-  std::vector<std::uint32_t> flags;  ///< width * height flag masks, row-major
+  Image envmap;                               ///< height x width x 3, linear RGB
+  Image raytrace;                             ///< height x width x 3, linear RGB
+  Image error;                                ///< height x width x 1
+  std::vector<std::uint8_t> labels;           ///< width * height Label codes, row-major
+  std::vector<std::uint32_t> flags;           ///< width * height flag masks, row-major
   std::array<LabelStats, kLabelCount> stats;  ///< indexed by Label code
   std::size_t object_pixels = 0;              ///< pixels not labelled Background
 };
@@ -67,6 +69,7 @@ Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace);
 
 /// The statistics of the arrays (error: one float per pixel), as compare() computes them.
 /// Throws InvalidArgument unless both have the same length and every label is < kLabelCount.
-std::array<LabelStats, kLabelCount> label_stats(const std::vector<float>& error, const std::vector<std::uint8_t>& labels);
+std::array<LabelStats, kLabelCount> label_stats(const std::vector<float>& error,
+                                                const std::vector<std::uint8_t>& labels);
 
 }  // namespace envmap

@@ -31,7 +31,8 @@ Vec3 lookup_direction(const Vec3& d, const Vec3& fallback) { return glm::dot(d, 
 
 }  // namespace
 
-FixedFunctionRenderer::FixedFunctionRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
+FixedFunctionRenderer::FixedFunctionRenderer(const Scene& scene, const Camera& camera,
+                                             const RenderOptions& options)
     : m_scene(scene),
       m_options(options),
       m_accel(scene.embree_scene(true)),
@@ -67,7 +68,8 @@ ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hi
     vertex[k].to_point = glm::normalize(vertex[k].eye_position);
   }
   auto reflection_world = [&](Vec3 r[3]) {
-    for (int k = 0; k < 3; ++k) r[k] = m_world_from_eye_rotation * reflect(vertex[k].to_point, vertex[k].eye_normal);
+    for (int k = 0; k < 3; ++k)
+      r[k] = m_world_from_eye_rotation * reflect(vertex[k].to_point, vertex[k].eye_normal);
   };
   auto lighting = [&](const LitSurface& surface) {
     Color lit[3];

@@ -10,9 +10,9 @@ namespace {
 
 constexpr detail::NameTable<Role, 2> kRoles = {{"object", Role::Object}, {"environment", Role::Environment}};
 constexpr detail::NameTable<SurfaceMapping, 4> kMappings = {{"uv", SurfaceMapping::UV},
-                                                             {"cylindrical", SurfaceMapping::Cylindrical},
-                                                             {"spherical", SurfaceMapping::Spherical},
-                                                             {"cubic", SurfaceMapping::Cubic}};
+                                                            {"cylindrical", SurfaceMapping::Cylindrical},
+                                                            {"spherical", SurfaceMapping::Spherical},
+                                                            {"cubic", SurfaceMapping::Cubic}};
 constexpr detail::NameTable<TexEnv, 3> kTexEnvs = {
     {"modulate", TexEnv::Modulate}, {"decal", TexEnv::Decal}, {"blend", TexEnv::Blend}};
 constexpr detail::NameTable<TexGen, 3> kTexGens = {
@@ -21,8 +21,8 @@ constexpr detail::NameTable<TexGen, 3> kTexGens = {
 void check_color(const Color& c, const char* what, const char* field) {
   for (int k = 0; k < 3; ++k) {
     if (!(std::isfinite(c[k]) && c[k] >= 0.0f)) {
-      throw InvalidArgument(concat(what, ".", field, " must be finite and >= 0, got (", c.r, ", ", c.g, ", ", c.b,
-                                   ")"));
+      throw InvalidArgument(
+          concat(what, ".", field, " must be finite and >= 0, got (", c.r, ", ", c.g, ", ", c.b, ")"));
     }
   }
 }

@@ -5,10 +5,14 @@
 namespace envmap {
 namespace {
 
-constexpr detail::NameTable<Label, kLabelCount> kLabels = {
-    {"background", Label::Background}, {"agree", Label::Agree},           {"self", Label::Self},
-    {"inter", Label::Inter},           {"parallax", Label::Parallax},     {"refraction", Label::Refraction},
-    {"tir", Label::Tir},               {"depth", Label::Depth}};
+constexpr detail::NameTable<Label, kLabelCount> kLabels = {{"background", Label::Background},
+                                                           {"agree", Label::Agree},
+                                                           {"self", Label::Self},
+                                                           {"inter", Label::Inter},
+                                                           {"parallax", Label::Parallax},
+                                                           {"refraction", Label::Refraction},
+                                                           {"tir", Label::Tir},
+                                                           {"depth", Label::Depth}};
 
 }  // namespace
 

@@ -42,15 +42,16 @@ Probe::Probe(std::shared_ptr<const EnvironmentMap> map, const Vec3& at, const Bo
 Probe::Probe(std::shared_ptr<const EnvironmentMap> map, const Vec3& at, const SphereProxy& sphere)
     : Probe(std::move(map), at) {
   if (!finite(sphere.center) || !(std::isfinite(sphere.radius) && sphere.radius > 0.0f)) {
-    throw InvalidArgument(concat("probe proxy sphere must have a finite centre and a finite radius > 0, got centre ",
-                                 str(sphere.center), " radius ", sphere.radius));
+    throw InvalidArgument(
+        concat("probe proxy sphere must have a finite centre and a finite radius > 0, got centre ",
+               str(sphere.center), " radius ", sphere.radius));
   }
   m_parallax = Parallax::Sphere;
   m_sphere = sphere;
 }
 
 Vec3 Probe::lookup_direction(const Vec3& point, const Vec3& dir) const {
-  Vec3 exit;
+  Vec3 exit_point(0.0f);
   switch (m_parallax) {
     case Parallax::None:
       return dir;
@@ -58,10 +59,11 @@ Vec3 Probe::lookup_direction(const Vec3& point, const Vec3& dir) const {
       float t = std::numeric_limits<float>::infinity();
       for (int a = 0; a < 3; ++a) {
         if (!(point[a] >= m_box.min[a] && point[a] <= m_box.max[a])) return dir;  // outside (or NaN)
-        if (dir[a] != 0.0f) t = std::min(t, ((dir[a] > 0.0f ? m_box.max[a] : m_box.min[a]) - point[a]) / dir[a]);
+        if (dir[a] == 0.0f) continue;
+        t = std::min(t, ((dir[a] > 0.0f ? m_box.max[a] : m_box.min[a]) - point[a]) / dir[a]);
       }
       if (!std::isfinite(t)) return dir;  // dir = 0
-      exit = point + t * dir;
+      exit_point = point + t * dir;
       break;
     }
     case Parallax::Sphere: {
@@ -72,11 +74,11 @@ Vec3 Probe::lookup_direction(const Vec3& point, const Vec3& dir) const {
       // The root >= 0 of t^2 + 2 b t + c: -b + sqrt(b^2 - c), as -c / (b + sqrt) when b > 0 so
       // that it does not cancel.
       const float b = glm::dot(d, pc), root = std::sqrt(b * b - c);
-      exit = point + (b > 0.0f ? -c / (b + root) : root - b) * d;
+      exit_point = point + (b > 0.0f ? -c / (b + root) : root - b) * d;
       break;
     }
   }
-  const Vec3 corrected = exit - m_at;
+  const Vec3 corrected = exit_point - m_at;
   return corrected == Vec3(0.0f) ? dir : corrected;
 }
 

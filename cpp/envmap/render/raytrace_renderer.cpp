@@ -18,7 +18,9 @@ constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 
 float max_component(const Color& c) { return std::max({c.r, c.g, c.b}); }
 
-bool is_specular(const Material& m) { return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m); }
+bool is_specular(const Material& m) {
+  return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m);
+}
 
 // The offset of a secondary ray's origin from the hit point p (see the header): float hit points
 // carry an error of a few ulps of the largest of |p|, the distance travelled and the origin.
@@ -140,10 +142,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       if (f.depth == 0 && primary) primary->direction = d;
       continue;
     }
-    const std::uint32_t id = m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];
+    const std::uint32_t id =
+        m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];
     const SceneObject& object = objects[id];
     Color weight = f.weight;  // Beer-Lambert along a segment inside glass
-    if (const auto* medium = f.inside != kOutside ? std::get_if<Glass>(&objects[f.inside].material) : nullptr) {
+    if (const auto* medium =
+            f.inside != kOutside ? std::get_if<Glass>(&objects[f.inside].material) : nullptr) {
       if (medium->absorption != Color(0.0f)) weight *= glm::exp(-medium->absorption * hit->t);
     }
 
@@ -162,14 +166,15 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
       if (event != Label::Agree) classifier.event(event, f.dominant);
       classifier.event(Label::Depth, f.dominant);
-      out.color += weight * environment(d, f.spread);
+      out.color += f.weight * environment(d, f.spread);  // as the unclassified cut above
       continue;
     }
 
     const SurfacePoint sp = surface_point(object, f.ray, *hit, true);
     const Vec3& n = sp.normal;
     const float width = f.width + f.spread * hit->t;
-    const Vec3 facing_ng = glm::dot(hit->geometric_normal, d) < 0.0f ? hit->geometric_normal : -hit->geometric_normal;
+    const Vec3 facing_ng =
+        glm::dot(hit->geometric_normal, d) < 0.0f ? hit->geometric_normal : -hit->geometric_normal;
     const float offset = ray_offset(sp.position, f.ray, hit->t);
     if (f.depth == 0 && primary) {
       primary->depth = hit->t;
@@ -210,8 +215,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       if (t.tir) {
         push(reflected);
       } else {
-        Frame transmitted = child(t.direction, weight * (1.0f - fr) * (sp.front_face ? glass->tint : Color(1.0f)),
-                                  f.spread + std::abs(1.0f - n1 / n2) * sp.curvature * width, false);
+        Frame transmitted =
+            child(t.direction, weight * (1.0f - fr) * (sp.front_face ? glass->tint : Color(1.0f)),
+                  f.spread + std::abs(1.0f - n1 / n2) * sp.curvature * width, false);
         transmitted.inside = sp.front_face ? id : kOutside;
         const bool reflected_dominant = max_component(reflected.weight) >= max_component(transmitted.weight);
         reflected.dominant = f.dominant && reflected_dominant;
@@ -251,10 +257,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         } else if (phong && phong->texture) {
           const bool sphere = phong->texgen == TexGen::Sphere;
           const Vec2 uv =
-              sphere ? sphere_map_texgen(transform_point(m_eye_from_world, sp.position), Mat3(m_eye_from_world) * n)
+              sphere ? sphere_map_texgen(transform_point(m_eye_from_world, sp.position),
+                                         Mat3(m_eye_from_world) * n)
                      : surface_uv(object, phong->mapping, sp.object_position, sp.object_normal, sp.mesh_uv);
           if (f.depth == 0 && primary) primary->uv = uv;
-          c = apply_tex_env(phong->texenv, c, sample_texture(*phong->texture, uv, !sphere), phong->blend_color);
+          c = apply_tex_env(phong->texenv, c, sample_texture(*phong->texture, uv, !sphere),
+                            phong->blend_color);
         }
       }
       out.color += weight * c;

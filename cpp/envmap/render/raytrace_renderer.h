@@ -11,7 +11,8 @@
 ///     the transmittance of one passage through it, so a ray through a sphere is tinted once,
 ///     as in the envmap mode). Under total internal reflection everything is reflected.
 ///     Inside, weight *= exp(-absorption * length) per segment (Beer-Lambert; Glass::absorption)
-///     that ends at a hit (a ray leaving an open mesh through nothing is not attenuated).
+///     that ends at a hit (a ray leaving an open mesh through nothing is not attenuated; a
+///     branch cut by max_depth reads the map without its last segment's absorption).
 ///   - Emissive: its colour. Diffuse and Phong: the fixed-function lighting of lighting.h with
 ///     the scene's Light (ambient always; diffuse and specular only if a shadow ray from the
 ///     point to the light is unoccluded), textured as in the envmap mode (surface mappings;
@@ -72,7 +73,8 @@ class RaytraceRenderer {
   /// (radians) of the primary rays given to trace(); texgen Sphere uses the identity view.
   /// With `exclude_objects`, role=object geometry is invisible (the rays see only the
   /// environment geometry, for probe capture). Works for a scene with no (visible) objects.
-  RaytraceRenderer(const Scene& scene, const RenderOptions& options, float primary_spread, bool exclude_objects);
+  RaytraceRenderer(const Scene& scene, const RenderOptions& options, float primary_spread,
+                   bool exclude_objects);
   ~RaytraceRenderer();
   RaytraceRenderer(const RaytraceRenderer&) = delete;
   RaytraceRenderer& operator=(const RaytraceRenderer&) = delete;
@@ -90,7 +92,8 @@ class RaytraceRenderer {
 
  private:
   struct Frame;
-  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary) const;
+  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread,
+                        ShadedSample* primary) const;
   std::optional<Hit> intersect(const Ray& ray) const;
   Color environment(const Vec3& direction, float cone_angle) const;
 
@@ -98,7 +101,7 @@ class RaytraceRenderer {
   const RenderOptions& m_options;
   Mat4 m_eye_from_world{1.0f};
   float m_spread;
-  std::unique_ptr<EmbreeScene> m_own_accel;  // exclude_objects / empty scenes
+  std::unique_ptr<EmbreeScene> m_own_accel;         // exclude_objects / empty scenes
   std::vector<std::uint32_t> m_object_of_geometry;  // Embree id -> object id (empty: the same)
   const EmbreeScene* m_accel = nullptr;
 };

@@ -39,7 +39,8 @@ void check_transform(const Mat4& m) {
     throw InvalidArgument("transform must be affine (last row 0 0 0 1)");
   }
   const double det = glm::determinant(Mat3(m));
-  if (!(std::abs(det) > 1e-12)) throw InvalidArgument(concat("transform is singular (determinant ", det, ")"));
+  if (!(std::abs(det) > 1e-12))
+    throw InvalidArgument(concat("transform is singular (determinant ", det, ")"));
 }
 
 // The uniform scale of a similarity transform; InvalidArgument if the transform is not one
@@ -61,7 +62,8 @@ float similarity_scale(const Mat4& m) {
 }
 
 void check_positive(float value, const char* what) {
-  if (!(std::isfinite(value) && value > 0.0f)) throw InvalidArgument(concat(what, " must be finite and > 0, got ", value));
+  if (!(std::isfinite(value) && value > 0.0f))
+    throw InvalidArgument(concat(what, " must be finite and > 0, got ", value));
 }
 
 struct SourceKind {
@@ -90,16 +92,16 @@ struct SourceMesh {
     check_positive(s.minor_radius, "torus minor_radius");
     check_positive(s.major_radius, "torus major_radius");
     if (!(s.minor_radius < s.major_radius)) {
-      throw InvalidArgument(concat("torus minor_radius (", s.minor_radius, ") must be < major_radius (",
-                                   s.major_radius, ")"));
+      throw InvalidArgument(
+          concat("torus minor_radius (", s.minor_radius, ") must be < major_radius (", s.major_radius, ")"));
     }
     return make_torus(s.major_radius, s.minor_radius, kTorusMajorSegments, kTorusMinorSegments);
   }
   Mesh operator()(const BoxSource& s) const {
     for (int k = 0; k < 3; ++k) {
       if (!(std::isfinite(s.min[k]) && std::isfinite(s.max[k]) && s.min[k] < s.max[k])) {
-        throw InvalidArgument(concat("box min must be < max on every axis, got min (", s.min.x, ", ", s.min.y, ", ",
-                                     s.min.z, ") max (", s.max.x, ", ", s.max.y, ", ", s.max.z, ")"));
+        throw InvalidArgument(concat("box min must be < max on every axis, got min (", s.min.x, ", ", s.min.y,
+                                     ", ", s.min.z, ") max (", s.max.x, ", ", s.max.y, ", ", s.max.z, ")"));
       }
     }
     return make_box(s.min, s.max);
@@ -113,7 +115,8 @@ struct SourceMesh {
     return make_plane(Vec3(0.0f), Vec3(0.0f, 1.0f, 0.0f), s.size, s.divisions);
   }
   Mesh operator()(const TeapotSource& s) const {
-    if (s.level < 1 || s.level > 64) throw InvalidArgument(concat("teapot level must be in [1, 64], got ", s.level));
+    if (s.level < 1 || s.level > 64)
+      throw InvalidArgument(concat("teapot level must be in [1, 64], got ", s.level));
     return make_teapot(s.level);
   }
 };
@@ -174,7 +177,8 @@ std::uint32_t Scene::append(SceneObject object) {
   return m_objects.back().id;
 }
 
-std::uint32_t Scene::add_sphere(const Vec3& center, float radius, Material material, Role role, const Mat4& m) {
+std::uint32_t Scene::add_sphere(const Vec3& center, float radius, Material material, Role role,
+                                const Mat4& m) {
   return add(SphereSource{center, radius}, std::move(material), role, m);
 }
 std::uint32_t Scene::add_mesh(Mesh object_space, Material material, Role role, const Mat4& m) {
@@ -183,7 +187,8 @@ std::uint32_t Scene::add_mesh(Mesh object_space, Material material, Role role, c
 std::uint32_t Scene::add_mesh_file(const std::string& path, Material material, Role role, const Mat4& m) {
   return add(MeshFileSource{path}, std::move(material), role, m);
 }
-std::uint32_t Scene::add_torus(float major_radius, float minor_radius, Material material, Role role, const Mat4& m) {
+std::uint32_t Scene::add_torus(float major_radius, float minor_radius, Material material, Role role,
+                               const Mat4& m) {
   return add(TorusSource{major_radius, minor_radius}, std::move(material), role, m);
 }
 std::uint32_t Scene::add_box(const Vec3& min, const Vec3& max, Material material, Role role, const Mat4& m) {
@@ -198,7 +203,8 @@ std::uint32_t Scene::add_teapot(int level, Material material, Role role, const M
 
 const SceneObject& Scene::object(std::uint32_t id) const {
   if (id >= m_objects.size()) {
-    throw InvalidArgument(concat("unknown object id ", id, " (the scene has ", m_objects.size(), " objects)"));
+    throw InvalidArgument(
+        concat("unknown object id ", id, " (the scene has ", m_objects.size(), " objects)"));
   }
   return m_objects[id];
 }
@@ -222,15 +228,17 @@ void Scene::set_environment(std::shared_ptr<const EnvironmentMap> environment) {
 const EmbreeScene& Scene::embree_scene(bool tessellate_spheres) const {
   if (m_objects.empty()) throw InvalidArgument("the scene has no objects to render");
   // Without spheres both variants are the same geometry: build one.
-  const bool any_sphere = std::any_of(m_objects.begin(), m_objects.end(), [](const SceneObject& o) { return o.is_sphere; });
+  const bool any_sphere =
+      std::any_of(m_objects.begin(), m_objects.end(), [](const SceneObject& o) { return o.is_sphere; });
   if (!any_sphere) tessellate_spheres = false;
   std::lock_guard<std::mutex> lock(m_cache->mutex);
   std::unique_ptr<EmbreeScene>& slot = tessellate_spheres ? m_cache->tessellated : m_cache->exact;
   if (!slot) {
     auto built = std::make_unique<EmbreeScene>();
     for (const SceneObject& object : m_objects) {
-      const std::uint32_t id = object.is_sphere && !tessellate_spheres ? built->add_sphere(object.center, object.radius)
-                                                                       : built->add_mesh(object.mesh);
+      const std::uint32_t id = object.is_sphere && !tessellate_spheres
+                                   ? built->add_sphere(object.center, object.radius)
+                                   : built->add_mesh(object.mesh);
       if (id != object.id) throw Error(concat("Embree geometry id ", id, " != object id ", object.id));
     }
     built->commit();

@@ -143,7 +143,7 @@ class Node {
     if (!has(key)) fail(concat("missing required field \"", key, "\""));
     return Node(m_value->at(key), child_pointer(key), *m_context);
   }
-  /// Checks that this is an array of at least `min_size` items (exactly, if `exact`).
+  /// Checks that this is an array of at least `min_size` items; `what` describes it in errors.
   std::size_t array(std::size_t min_size = 0, const char* what = "an array") const {
     if (!m_value->is_array() || m_value->size() < min_size) expected(what);
     return m_value->size();
@@ -160,8 +160,7 @@ class Node {
   }
   float real() const { return float(number(-kHuge, kHuge, false, "a finite number")); }
   float positive() const { return float(number(0.0, kHuge, true, "a number > 0")); }
-  float non_negative() const { return float(number(0.0, kHuge, false, "a number >= 0")); }
-  // As JSON Schema, 2.0 is an integer.
+  // As in JSON Schema, 2.0 is an integer. (A non-number becomes 0.5, which fails the test.)
   int integer(int lo, int hi) const {
     const double x = m_value->is_number() ? m_value->get<double>() : 0.5;
     if (x != std::floor(x) || x < lo || x > hi) expected(concat("an integer in [", lo, ", ", hi, "]"));
@@ -186,11 +185,9 @@ class Node {
   }
   template <int N>
   glm::vec<N, float> vector(bool non_negative = false) const {
-    const char* what = non_negative ? (N == 3 ? "an array of 3 numbers >= 0" : "an array of numbers >= 0")
-                                    : (N == 2   ? "an array of 2 numbers"
-                                       : N == 3 ? "an array of 3 numbers"
-                                                : "an array of numbers");
-    if (!m_value->is_array() || m_value->size() != std::size_t(N)) expected(what);
+    if (!m_value->is_array() || m_value->size() != std::size_t(N)) {
+      expected(concat("an array of ", N, " numbers", non_negative ? " >= 0" : ""));
+    }
     glm::vec<N, float> v;
     for (int k = 0; k < N; ++k) {
       v[k] = float((*this)[std::size_t(k)].number(non_negative ? 0.0 : -kHuge, kHuge, false,

@@ -10,13 +10,13 @@
 namespace envmap {
 
 struct SurfacePoint {
-  Vec3 position{0.0f};          ///< world space
-  Vec3 normal{0.0f};            ///< unit shading normal, turned to face against the ray
-  bool front_face = true;       ///< the ray arrived from the outside (against the geometric normal)
-  float curvature = 0.0f;       ///< estimated |dn/ds| (1 / radius for spheres; per triangle for meshes)
-  Vec3 object_position{0.0f};   ///< object space
-  Vec3 object_normal{0.0f};     ///< object space, unit, outward (not turned)
-  Vec2 mesh_uv{0.0f};           ///< interpolated mesh uvs (the uv-sphere parametrisation for spheres)
+  Vec3 position{0.0f};         ///< world space
+  Vec3 normal{0.0f};           ///< unit shading normal, turned to face against the ray
+  bool front_face = true;      ///< the ray arrived from the outside (against the geometric normal)
+  float curvature = 0.0f;      ///< estimated |dn/ds| (1 / radius for spheres; per triangle for meshes)
+  Vec3 object_position{0.0f};  ///< object space
+  Vec3 object_normal{0.0f};    ///< object space, unit, outward (not turned)
+  Vec2 mesh_uv{0.0f};          ///< interpolated mesh uvs (the uv-sphere parametrisation for spheres)
 };
 
 /// The hit's surface point. Spheres (when `exact_sphere`) use the exact normal at the hit point;

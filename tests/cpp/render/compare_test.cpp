@@ -17,7 +17,8 @@ namespace {
 std::shared_ptr<const EnvironmentMap> ramp_map() {
   Image image(64, 32, 3);
   for (int j = 0; j < 32; ++j) {
-    for (int i = 0; i < 64; ++i) image.set_rgb(i, j, Color(i / 64.0f, j / 32.0f, 0.25f + 0.5f * ((i + j) % 2)));
+    for (int i = 0; i < 64; ++i)
+      image.set_rgb(i, j, Color(i / 64.0f, j / 32.0f, 0.25f + 0.5f * ((i + j) % 2)));
   }
   return std::make_shared<LatLongMap>(std::move(image));
 }
@@ -59,7 +60,8 @@ TEST(CompareOptions, SetModesAndAovsAndDropTheProbeForTheRaytracer) {
   EXPECT_EQ(raytrace.max_depth, 5);
   options.max_depth = 0;
   EXPECT_THROW(comparison_options(options), InvalidArgument);
-  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}}, RenderResult{Image(2, 2, 3), {}}), InvalidArgument);
+  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}}, RenderResult{Image(2, 2, 3), {}}),
+               InvalidArgument);
 }
 
 // Unit primary direction of pixel (i, j), camera at `eye` looking at the origin, up +y (double).
@@ -125,8 +127,10 @@ TEST(Compare, TwoMirrorSpheresInterWhereTheReflectedRayHitsTheOther) {
   EXPECT_GT(inter, objects / 20) << "the scene must show inter-reflection";
   // Pixel-centre rays grazing a silhouette may go either way in float: allow 0.5%.
   EXPECT_LE(wrong, objects / 200) << wrong << " of " << objects << " object pixels mislabelled";
-  EXPECT_EQ(c.stats[std::size_t(Label::Inter)].pixels + c.stats[std::size_t(Label::Agree)].pixels, c.object_pixels);
-  EXPECT_GT(c.stats[std::size_t(Label::Inter)].mean_error, 10.0 * c.stats[std::size_t(Label::Agree)].mean_error + 1e-3);
+  EXPECT_EQ(c.stats[std::size_t(Label::Inter)].pixels + c.stats[std::size_t(Label::Agree)].pixels,
+            c.object_pixels);
+  EXPECT_GT(c.stats[std::size_t(Label::Inter)].mean_error,
+            10.0 * c.stats[std::size_t(Label::Agree)].mean_error + 1e-3);
 }
 
 }  // namespace

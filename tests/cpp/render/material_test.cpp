@@ -22,8 +22,10 @@ std::string error_of(void (*f)()) {
 
 TEST(RenderMaterial, NamesRoundTrip) {
   for (Role r : {Role::Object, Role::Environment}) EXPECT_EQ(parse_role(role_name(r)), r);
-  for (TexEnv t : {TexEnv::Modulate, TexEnv::Decal, TexEnv::Blend}) EXPECT_EQ(parse_tex_env(tex_env_name(t)), t);
-  for (TexGen t : {TexGen::None, TexGen::Sphere, TexGen::Reflection}) EXPECT_EQ(parse_tex_gen(tex_gen_name(t)), t);
+  for (TexEnv t : {TexEnv::Modulate, TexEnv::Decal, TexEnv::Blend})
+    EXPECT_EQ(parse_tex_env(tex_env_name(t)), t);
+  for (TexGen t : {TexGen::None, TexGen::Sphere, TexGen::Reflection})
+    EXPECT_EQ(parse_tex_gen(tex_gen_name(t)), t);
   for (SurfaceMapping m :
        {SurfaceMapping::UV, SurfaceMapping::Cylindrical, SurfaceMapping::Spherical, SurfaceMapping::Cubic}) {
     EXPECT_EQ(parse_surface_mapping(surface_mapping_name(m)), m);

@@ -54,7 +54,8 @@ TEST(Probe, SphereLookupIsTheDirectionToTheExitPoint) {
   std::uniform_real_distribution<double> s(-1, 1);
   for (int k = 0; k < 500; ++k) {
     DVec3 p;
-    do p = DVec3(s(rng), s(rng), s(rng)); while (glm::length(p) > 1.0);
+    do p = DVec3(s(rng), s(rng), s(rng));
+    while (glm::length(p) > 1.0);
     p = c + 0.99 * r * p;
     const DVec3 d = glm::normalize(DVec3(s(rng), s(rng), s(rng)) + DVec3(1e-3));
     // |p + t d - c| = r, the positive root.
@@ -121,7 +122,8 @@ TEST(Probe, BoxParallaxCorrectionFixesAMirrorInARoom) {
   // probe, capturing without objects, cannot see) changes nothing.
   auto checker = std::make_shared<Image>(8, 8, 3);
   for (int j = 0; j < 8; ++j) {
-    for (int i = 0; i < 8; ++i) checker->set_rgb(i, j, (i + j) % 2 ? Color(0.9f, 0.8f, 0.2f) : Color(0.1f, 0.3f, 0.6f));
+    for (int i = 0; i < 8; ++i)
+      checker->set_rgb(i, j, (i + j) % 2 ? Color(0.9f, 0.8f, 0.2f) : Color(0.1f, 0.3f, 0.6f));
   }
   Phong walls;
   walls.color = Color(1.0f);
@@ -158,7 +160,8 @@ TEST(Probe, BoxParallaxCorrectionFixesAMirrorInARoom) {
   };
   const double uncorrected = mean_error(std::make_shared<Probe>(cube, centre));
   const double corrected = mean_error(std::make_shared<Probe>(cube, centre, BoxProxy{lo, hi}));
-  EXPECT_LT(corrected * 10.0, uncorrected) << "mean error corrected " << corrected << " uncorrected " << uncorrected;
+  EXPECT_LT(corrected * 10.0, uncorrected)
+      << "mean error corrected " << corrected << " uncorrected " << uncorrected;
 }
 
 }  // namespace

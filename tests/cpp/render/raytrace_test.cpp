@@ -29,7 +29,9 @@ RenderOptions raytrace_options(Filter filter = Filter::Bilinear, int max_depth =
 }
 
 Label label_at(const RenderResult& r, int i, int j) { return Label(int(r.aov(Aov::Label)->at(i, j, 0))); }
-std::uint32_t flags_at(const RenderResult& r, int i, int j) { return std::uint32_t(r.aov(Aov::Flags)->at(i, j, 0)); }
+std::uint32_t flags_at(const RenderResult& r, int i, int j) {
+  return std::uint32_t(r.aov(Aov::Flags)->at(i, j, 0));
+}
 bool object_pixel(const RenderResult& r, int i, int j) { return r.aov(Aov::ObjectId)->at(i, j, 0) >= 0.0f; }
 
 // ---- white furnace: Mirror and Glass of tint 1 in a uniform environment of radiance 1 ----
@@ -61,7 +63,8 @@ TEST_P(WhiteFurnace, EveryPixelIsOneWithin1e4) {
         const Color c = r.image.rgb(i, j);
         // Every branch ends reading radiance 1, weighted by tints (1) and F, 1 - F: only float
         // rounding of the splits (~1e-7 each) separates the sum from 1.
-        for (int k = 0; k < 3; ++k) ASSERT_NEAR(c[k], 1.0f, 1e-4f) << GetParam().name << " pixel " << i << "," << j;
+        for (int k = 0; k < 3; ++k)
+          ASSERT_NEAR(c[k], 1.0f, 1e-4f) << GetParam().name << " pixel " << i << "," << j;
       }
     }
     EXPECT_GT(object, 300) << GetParam().name;  // the object fills a good part of the frame
@@ -105,7 +108,8 @@ TEST_P(ConvexMirror, AgreesWithEnvmapModeAndIsLabelledAgree) {
   EXPECT_GT(object, 200);
 }
 
-INSTANTIATE_TEST_SUITE_P(Raytrace, ConvexMirror, ::testing::Values(Filter::Nearest, Filter::Bilinear, Filter::Trilinear));
+INSTANTIATE_TEST_SUITE_P(Raytrace, ConvexMirror,
+                         ::testing::Values(Filter::Nearest, Filter::Bilinear, Filter::Trilinear));
 
 // ---- a 90-degree mirror corner: every ray reflects off both faces (SELF), then escapes ----
 
@@ -115,7 +119,8 @@ INSTANTIATE_TEST_SUITE_P(Raytrace, ConvexMirror, ::testing::Values(Filter::Neare
 Mesh corner() {
   Mesh mesh;
   // Each face has its own vertices, so the vertex normals are the faces' (flat mirrors).
-  mesh.positions = {{0, -1, 0}, {0, 1, 0}, {-1, 1, 1}, {-1, -1, 1}, {0, -1, 0}, {0, 1, 0}, {1, 1, 1}, {1, -1, 1}};
+  mesh.positions = {{0, -1, 0}, {0, 1, 0}, {-1, 1, 1}, {-1, -1, 1},
+                    {0, -1, 0}, {0, 1, 0}, {1, 1, 1},  {1, -1, 1}};
   mesh.triangles = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}};
   return mesh;
 }
@@ -142,7 +147,8 @@ TEST(RaytraceLabels, MirrorCornerIsSelfAndCutAtDepthOne) {
       // first reflected direction -- exactly what the envmap mode does.
       EXPECT_EQ(label_at(one, i, j), Label::Self) << i << "," << j;
       EXPECT_EQ(flags_at(one, i, j), label_bit(Label::Self) | label_bit(Label::Depth)) << i << "," << j;
-      for (int k = 0; k < 3; ++k) EXPECT_NEAR(one.image.rgb(i, j)[k], e.image.rgb(i, j)[k], 1e-6f) << i << "," << j;
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(one.image.rgb(i, j)[k], e.image.rgb(i, j)[k], 1e-6f) << i << "," << j;
     }
   }
   EXPECT_GT(judged, 800);
@@ -213,7 +219,8 @@ TEST(RaytraceLabels, TwoMirrorSpheresInterMatchesClosedForm) {
       const bool hits_other = sphere_t(p, refl, other, 1.0).has_value();
       inter += hits_other;
       EXPECT_EQ(label_at(r, i, j), hits_other ? Label::Inter : Label::Agree) << i << "," << j;
-      EXPECT_EQ(flags_at(r, i, j) & label_bit(Label::Inter), hits_other ? label_bit(Label::Inter) : 0u) << i << "," << j;
+      EXPECT_EQ(flags_at(r, i, j) & label_bit(Label::Inter), hits_other ? label_bit(Label::Inter) : 0u)
+          << i << "," << j;
     }
   }
   EXPECT_GT(inter, 20);
@@ -279,7 +286,8 @@ TEST(Raytrace, GlassAbsorptionOnTheAxisMatchesTheSeriesOfInternalReflections) {
   const Color absorption(0.1f, 0.05f, 0.0f);
   Scene scene(make_constant_environment(Color(1.0f)));
   scene.add_sphere({0, 0, 0}, 1.0f, Glass{1.5f, Color(1.0f), absorption});
-  const Camera camera = Camera::look_at({0, 0, 6}, {0, 0, 0}, {0, 1, 0}, 30.0f, 33, 33);  // pixel 16 is on axis
+  const Camera camera =
+      Camera::look_at({0, 0, 6}, {0, 0, 0}, {0, 1, 0}, 30.0f, 33, 33);  // pixel 16 is on axis
   const RenderResult r = render(scene, camera, raytrace_options());
   const double f = 0.04;
   for (int k = 0; k < 3; ++k) {
@@ -305,7 +313,8 @@ TEST(Raytrace, BitIdenticalForOneAndTwoThreads) {
   const RenderResult b = render(scene, camera, options);
   for (int k = 0; k < int(a.image.size()); ++k) ASSERT_EQ(a.image.data()[k], b.image.data()[k]) << k;
   for (const Aov aov : {Aov::Label, Aov::Flags}) {
-    for (int k = 0; k < int(a.aov(aov)->size()); ++k) ASSERT_EQ(a.aov(aov)->data()[k], b.aov(aov)->data()[k]) << k;
+    for (int k = 0; k < int(a.aov(aov)->size()); ++k)
+      ASSERT_EQ(a.aov(aov)->data()[k], b.aov(aov)->data()[k]) << k;
   }
 }
 

@@ -28,7 +28,8 @@ std::optional<TriangleHit> hit_triangle(const DVec3& o, const DVec3& d, const DV
 
 DVec3 pixel_direction(int i, int j, int w, int h, double fov) {  // eye on +z looking down -z, y up
   const double th = std::tan(fov * kPiD / 360.0);
-  return glm::normalize(DVec3((2.0 * (i + 0.5) / w - 1.0) * th * w / h, (1.0 - 2.0 * (j + 0.5) / h) * th, -1.0));
+  return glm::normalize(
+      DVec3((2.0 * (i + 0.5) / w - 1.0) * th * w / h, (1.0 - 2.0 * (j + 0.5) / h) * th, -1.0));
 }
 
 Mesh one_triangle(const DVec3 p[3]) {
@@ -114,7 +115,8 @@ TEST(RenderFurnace, InsideGlassTotalInternalReflectionStillRendersOne) {
   options.aovs.add(Aov::Direction);
   const RenderResult result = render(scene, camera, options);
   float worst = 0.0f;
-  for (std::size_t k = 0; k < result.image.size(); ++k) worst = std::max(worst, std::abs(result.image.data()[k] - 1.0f));
+  for (std::size_t k = 0; k < result.image.size(); ++k)
+    worst = std::max(worst, std::abs(result.image.data()[k] - 1.0f));
   EXPECT_LT(worst, 1e-5f);
   // Some rays are totally reflected (the looked-up direction then points back inside).
   int reflected = 0;

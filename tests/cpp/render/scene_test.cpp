@@ -35,7 +35,8 @@ TEST(RenderScene, IdsAreDenseAndSourcesAreRemembered) {
 
 TEST(RenderScene, RejectsBadObjects) {
   Scene scene(make_constant_environment(Color(1.0f)));
-  EXPECT_THROW(scene.add_sphere({0, 0, 0}, 1.0f, Mirror{}, Role::Object, scale(Vec3(1, 2, 1))), InvalidArgument);
+  EXPECT_THROW(scene.add_sphere({0, 0, 0}, 1.0f, Mirror{}, Role::Object, scale(Vec3(1, 2, 1))),
+               InvalidArgument);
   EXPECT_THROW(scene.add_sphere({0, 0, 0}, 0.0f, Mirror{}), InvalidArgument);
   EXPECT_THROW(scene.add_sphere({0, 0, 0}, 1.0f, Glass{-1.0f, Color(1)}), InvalidArgument);
   EXPECT_THROW(scene.add_torus(0.5f, 1.0f, Mirror{}), InvalidArgument);
