@@ -1,8 +1,8 @@
 """Benchmark: envmap's raytrace mode against Mitsuba 3 on the same scenes, in the same run.
 
 Scenes (envmap.compare_scenes): ``glass_teapot`` (ior 1.5, Newell's teapot at level 10, smooth
-normals) and ``two_mirror_spheres``, in the built-in sky (a 1024 x 512 lat-long map). Speed:
-512 x 512, 1 sample per pixel, depth 8.
+normals) and ``two_mirror_spheres``, and, as a control for the glass, ``glass_sphere_true``, in
+the built-in sky (a 1024 x 512 lat-long map). Speed: 512 x 512, 1 sample per pixel, depth 8.
 
 Translation to Mitsuba (variant ``scalar_rgb``, and ``llvm_ad_rgb`` where it runs): the same
 look-at camera (``perspective``, ``fov_axis="y"``, box pixel filter), the same lat-long EXR as an
@@ -21,7 +21,8 @@ agreement check at depth 32, where neither cut matters.
 Timings are the best of three warm runs (scene loading, BVH builds and the LLVM variant's JIT
 compilation excluded: each renderer renders once before it is timed). Both use every core.
 "Paths/s" counts camera samples (pixels x spp) per second: neither renderer reports how many
-rays it casts, so the ratio of times on identical work is the figure to read.
+rays it casts. Note the work differs for glass: envmap's Whitted tracer follows both branches of
+every Fresnel split (a noise-free image at 1 spp), Mitsuba one random branch per sample.
 
 Agreement: at 128 x 128 and depth 32, Mitsuba renders two independent estimates A, B with n samples each,
 doubling n until its noise (mean |A - B| / 2 over the image, relative to the image mean) is
@@ -47,7 +48,7 @@ import numpy as np
 from envmap import compare_scenes
 
 SPEED_SIZE, CHECK_SIZE, DEPTH, CHECK_DEPTH, ENV_WIDTH = 512, 128, 8, 32, 1024
-SCENES = ("glass_teapot", "two_mirror_spheres")
+SCENES = ("glass_teapot", "two_mirror_spheres", "glass_sphere_true")
 NOISE_TARGET = 0.01
 
 

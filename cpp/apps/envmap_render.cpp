@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <future>
 #include <iostream>
 #include <optional>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "envmap/core/error.h"
+#include "envmap/image/image_io.h"
 #include "envmap/render/render.h"
 #include "envmap/render/render_output.h"
 #include "envmap/render/scene_file.h"
@@ -52,6 +54,13 @@ envmap::RenderResult render_with_progress(const envmap::SceneFile& file, const e
 }
 
 int run(const Flags& flags) {
+  // Fail before a long render if the image could not be written anyway.
+  const std::filesystem::path folder = std::filesystem::absolute(flags.output).parent_path();
+  if (!std::filesystem::is_directory(folder)) {
+    throw envmap::IoError(
+        envmap::concat(flags.output, ": cannot write: folder '", folder.string(), "' does not exist"));
+  }
+  envmap::is_linear_format(flags.output);  // throws InvalidArgument for an unknown extension
   envmap::SceneFile file = envmap::load_scene(flags.scene);
   envmap::RenderOptions options = file.options;
   if (!flags.mode.empty()) options.mode = envmap::parse_mode(flags.mode);

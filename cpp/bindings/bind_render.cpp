@@ -50,7 +50,8 @@ py::tuple tuple3(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
 
 // A colour: three numbers, or one number for grey.
 Color color(const py::handle& value, const char* what) {
-  if (py::isinstance<py::float_>(value) || py::isinstance<py::int_>(value)) return Color(value.cast<float>());
+  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (a && a.ndim() == 0) return Color(float(*a.data()));  // any scalar (validate() rejects NaN)
   return vec3(value, what);
 }
 

@@ -121,7 +121,8 @@ def _check_output(path: str) -> None:
     is_linear_format(path)  # raises InvalidInputError for an unsupported extension
     folder = Path(path).parent
     if not folder.is_dir():
-        raise EnvmapIOError(f"{path}: cannot write: folder '{folder}' does not exist")
+        problem = "is not a folder" if folder.exists() else "does not exist"
+        raise EnvmapIOError(f"{path}: cannot write: folder '{folder}' {problem}")
 
 
 def _run_convert(args: argparse.Namespace) -> int:

@@ -12,7 +12,9 @@ from __future__ import annotations
 import json
 import os
 import re
+import shutil
 import subprocess
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -27,9 +29,8 @@ from envmap.errors import (
     EnvmapIOError,
     InvalidInputError,
 )
+from envmap.render import AOVS
 from envmap.scene_io import load_scene, parse_scene, save_scene
-
-from test_cli_render import envmap_render_binary
 
 ROOT = Path(__file__).resolve().parents[2]
 FORMATS = ("exr", "hdr", "png", "jpg", "tif", "bmp")
@@ -42,6 +43,16 @@ BASE_SCENE = {
     "environment": {"builtin": "sky", "width": 16},
     "objects": [{"type": "sphere", "radius": 1, "material": {"type": "mirror"}}],
 }
+
+
+def envmap_render_binary() -> str:
+    """envmap-render from the dev build (ENVMAP_DEV_BUILD), else beside this Python, else PATH."""
+    candidates = [Path(sys.executable).parent / "envmap-render"]
+    if os.environ.get("ENVMAP_DEV_BUILD"):
+        candidates.insert(0, Path(os.environ["ENVMAP_DEV_BUILD"]) / "envmap-render")
+    found = next((str(c) for c in candidates if c.is_file()), shutil.which("envmap-render"))
+    assert found, f"envmap-render not found (looked at {[str(c) for c in candidates]} and PATH)"
+    return found
 
 
 @dataclass(frozen=True)
@@ -231,7 +242,7 @@ CASES += [
     Case("CubeMap-five-faces", lambda f: envmap.CubeMap(np.zeros((5, 4, 4), np.float32)),
          InvalidInputError, r"faces: expected shape .*got \[5, 4, 4\]"),
     Case("LatLongMap-empty", lambda f: envmap.LatLongMap(np.zeros((0, 8, 3), np.float32)),
-         InvalidInputError, r"image: image size must be at least 1x1x1, got width 8, height 0"),
+         InvalidInputError, r"image: image must be at least 1x1x1, got 0x8x3"),
     Case("SphereMap-not-square", lambda f: envmap.SphereMap(_image(4, 5)),
          InvalidInputError, r"sphere map: expected a square S x S image .* got 5x4x3"),
     Case("save-cube-layout-of-latlong", lambda f: envmap.LatLongMap(_image()).save(f / "x.exr", layout="cross"),
@@ -273,7 +284,7 @@ CASES += [
     Case("camera-eye-is-target", lambda f: envmap.Camera.look_at(TARGET, TARGET, UP, 45, 8, 8),
          InvalidInputError, r"camera eye and target must differ"),
     Case("camera-nan-eye", lambda f: envmap.Camera.look_at((0, np.nan, 5), TARGET, UP, 45, 8, 8),
-         InvalidInputError, r"camera"),
+         InvalidInputError, r"eye: expected finite numbers, got \(0, nan, 5\)"),
     # -- meshes --
     Case("mesh-empty", lambda f: _mesh(np.zeros((0, 3)), np.zeros((0, 3), int)),
          InvalidInputError, r"mesh has no triangles"),
@@ -360,7 +371,7 @@ _SCENE_EXPECTED: dict[str, tuple[type[BaseException], str]] = {
     "height_fraction": (InvalidInputError, r"/camera/height: expected an integer in \[1, 65536\], got 1\.5"),
     "spp_too_many": (InvalidInputError, r"/render/spp: expected an integer in \[1, 4096\], got 5000"),
     "missing_env_file": (EnvmapFileNotFoundError, r"/environment/file: file not found: .*nowhere\.exr"),
-    "corrupt_env_file": (EnvmapIOError, r"corrupt\.exr: cannot read image"),
+    "corrupt_env_file": (EnvmapIOError, r"/environment: .*corrupt\.exr: cannot read image"),
     "missing_mesh_file": (EnvmapFileNotFoundError, r"/objects/1/path: file not found: .*nowhere\.obj"),
     "missing_texture": (EnvmapFileNotFoundError, r"/objects/0/material/texture/file: file not found: .*nowhere\.png"),
     "degenerate_mesh": (InvalidInputError, r"/objects/1.*all 1 triangles have zero area"),
@@ -379,7 +390,7 @@ CASES += [
     Case("scene-not-json", lambda f: load_scene(f / "not_json.json"),
          EnvmapIOError, r"not_json\.json: not valid JSON: parse error at line 1"),
     Case("scene-not-utf8", lambda f: load_scene(f / "not_utf8.json"),
-         EnvmapError, r"not_utf8\.json: "),
+         EnvmapIOError, r"not_utf8\.json: not valid JSON: .*ill-formed UTF-8"),
     Case("scene-text-not-object", lambda f: parse_scene("[]", "list.json"),
          InvalidInputError, r"list\.json: /: expected an object, got \[\]"),
     Case("scene-text-empty", lambda f: parse_scene("", "empty.json"),
@@ -388,7 +399,7 @@ CASES += [
     Case("imwrite-missing-folder", lambda f: envmap.imwrite(f / "nowhere" / "x.exr", _image()),
          EnvmapIOError, r"nowhere/x\.exr: cannot write: folder '.*nowhere' does not exist"),
     Case("imwrite-folder-is-a-file", lambda f: envmap.imwrite(f / "a_file" / "x.png", _image()),
-         EnvmapIOError, r"a_file/x\.png: cannot write"),
+         EnvmapIOError, r"a_file/x\.png: cannot write: folder .*a_file. is not a folder"),
     Case("imwrite-onto-a-folder", lambda f: envmap.imwrite(f / "folder.png", _image()),
          EnvmapIOError, r"folder\.png"),
     Case("save-missing-folder", lambda f: envmap.LatLongMap(_image()).save(f / "nowhere" / "m.exr"),
@@ -435,8 +446,10 @@ def test_budget_default_is_half_the_memory_and_refuses_up_front(
     assert half < 256 * 2**30
     figure = f"{half / 2**30:.1f} GiB"
     camera = _camera(width=65536, height=65536)
-    with pytest.raises(InvalidInputError, match=rf"would need 256\.0 GiB, over the budget of {figure}"):
-        envmap.render(_scene(), camera, aovs=list(envmap.render.__globals__["AOVS"])[:6])
+    with pytest.raises(
+        InvalidInputError, match=rf"would need 256\.0 GiB, over the budget of {figure}"
+    ):
+        envmap.render(_scene(), camera, aovs=AOVS[:6])
 
 
 @pytest.mark.parametrize("value", ["unlimited", "0", "none", "64G", "1.5 GiB", "100000000"])
@@ -449,18 +462,23 @@ def test_budget_values_that_allow_a_small_map(value: str, monkeypatch: pytest.Mo
 
 
 def test_accepted_odd_inputs(files: Path) -> None:
-    """NaN/Inf pixels are read and written as stored (only maps refuse them); meshes with some
-    zero-area, duplicate or non-manifold triangles render; a zero-length file name part of a
-    truncated-after-the-data PNG decodes."""
+    """NaN/Inf pixels are read as stored (only maps refuse them); a mesh with a duplicate, a
+    non-manifold and a zero-area triangle beside good ones is accepted and hit by rays."""
     image = envmap.imread(files / "inf.exr")
-    assert np.isinf(image[2, 5, 1]) and np.isfinite(np.delete(image.ravel(), 2 * 16 * 3 + 5 * 3 + 1)).all()
+    assert (
+        np.isinf(image[2, 5, 1])
+        and np.isfinite(np.delete(image.ravel(), 2 * 16 * 3 + 5 * 3 + 1)).all()
+    )
     scene = envmap.Scene(envmap.LatLongMap(np.ones((8, 16, 3), np.float32)))
     vertices = [[-1, -1, 0], [1, -1, 0], [0, 1, 0], [0, 0, 1], [0.5, 0, 0]]
     # triangle 1 duplicates 0; 2 shares edge (0, 1) with both (non-manifold); 3 has zero area.
     scene.add_mesh(vertices, [[0, 1, 2], [0, 1, 2], [0, 1, 3], [0, 4, 1]], MIRROR)
-    out = envmap.render(scene, _camera())
+    result = envmap.render(scene, _camera(width=16, height=16), aovs=["object_id"])
+    hit = result.aovs["object_id"] == 0
+    # The triangle spans a third of the 45-degree view; a mesh silently dropped hits nothing.
+    assert 0.1 < hit.mean() < 0.9, f"mesh covers {hit.mean():.2f} of the image"
     # A mirror in a uniform environment of radiance 1 reflects 1 wherever it is hit.
-    assert np.allclose(out, 1.0, atol=1e-6), f"range {out.min()}..{out.max()}"
+    assert np.allclose(result.image, 1.0, atol=1e-6), f"{result.image.min()}..{result.image.max()}"
 
 
 # ---- the command lines ----
@@ -516,7 +534,11 @@ def test_envmap_cli_one_line_exit_2(
     assert list(tmp_path.iterdir()) == [], "a failed command left files behind"
 
 
-RENDER_CLI_CASES = [c for c in CLI_CASES if c[1][0] == "render"] + [
+RENDER_CLI_CASES = [
+    (case_id.replace("cli-render-", "envmap-render-"), args, match)
+    for case_id, args, match in CLI_CASES
+    if args[0] == "render"
+] + [
     ("envmap-render-not-json", ["render", "{f}/not_json.json", "-o", "{o}/o.exr"], r"not valid JSON"),
     ("envmap-render-bad-flag-value", ["render", "{f}/ok.json", "-o", "{o}/o.exr", "--spp", "0"],
      r"spp must be in \[1, 4096\], got 0"),
@@ -546,5 +568,7 @@ def test_catalogue_lists_every_case() -> None:
     table = (ROOT / "docs" / "errors.md").read_text()
     documented = set(re.findall(r"^\| `([^`]+)` \|", table, flags=re.M))
     checked = {c.id for c in CASES} | {c[0] for c in CLI_CASES} | {c[0] for c in RENDER_CLI_CASES}
-    assert checked - documented == set(), f"cases missing from docs/errors.md: {sorted(checked - documented)}"
+    assert checked - documented == set(), (
+        f"cases missing from docs/errors.md: {sorted(checked - documented)}"
+    )
     assert documented - checked == set(), f"rows without a test: {sorted(documented - checked)}"

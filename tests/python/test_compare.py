@@ -108,6 +108,17 @@ def test_progress_rises_to_one(scene_file: Path) -> None:
     assert seen and seen[-1] == 1.0 and seen == sorted(seen), seen
 
 
+def test_progress_exception_cancels(scene_file: Path) -> None:
+    scene, _, _ = envmap.scene_io.load_scene(scene_file)
+    camera = envmap.Camera.look_at((0.3, 1.0, 6.0), (0, 0, 0), (0, 1, 0), 45.0, 1024, 1024)
+
+    def stop(fraction: float) -> None:
+        raise RuntimeError(f"stop at {fraction}")
+
+    with pytest.raises(RuntimeError, match="stop at"):
+        envmap.compare(scene, camera, spp=16, progress=stop)
+
+
 def _wheel_read(path: Path, fmt: str = "float") -> np.ndarray:
     inp = oiio.ImageInput.open(str(path))
     assert inp is not None, oiio.geterror()
@@ -148,6 +159,16 @@ def test_save_writes_every_file(result: envmap.Comparison, tmp_path: Path) -> No
     assert stats["labels"] == {label.name: int(label) for label in envmap.Label}
     report = _wheel_read(folder / "report.png", "uint8")
     assert report.shape[0] > 400 and report.shape[1] > 600 and report.std() > 10
+
+
+def test_save_into_an_unwritable_place_raises_and_leaves_nothing(
+    result: envmap.Comparison, tmp_path: Path
+) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    with pytest.raises(envmap.EnvmapIOError, match="file"):
+        result.save(blocker / "out")
+    assert blocker.read_text() == "not a folder" and not (blocker.parent / "out").exists()
 
 
 def test_figure_has_the_panels(result: envmap.Comparison) -> None:

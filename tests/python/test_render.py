@@ -232,3 +232,26 @@ def test_ctrl_c_stops_a_render_within_a_second() -> None:
     # the poll is every 50 ms. One second is the promise; allow slack for a loaded machine.
     print(f"stopped {elapsed:.3f} s after SIGINT")
     assert elapsed < 1.5, f"took {elapsed:.2f} s to stop"
+
+
+@pytest.mark.parametrize("mode", ["envmap", "fixed-function"])
+def test_environment_geometry_is_seen_but_never_occludes_lookups(
+    env: envmap.LatLongMap, mode: str
+) -> None:
+    # A wall behind the camera fills the mirror sphere's reflection; neither mode traces
+    # secondary rays, so the sphere still reflects the map at infinity, exactly as without it.
+    camera = envmap.Camera.look_at((0, 0, 3), (0, 0, 0), (0, 1, 0), 40.0, 48, 48)
+    alone = envmap.Scene(env)
+    alone.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
+    walled = envmap.Scene(env)
+    walled.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
+    walled.add_box((-5, -5, 4), (5, 5, 5), envmap.Emissive((1.0, 0.0, 0.0)), role="environment")
+    walled.add_box((1.6, -5, -5), (2.0, 5, 5), envmap.Emissive((0.0, 1.0, 0.0)), role="environment")
+    a = envmap.render(alone, camera, mode=mode, aovs=["object_id"])
+    b = envmap.render(walled, camera, mode=mode, aovs=["object_id"])
+    sphere = a["object_id"] == 0
+    assert np.array_equal(sphere, b["object_id"] == 0) and sphere.mean() > 0.2
+    assert np.array_equal(a.image[sphere], b.image[sphere])
+    # The side wall is in view and shaded as what it is.
+    wall = b["object_id"] == 2
+    assert wall.any() and np.all(b.image[wall] == (0.0, 1.0, 0.0))

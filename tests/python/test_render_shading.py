@@ -205,3 +205,56 @@ def test_trilinear_ray_cones_stop_a_curved_mirror_sparkling(rng: np.random.Gener
     # Trilinear with the ray-cone footprint is far closer to the averaged truth than the
     # point-sampled bilinear lookup, which aliases (sparkles).
     assert errors["trilinear"] < 0.5 * errors["bilinear"], errors
+
+
+def _bilinear_repeat(texture: np.ndarray, uv: np.ndarray) -> np.ndarray:
+    """OpenGL-style lookup: (0, 0) bottom-left, t = 1 the top row, texel centres at +0.5, repeat."""
+    h, w = texture.shape[:2]
+    x = (uv[..., 0] % 1.0) * w - 0.5
+    y = (1 - uv[..., 1] % 1.0) * h - 0.5
+    x0, y0 = np.floor(x).astype(int), np.floor(y).astype(int)
+    ax, ay = (x - x0)[..., None], (y - y0)[..., None]
+
+    def tex(i: np.ndarray, j: np.ndarray) -> np.ndarray:
+        return texture[j % h, i % w]
+
+    top = tex(x0, y0) * (1 - ax) + tex(x0 + 1, y0) * ax
+    bottom = tex(x0, y0 + 1) * (1 - ax) + tex(x0 + 1, y0 + 1) * ax
+    return top * (1 - ay) + bottom * ay
+
+
+@pytest.mark.parametrize("mapping", ["uv", "spherical"])
+def test_surface_mapped_texture_on_an_exact_sphere(rng: np.random.Generator, mapping: str) -> None:
+    texture = rng.uniform(0, 1, size=(8, 16, 3)).astype(np.float32)
+    scene = envmap.Scene(envmap.LatLongMap(np.zeros((4, 8, 3), np.float32)))
+    center = np.array([0.2, -0.1, 0.0])
+    material = envmap.Phong(texture=texture, mapping=mapping, texenv="decal")
+    scene.add_sphere(center, 1.0, material)
+    w, h = 64, 64
+    result = envmap.render(scene, _camera(w, h), aovs=["uv", "object_id"])
+
+    d = _directions(w, h)
+    oc = EYE - center
+    b = d @ oc
+    disc = b * b - (oc @ oc - 1.0)
+    hit = disc > 0.05  # away from the silhouette
+    t = -b - np.sqrt(np.maximum(disc, 0))
+    q = EYE + t[..., None] * d - center  # object space: the sphere's own frame, unit radius
+    if (
+        mapping == "uv"
+    ):  # geometry/shapes.h make_uv_sphere: (phi / 2 pi, 1 - theta / pi), phi from +z to +x
+        u = np.arctan2(q[..., 0], q[..., 2]) % (2 * np.pi) / (2 * np.pi)
+        v = 1 - np.arccos(np.clip(q[..., 1], -1, 1)) / np.pi
+    else:  # material/texture_mapping.h, full sphere about the object-space ORIGIN, axis +z:
+        p = q + center  # (atan2(y, x) / 2 pi, polar angle / pi) of the object-space point
+        u = np.arctan2(p[..., 1], p[..., 0]) % (2 * np.pi) / (2 * np.pi)
+        v = np.arctan2(np.hypot(p[..., 0], p[..., 1]), p[..., 2]) / np.pi
+    uv = np.stack([u, v], axis=-1)
+    judged = hit & (np.minimum(u, 1 - u) > 1e-3)  # the u = 0 | 1 seam may land on either side
+    assert judged.sum() > 1000 and (result["object_id"][hit] == 0).all()
+    err = np.abs(result["uv"] - uv).max(axis=-1)[judged]
+    assert err.max() < 1e-5, f"uv: max error {err.max():.3g}"
+    # Decal with an RGB texture shows the texture itself, bilinear at (u, v).
+    expected = _bilinear_repeat(texture.astype(np.float64), uv)
+    err = np.abs(result.image - expected).max(axis=-1)[judged]
+    assert err.max() < 1e-4, f"texture: max error {err.max():.3g}"

@@ -307,3 +307,11 @@ def test_scene_load_and_save_methods(tmp_path: Path) -> None:
         "ior": 1.5,
         "tint": [1.0, 1.0, 1.0],
     }
+
+
+def test_the_documented_example_validates_and_loads() -> None:
+    text = (ROOT / "docs" / "scene-format.md").read_text()
+    example = json.loads(text.split("```json\n", 1)[1].split("```", 1)[0])
+    assert VALIDATOR.is_valid(example)
+    scene, _, options = parse_scene(json.dumps(example), "scene-format.md")
+    assert len(scene) == 2 and options["spp"] == 4

@@ -14,16 +14,6 @@ LatLongMap::LatLongMap(Image image) : m_image(std::move(image)) {
                                  m_image.width(), "x", m_image.height(), "x", m_image.channels()));
   }
   require_finite(m_image, "lat-long map");
-  m_min_sin_theta = std::sin(kPi / (2.0f * float(m_image.height())));
-}
-
-float LatLongMap::texel_angle_at(const Vec3& dir) const {
-  // sqrt((2 pi / W)(pi / H) sin theta): near the poles texels narrow along u, and an isotropic
-  // mip level chosen from the texel height alone would alias there.
-  const float len2 = glm::dot(dir, dir);
-  const float sin_theta = len2 > 0.0f ? std::sqrt((dir.x * dir.x + dir.z * dir.z) / len2) : 1.0f;
-  const float area = (2.0f * kPi / float(m_image.width())) * (kPi / float(m_image.height()));
-  return std::sqrt(area * std::max(sin_theta, m_min_sin_theta));
 }
 
 template <int C>
@@ -54,7 +44,7 @@ void LatLongMap::sample_lod_into(const Vec3& dir, Filter filter, float lod, floa
 }
 
 void LatLongMap::sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
-  const float lod = filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle_at(dir), mip_levels()) : 0.0f;
+  const float lod = filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
   sample_lod_into(dir, filter, lod, out);
 }
 

@@ -26,10 +26,11 @@ class LatLongMap final : public EnvironmentMap {
 
   void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
   void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
-  /// The square root of the solid angle of the texel at dir, (2 pi / W) sqrt(sin theta) for
-  /// W = 2H (sin theta no smaller than at the first row's centres); texel_angle() is the
-  /// equator's 2 pi / W.
-  float texel_angle_at(const Vec3& dir) const override;
+  /// 2 pi / W everywhere: a texel's height (its width at the equator). Near the poles texels
+  /// narrow along u; choosing the level from their height keeps smooth content exact there
+  /// (texel-space mips average wedges whose centroid leaves the pole), at the price of less
+  /// filtering along parallels, which conversions make up by supersampling (convert.h).
+  float texel_angle_at(const Vec3&) const override { return texel_angle(); }
   float texel_angle() const override { return 2.0f * kPi / float(m_image.width()); }
 
  private:
@@ -38,7 +39,6 @@ class LatLongMap final : public EnvironmentMap {
 
   Image m_image;
   FlatPyramid m_pyramid{m_image};
-  float m_min_sin_theta;
 };
 
 }  // namespace envmap

@@ -53,10 +53,8 @@
 ///   d reads at spheremap_st(eye_from_world * d).
 ///
 /// TEXEL ANGLES (radians; trilinear's lod = log2(cone_angle / texel angle), see sampling.h):
-///   the square root of the solid angle of the texel looked up. Lat-long:
-///   sqrt((2 pi / W)(pi / H) sin theta) = (2 pi / W) sqrt(sin theta) for W = 2H (2 pi / W at the
-///   equator; sin theta no smaller than at the first row's centres);
-///   cube: (2/N) / (1 + sc^2 + tc^2)^(3/4) with
+///   lat-long 2 pi / W (a texel's height, = its width at the equator; see lat_long_map.h);
+///   cube: the square root of the texel's solid angle, (2/N) / (1 + sc^2 + tc^2)^(3/4) with
 ///   sc, tc in [-1, 1] (2/N at a face centre, shrinking to (2/N)/3^(3/4) at the corners);
 ///   sphere map: 4/S everywhere (the sphere map is equal-area: every texel is 16/S^2 sr).
 

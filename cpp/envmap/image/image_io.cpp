@@ -341,7 +341,8 @@ void write_image(const std::string& path, const Image& image, const std::vector<
   const fs::path folder = target.parent_path();
   std::error_code ec;
   if (!fs::is_directory(folder, ec)) {
-    throw IoError(concat(path, ": cannot write: folder '", folder.string(), "' does not exist"));
+    throw IoError(concat(path, ": cannot write: folder '", folder.string(),
+                         fs::exists(folder, ec) ? "' is not a folder" : "' does not exist"));
   }
 
   // Pixels as the file stores them: 8-bit sRGB for PNG/JPEG/BMP, float32 otherwise (EXR in

@@ -67,6 +67,7 @@ Ray Camera::ray_at(float px, float py) const {
 }
 
 Ray Camera::ray(int i, int j, int k, int spp) const {
+  if (spp == 1) return ray_at(float(i) + 0.5f, float(j) + 0.5f);
   const Vec2 offset = sample_offset(k, spp);
   return ray_at(float(i) + offset.x, float(j) + offset.y);
 }

@@ -38,7 +38,9 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
     return out;
   }
   const SceneObject& object = m_scene.objects()[hit->geometry_id];
-  const SurfacePoint sp = surface_point(object, ray, *hit, true);
+  const auto* phong_material = std::get_if<Phong>(&object.material);
+  const bool object_space = phong_material && phong_material->texture && phong_material->texgen == TexGen::None;
+  const SurfacePoint sp = surface_point(object, ray, *hit, true, object_space);
   out.depth = hit->t;
   out.position = sp.position;
   out.normal = sp.normal;

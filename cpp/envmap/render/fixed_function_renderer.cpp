@@ -51,7 +51,7 @@ ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hi
     return out;
   }
   const SceneObject& object = m_scene.objects()[hit->geometry_id];
-  const SurfacePoint sp = surface_point(object, ray, *hit, false);
+  const SurfacePoint sp = surface_point(object, ray, *hit, false, false);  // per-vertex data is read below
   out.depth = hit->t;
   out.position = sp.position;
   out.normal = sp.normal;

@@ -21,17 +21,20 @@
 ///         reaches G's surface again -> REFRACTION (the second interface the map ignores),
 ///         and if that interface totally reflects -> TIR as well (the event's code is then
 ///         TIR); hits another role=object object -> INTER, environment geometry -> PARALLAX.
-///     A branch whose ray reaches the max_depth-th interaction's successor — it is
-///     intersected, and it HITS something, but may not interact any more — is cut by max_depth:
-///     the hit's event as above, then DEPTH; it reads the environment map in its direction.
-///     (A cut ray that would escape anyway is not a DEPTH event: reading the map there is exact.)
+///     A path has at most max_depth interactions (the primary hit is the first). The ray that
+///     leaves the last one is still intersected: if it hits something the path is CUT — that
+///     hit's event as above, then DEPTH — and it reads the environment map in its direction.
+///     (A cut ray that escapes anyway is no DEPTH event: reading the map there is exact.)
 ///     Branches of weight < 1e-3 (max RGB component of the product of tints and Fresnel
 ///     factors) are not traced, read the map, and take part in no classification.
 ///   - LABEL: the code of the first event along the DOMINANT branch (at each glass split the
 ///     child of larger weight, ties to the reflected one), AGREE if it has none.
 ///   - FLAGS: bit (1 << code) of every event on every branch of weight >= 1e-3, at any depth
 ///     (so light that leaves a glass sphere and then hits a wall sets REFRACTION | PARALLAX).
-///     Only the bits of SELF..DEPTH are ever set; BACKGROUND and AGREE pixels have flags 0.
+///     Only the bits of SELF..DEPTH are ever set. BACKGROUND pixels and non-specular object
+///     pixels have flags 0; an AGREE label may carry flags of non-dominant branches (a glass
+///     seen at grazing incidence: the reflection dominates and escapes, the transmitted part
+///     sets REFRACTION).
 /// TIR is only an event at an interface left from the inside; TIR at the primary hit (glass of
 /// ior < 1 seen from outside) is what the envmap mode does too (all reflected).
 

@@ -30,16 +30,19 @@ Vec2 sphere_uv(const Vec3& q) {  // geometry/shapes.h make_uv_sphere: uv = (phi 
 
 }  // namespace
 
-SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit& hit, bool exact_sphere) {
+SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit& hit, bool exact_sphere,
+                           bool object_space) {
   SurfacePoint sp;
   Vec3 outward;
   if (object.is_sphere && exact_sphere) {
     sp.position = ray.origin + hit.t * ray.direction;
     outward = glm::normalize(sp.position - object.center);
     sp.curvature = 1.0f / object.radius;
-    sp.object_position = transform_point(object.object_from_world, sp.position);
-    const auto& sphere = std::get<SphereSource>(object.source);
-    sp.mesh_uv = sphere_uv(glm::normalize(sp.object_position - sphere.center));
+    if (object_space) {
+      sp.object_position = transform_point(object.object_from_world, sp.position);
+      const auto& sphere = std::get<SphereSource>(object.source);
+      sp.mesh_uv = sphere_uv(glm::normalize(sp.object_position - sphere.center));
+    }
     sp.front_face = glm::dot(outward, ray.direction) < 0.0f;
   } else {
     const Mesh& mesh = object.mesh;
@@ -52,13 +55,16 @@ SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit&
     const float length = glm::length(outward);
     outward = length > 0.0f ? outward / length : hit.geometric_normal;
     sp.curvature = triangle_curvature(p, n);
-    if (!mesh.uvs.empty()) sp.mesh_uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
-    sp.object_position = transform_point(object.object_from_world, sp.position);
+    if (object_space) {
+      if (!mesh.uvs.empty()) sp.mesh_uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
+      sp.object_position = transform_point(object.object_from_world, sp.position);
+    }
     // The winding decides inside and outside; the interpolated normal may differ near silhouettes.
     sp.front_face = glm::dot(hit.geometric_normal, ray.direction) < 0.0f;
   }
   // Normals go to object space by the transpose of world_from_object (the inverse of the normal matrix).
-  sp.object_normal = glm::normalize(glm::transpose(Mat3(object.world_from_object)) * outward);
+  if (object_space)
+    sp.object_normal = glm::normalize(glm::transpose(Mat3(object.world_from_object)) * outward);
   sp.normal = sp.front_face ? outward : -outward;
   return sp;
 }

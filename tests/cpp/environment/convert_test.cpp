@@ -68,13 +68,10 @@ TEST(EnvConvert, SmoothEnvironmentSurvivesEveryPairOfLayouts) {
   // a cube corner the missing fourth texel is the mean of the three that meet there (sampling.h):
   // a first-order term, about a quarter weight times |grad f| <= 0.6 times the corner texel's
   // 1.7 texel-widths of 0.0137 rad, ~ 2e-3 for N = 64; 3e-3 bounds both after two conversions.
-  // That holds more than 8 degrees from the lat-long poles. Nearer, two things are first order
-  // in the texel size: the read clamps v (DESIGN.md) and interpolates along the first ring of
-  // texels, whose values differ from the pole's by |grad f| * (half a texel) <= 0.6 * pi / 256
-  // = 7.4e-3; and a lat-long SOURCE's mip level comes from the geometric mean of its texels'
-  // two sides (mapping.h), so near the pole it blurs along meridians over up to
-  // 1/sqrt(sin theta) ~ 13 texels (0.08 rad at the first rows of the 512-wide source), where f
-  // changes by up to 0.6 * 0.08 ~ 0.05: 6e-2 bounds that.
+  // That holds more than 8 degrees from the lat-long poles. Within half a texel of a pole the
+  // read clamps v (DESIGN.md) and interpolates along the first ring of texels, whose values
+  // differ from the pole's by |grad f| * (half a texel): first order, <= 0.6 * pi / 256 =
+  // 7.4e-3 for the 256-wide outputs; 1e-2 bounds that.
   const auto latlong = smooth_latlong(512);
   const auto cube = to_cube(*latlong, 64);
   const auto sphere = to_sphere(*latlong, 256);
@@ -92,7 +89,7 @@ TEST(EnvConvert, SmoothEnvironmentSurvivesEveryPairOfLayouts) {
   for (const auto& c : cases) {
     const Errors e = worst_error(*c.map, c.sphere);
     EXPECT_LT(e.away, 3e-3f) << c.name;
-    EXPECT_LT(e.everywhere, 6e-2f) << c.name;
+    EXPECT_LT(e.everywhere, 1e-2f) << c.name;
   }
 }
 
