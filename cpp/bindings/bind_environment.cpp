@@ -28,7 +28,8 @@ using CArray = py::array_t<T, py::array::c_style | py::array::forcecast>;
 // anything else is rejected naming the argument.
 bool is_float32(const py::array& array, const char* what) {
   if (array.dtype().kind() != 'f') {
-    throw InvalidArgument(concat(what, ": expected a float32 or float64 array, got dtype ", std::string(py::str(array.dtype()))));
+    throw InvalidArgument(concat(what, ": expected a float32 or float64 array, got dtype ",
+                                 std::string(py::str(array.dtype()))));
   }
   return array.dtype().itemsize() == 4;
 }
@@ -37,7 +38,8 @@ template <typename T>
 CArray<T> last_dim(const py::array& array, py::ssize_t k, const char* what) {
   if (array.ndim() < 1 || array.shape(array.ndim() - 1) != k) {
     throw InvalidArgument(concat(what, ": expected an array of shape (..., ", k, "), got shape ",
-                                 std::string(py::str(py::cast(std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim()))))));
+                                 std::string(py::str(py::cast(std::vector<py::ssize_t>(
+                                     array.shape(), array.shape() + array.ndim()))))));
   }
   return CArray<T>::ensure(array);
 }
@@ -54,8 +56,9 @@ void check_vectors(const T* v, std::size_t count, int dim, bool direction, const
       zero = zero && x == T(0);
     }
     if (!finite || (direction && zero)) {
-      throw InvalidArgument(concat(what, ": ", direction ? "directions must be finite and non-zero" : "values must be finite",
-                                   "; vector ", k, " (flat index) is ", finite ? "zero" : "not finite"));
+      throw InvalidArgument(
+          concat(what, ": ", direction ? "directions must be finite and non-zero" : "values must be finite",
+                 "; vector ", k, " (flat index) is ", finite ? "zero" : "not finite"));
     }
   }
 }
@@ -126,14 +129,16 @@ py::array cube_dir_impl(const py::array& face_in, const py::array& st_in) {
   check_vectors(st.data(), n, 2, false, "st");
   auto faces = CArray<std::int32_t>::ensure(face_in);
   if (!faces || std::size_t(faces.size()) != n) {
-    throw InvalidArgument(concat("face: expected one face index per (s, t) pair (", n, "), got ", faces ? faces.size() : 0));
+    throw InvalidArgument(
+        concat("face: expected one face index per (s, t) pair (", n, "), got ", faces ? faces.size() : 0));
   }
   py::array_t<T> out(shape_with_last(st, 3));
   const std::int32_t* f = faces.data();
   const T* s = st.data();
   T* o = out.mutable_data();
   for (std::size_t k = 0; k < n; ++k) {
-    if (f[k] < 0 || f[k] > 5) throw InvalidArgument(concat("face: expected 0..5 (+X -X +Y -Y +Z -Z), got ", f[k], " at index ", k));
+    if (f[k] < 0 || f[k] > 5)
+      throw InvalidArgument(concat("face: expected 0..5 (+X -X +Y -Y +Z -Z), got ", f[k], " at index ", k));
     const TVec3<T> d = cube_dir(int(f[k]), TVec2<T>(s[2 * k], s[2 * k + 1]));
     o[3 * k] = d.x, o[3 * k + 1] = d.y, o[3 * k + 2] = d.z;
   }
@@ -173,12 +178,14 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
   CArray<float> dirs = last_dim<float>(dirs_in, 3, "dirs");
   const std::size_t n = std::size_t(dirs.size()) / 3;
   check_vectors(dirs.data(), n, 3, true, "dirs");
-  if (!lod_in.is_none() && !cone_in.is_none()) throw InvalidArgument("lod and cone_angle: give at most one of them");
+  if (!lod_in.is_none() && !cone_in.is_none())
+    throw InvalidArgument("lod and cone_angle: give at most one of them");
   const bool by_cone = !cone_in.is_none();
   const py::object& level_in = by_cone ? cone_in : lod_in;
   const char* level_what = by_cone ? "cone_angle" : "lod";
-  CArray<float> levels;
-  if (!level_in.is_none()) {
+  CArray<float> levels;  // default-constructed: an empty array, not a null handle
+  const bool has_levels = !level_in.is_none();
+  if (has_levels) {
     levels = CArray<float>::ensure(level_in);
     if (!levels || (levels.size() != 1 && std::size_t(levels.size()) != n)) {
       throw InvalidArgument(concat(level_what, ": expected a number or one value per direction (", n, ")"));
@@ -188,8 +195,8 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
   const int c = map.channels();
   py::array_t<float> out(shape_with_last(dirs, c));
   const float* d = dirs.data();
-  const float* lv = levels ? levels.data() : nullptr;
-  const std::size_t lv_step = levels && levels.size() > 1 ? 1 : 0;
+  const float* lv = has_levels ? levels.data() : nullptr;
+  const std::size_t lv_step = has_levels && levels.size() > 1 ? 1 : 0;
   float* o = out.mutable_data();
   {
     py::gil_scoped_release release;
@@ -208,33 +215,43 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
   return std::move(out);
 }
 
-std::string cube_layout_arg(const py::object& layout) { return layout.is_none() ? std::string() : py::cast<std::string>(layout); }
+std::string cube_layout_arg(const py::object& layout) {
+  return layout.is_none() ? std::string() : py::cast<std::string>(layout);
+}
 
 // str or os.PathLike -> path string.
-std::string path_arg(const py::object& path) { return py::cast<std::string>(py::module_::import("os").attr("fspath")(path)); }
+std::string path_arg(const py::object& path) {
+  return py::cast<std::string>(py::module_::import("os").attr("fspath")(path));
+}
 
 }  // namespace
 
 void bind_environment(py::module_& m) {
   m.def(
       "latlong_uv",
-      [](const py::array& d) { return map_vectors<3, 2>(d, true, "d", uv_of<float>, uv_of<double>); }, py::arg("d"),
-      "(..., 3) directions -> (..., 2) lat-long (u, v) (mapping.h).");
+      [](const py::array& d) { return map_vectors<3, 2>(d, true, "d", uv_of<float>, uv_of<double>); },
+      py::arg("d"), "(..., 3) directions -> (..., 2) lat-long (u, v) (mapping.h).");
   m.def(
       "latlong_dir",
-      [](const py::array& uv) { return map_vectors<2, 3>(uv, false, "uv", dir_of<float>, dir_of<double>); }, py::arg("uv"),
-      "(..., 2) lat-long (u, v) -> (..., 3) unit directions.");
+      [](const py::array& uv) { return map_vectors<2, 3>(uv, false, "uv", dir_of<float>, dir_of<double>); },
+      py::arg("uv"), "(..., 2) lat-long (u, v) -> (..., 3) unit directions.");
   m.def(
       "spheremap_uv",
-      [](const py::array& r) { return map_vectors<3, 2>(r, true, "r", sphere_st_of<float>, sphere_st_of<double>); },
+      [](const py::array& r) {
+        return map_vectors<3, 2>(r, true, "r", sphere_st_of<float>, sphere_st_of<double>);
+      },
       py::arg("r"), "(..., 3) eye-space reflected directions -> (..., 2) sphere-map (s, t).");
   m.def(
       "spheremap_dir",
-      [](const py::array& st) { return map_vectors<2, 3>(st, false, "st", sphere_dir_of<float>, sphere_dir_of<double>); },
+      [](const py::array& st) {
+        return map_vectors<2, 3>(st, false, "st", sphere_dir_of<float>, sphere_dir_of<double>);
+      },
       py::arg("st"), "(..., 2) sphere-map (s, t) -> (..., 3) unit eye-space directions.");
   m.def(
       "cube_face_uv",
-      [](const py::array& d) { return is_float32(d, "d") ? cube_face_uv_impl<float>(d) : cube_face_uv_impl<double>(d); },
+      [](const py::array& d) {
+        return is_float32(d, "d") ? cube_face_uv_impl<float>(d) : cube_face_uv_impl<double>(d);
+      },
       py::arg("d"), "(..., 3) directions -> (face (...) int32, st (..., 2)).");
   m.def(
       "cube_dir",
@@ -243,19 +260,20 @@ void bind_environment(py::module_& m) {
       },
       py::arg("face"), py::arg("st"), "face (...) int, st (..., 2) -> (..., 3) unit directions.");
   m.def(
-      "detect_layout", [](int w, int h) { return std::string(file_layout_name(detect_layout(w, h))); }, py::arg("width"),
-      py::arg("height"), "The layout an image of this size holds: latlong, cross, vcross or strip.");
+      "detect_layout", [](int w, int h) { return std::string(file_layout_name(detect_layout(w, h))); },
+      py::arg("width"), py::arg("height"),
+      "The layout an image of this size holds: latlong, cross, vcross or strip.");
   m.def("supersampling_for", &supersampling_for, py::arg("ratio"),
         "Sub-samples per axis a conversion uses for an output texel `ratio` source texels wide.");
 
-  py::class_<EnvironmentMap, std::shared_ptr<EnvironmentMap>> base(m, "EnvironmentMap",
-                                                                   "An environment map (LatLongMap, CubeMap, SphereMap).");
+  py::class_<EnvironmentMap, std::shared_ptr<EnvironmentMap>> base(
+      m, "EnvironmentMap", "An environment map (LatLongMap, CubeMap, SphereMap).");
   base.def_property_readonly("layout", [](const EnvironmentMap& e) { return layout_name(e.layout()); })
       .def_property_readonly("channels", &EnvironmentMap::channels)
       .def_property_readonly("mip_levels", &EnvironmentMap::mip_levels)
       .def_property_readonly("texel_angle", &EnvironmentMap::texel_angle)
-      .def("sample", &sample_map, py::arg("dirs"), py::arg("filter") = "bilinear", py::arg("lod") = py::none(),
-           py::arg("cone_angle") = py::none(),
+      .def("sample", &sample_map, py::arg("dirs"), py::arg("filter") = "bilinear",
+           py::arg("lod") = py::none(), py::arg("cone_angle") = py::none(),
            "(..., 3) world directions -> (..., C) float32 radiance. `lod` (a number or one per direction) "
            "picks the mip level; `cone_angle` (radians, full apex angle) picks it from the footprint.")
       .def(
@@ -272,11 +290,14 @@ void bind_environment(py::module_& m) {
           py::arg("size"), py::arg("progress") = py::none(), py::arg("threads") = 0)
       .def(
           "to_sphere",
-          [](const EnvironmentMap& e, int size, const py::object& view, const py::object& progress, int threads) {
+          [](const EnvironmentMap& e, int size, const py::object& view, const py::object& progress,
+             int threads) {
             const Mat3 eye_from_world = view_from(view);
-            return run_job([&](Progress& p) { return to_sphere(e, size, eye_from_world, &p, threads); }, progress);
+            return run_job([&](Progress& p) { return to_sphere(e, size, eye_from_world, &p, threads); },
+                           progress);
           },
-          py::arg("size"), py::arg("view") = py::none(), py::arg("progress") = py::none(), py::arg("threads") = 0)
+          py::arg("size"), py::arg("view") = py::none(), py::arg("progress") = py::none(),
+          py::arg("threads") = 0)
       .def(
           "save",
           [](const EnvironmentMap& e, const py::object& path_in, const py::object& layout, bool mirror) {
@@ -286,53 +307,72 @@ void bind_environment(py::module_& m) {
           },
           py::arg("path"), py::arg("layout") = py::none(), py::arg("mirror") = false,
           "Writes the map to `path` (str or os.PathLike) in `layout` (None: latlong / cross, or faces for a "
-          "'{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face left-right.");
+          "'{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face "
+          "left-right.");
 
   py::class_<LatLongMap, EnvironmentMap, std::shared_ptr<LatLongMap>>(m, "LatLongMap")
-      .def(py::init([](const py::array& image) { return std::make_shared<LatLongMap>(image_from_array(image, "image")); }),
+      .def(py::init([](const py::array& image) {
+             return std::make_shared<LatLongMap>(image_from_array(image, "image"));
+           }),
            py::arg("image"))
-      .def_property_readonly("data", [](py::object self) { return read_only(view_of_image(self.cast<const LatLongMap&>().image(), self)); })
-      .def_property_readonly("shape", [](const LatLongMap& e) { return py::make_tuple(e.height(), e.width(), e.channels()); })
+      .def_property_readonly("data",
+                             [](py::object self) {
+                               return read_only(view_of_image(self.cast<const LatLongMap&>().image(), self));
+                             })
+      .def_property_readonly(
+          "shape", [](const LatLongMap& e) { return py::make_tuple(e.height(), e.width(), e.channels()); })
       .def("__repr__", [](const LatLongMap& e) {
-        return concat("LatLongMap(width=", e.width(), ", height=", e.height(), ", channels=", e.channels(), ")");
+        return concat("LatLongMap(width=", e.width(), ", height=", e.height(), ", channels=", e.channels(),
+                      ")");
       });
 
   py::class_<CubeMap, EnvironmentMap, std::shared_ptr<CubeMap>>(m, "CubeMap")
       .def(py::init([](const py::array& faces_in) {
              if (faces_in.dtype().kind() != 'f') {
-               throw InvalidArgument(concat("faces: expected a float32 or float64 array, got dtype ", std::string(py::str(faces_in.dtype()))));
+               throw InvalidArgument(concat("faces: expected a float32 or float64 array, got dtype ",
+                                            std::string(py::str(faces_in.dtype()))));
              }
-             if ((faces_in.ndim() != 3 && faces_in.ndim() != 4) || faces_in.shape(0) != 6 || faces_in.shape(1) != faces_in.shape(2)) {
+             if ((faces_in.ndim() != 3 && faces_in.ndim() != 4) || faces_in.shape(0) != 6 ||
+                 faces_in.shape(1) != faces_in.shape(2)) {
                throw InvalidArgument(concat("faces: expected shape (6, N, N) or (6, N, N, C), got ",
-                                            std::string(py::str(py::cast(std::vector<py::ssize_t>(faces_in.shape(), faces_in.shape() + faces_in.ndim()))))));
+                                            std::string(py::str(py::cast(std::vector<py::ssize_t>(
+                                                faces_in.shape(), faces_in.shape() + faces_in.ndim()))))));
              }
              auto a = CArray<float>::ensure(faces_in);
              const int n = int(a.shape(1)), c = a.ndim() == 4 ? int(a.shape(3)) : 1;
              return std::make_shared<CubeMap>(n, c, std::vector<float>(a.data(), a.data() + a.size()));
            }),
            py::arg("faces"))
-      .def_property_readonly("data",
-                             [](py::object self) {
-                               const CubeMap& e = self.cast<const CubeMap&>();
-                               const py::ssize_t n = e.size(), c = e.channels();
-                               return read_only(py::array_t<float>({py::ssize_t(6), n, n, c}, e.data(), self));
-                             })
+      .def_property_readonly(
+          "data",
+          [](py::object self) {
+            const CubeMap& e = self.cast<const CubeMap&>();
+            const py::ssize_t n = e.size(), c = e.channels();
+            return read_only(py::array_t<float>({py::ssize_t(6), n, n, c}, e.data(), self));
+          })
       .def_property_readonly("size", &CubeMap::size)
-      .def_property_readonly("shape", [](const CubeMap& e) { return py::make_tuple(6, e.size(), e.size(), e.channels()); })
-      .def("__repr__",
-           [](const CubeMap& e) { return concat("CubeMap(size=", e.size(), ", channels=", e.channels(), ")"); });
+      .def_property_readonly(
+          "shape", [](const CubeMap& e) { return py::make_tuple(6, e.size(), e.size(), e.channels()); })
+      .def("__repr__", [](const CubeMap& e) {
+        return concat("CubeMap(size=", e.size(), ", channels=", e.channels(), ")");
+      });
 
   py::class_<SphereMap, EnvironmentMap, std::shared_ptr<SphereMap>>(m, "SphereMap")
       .def(py::init([](const py::array& image, const py::object& view) {
              return std::make_shared<SphereMap>(image_from_array(image, "image"), view_from(view));
            }),
            py::arg("image"), py::arg("view") = py::none())
-      .def_property_readonly("data", [](py::object self) { return read_only(view_of_image(self.cast<const SphereMap&>().image(), self)); })
+      .def_property_readonly("data",
+                             [](py::object self) {
+                               return read_only(view_of_image(self.cast<const SphereMap&>().image(), self));
+                             })
       .def_property_readonly("view", [](const SphereMap& e) { return view_to_array(e.eye_from_world()); })
       .def_property_readonly("size", &SphereMap::size)
-      .def_property_readonly("shape", [](const SphereMap& e) { return py::make_tuple(e.size(), e.size(), e.channels()); })
-      .def("__repr__",
-           [](const SphereMap& e) { return concat("SphereMap(size=", e.size(), ", channels=", e.channels(), ")"); });
+      .def_property_readonly(
+          "shape", [](const SphereMap& e) { return py::make_tuple(e.size(), e.size(), e.channels()); })
+      .def("__repr__", [](const SphereMap& e) {
+        return concat("SphereMap(size=", e.size(), ", channels=", e.channels(), ")");
+      });
 
   m.def(
       "load_environment",

@@ -374,6 +374,8 @@ void bind_render_function(py::module_& m) {
         for (const std::string& name : aovs) options.aovs.add(parse_aov(name));
         validate(options);
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to render");
+        // Taken with the GIL held, so no Python thread can change the scene once the job runs.
+        const Scene::InUse in_use(scene);
         RenderResult result =
             run_job([&](Progress& p) { return render(scene, camera, options, &p); }, progress);
         py::dict arrays;

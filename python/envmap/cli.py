@@ -29,6 +29,7 @@ def _parser() -> argparse.ArgumentParser:
     _add_render_command(sub)
     _add_demo_command(sub)
     _add_compare_command(sub)
+    _add_capture_command(sub)
     return parser
 
 
@@ -308,10 +309,16 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--width", type=_pixels)
     p.add_argument("--height", type=_pixels)
     p.add_argument("--threads", type=int, help="worker threads (0 = all)")
-    p.add_argument("--probe-at", metavar="X,Y,Z", help="capture a probe at this point")
+    p.add_argument(
+        "--probe-at", metavar="X,Y,Z", help="capture a probe at this point (--probe-at=-1,0,0)"
+    )
     p.add_argument("--probe-size", type=_pixels, default=128, help="probe cube face size")
     p.add_argument("--parallax", choices=("none", "box", "sphere"), default="none")
-    p.add_argument("--proxy", metavar="NUMBERS", help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R")
+    p.add_argument(
+        "--proxy",
+        metavar="NUMBERS",
+        help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R (write --proxy=-1,... for a leading minus)",
+    )
     p.set_defaults(run=_run_compare)
 
 
@@ -381,6 +388,64 @@ def _run_compare(args: argparse.Namespace) -> int:
     for path in result.save(args.output, title=title):
         print(path)
     print(result.table())
+    return 0
+
+
+# ---- capture (a reflection probe's cube map) ----
+
+
+def _add_capture_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "capture",
+        help="capture the cube map a reflection probe at a point holds (raytraced)",
+        description="Raytrace the six 90-degree views of a scene file from a point into a cube "
+        "map (envmap.capture), by default without the scene's role=object geometry, and write "
+        "it as a cube layout: a horizontal cross, or six files when OUT contains {face}.",
+    )
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument("--at", required=True, metavar="X,Y,Z", help="the capture point")
+    p.add_argument("--size", required=True, type=_pixels, help="cube face size in texels")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help=".exr, .hdr or .png")
+    p.add_argument("--layout", choices=_CUBE_LAYOUTS, help="(default: cross, or faces)")
+    p.add_argument(
+        "--include-objects", action="store_true", help="let the probe see role=object geometry"
+    )
+    p.add_argument("--max-depth", type=_pixels, help="most bounces per path (default 8)")
+    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
+    p.add_argument("--spp", type=_pixels, help="samples per texel")
+    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    p.set_defaults(run=_run_capture)
+
+
+def _run_capture(args: argparse.Namespace) -> int:
+    from envmap.errors import InvalidInputError
+    from envmap.probe import capture
+    from envmap.scene_io import load_scene
+
+    faces = "{face}" in args.output
+    layout = args.layout or ("faces" if faces else "cross")
+    if (layout == "faces") != faces:
+        raise InvalidInputError(
+            f"{args.output}: a path with {{face}} goes with --layout faces, and only with it"
+        )
+    at = _numbers(args.at, 3, "--at")
+    _check_output(args.output)
+    scene, _, settings = load_scene(args.scene)
+    options = {k: settings[k] for k in ("filter", "spp", "threads", "max_depth") if k in settings}
+    for key in ("filter", "spp", "threads", "max_depth"):
+        if getattr(args, key) is not None:
+            options[key] = getattr(args, key)
+    with _progress_bar(f"capture {args.scene} at {args.at}") as progress:
+        cube = capture(
+            scene,
+            at,
+            args.size,
+            exclude_objects=not args.include_objects,
+            progress=progress,
+            **options,
+        )
+    cube.save(args.output, layout=layout)
+    print(f"{args.output}: cube map (6x{args.size}x{args.size}x3, {layout})")
     return 0
 
 

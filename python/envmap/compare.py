@@ -12,6 +12,9 @@ aliasing. Per pixel it reports:
 
 and, per label, the pixel count, the fraction of object pixels (labels other than
 ``BACKGROUND``; 0 for ``BACKGROUND`` itself), and the mean and max error (0 for no pixels).
+
+Labels and flags are of the pixel-centre path (whatever ``spp``): with ``spp`` > 1 a silhouette
+pixel averages samples of both sides and may show error while labelled ``BACKGROUND``.
 """
 
 from __future__ import annotations

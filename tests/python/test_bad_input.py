@@ -212,6 +212,10 @@ CASES += [
     # -- other image-file problems --
     Case("imread-unsupported-extension", lambda f: envmap.imread(f / "ok.gif"),
          InvalidInputError, r"ok\.gif: unsupported image file extension '\.gif'"),
+    Case("imread-nul-in-path", lambda f: envmap.imread(f"{f}/ok.exr\0.exr"),
+         InvalidInputError, r"ok\.exr\\0\.\.\.': a file path cannot contain a NUL character"),
+    Case("imwrite-nul-in-path", lambda f: envmap.imwrite(f"{f}/new\0.exr", _image()),
+         InvalidInputError, r"new\\0\.\.\.': a file path cannot contain a NUL character"),
     Case("imread-folder", lambda f: envmap.imread(f / "folder.png"),
          EnvmapIOError, r"folder\.png: is a folder"),
     Case("imwrite-integer-array", lambda f: envmap.imwrite(f / "x.png", np.zeros((2, 2, 3), np.uint8)),

@@ -99,3 +99,5 @@ def test_envmap_mode_reads_the_probe() -> None:
     assert np.array_equal(image[~obj], plain.image[~obj])
     with pytest.raises(envmap.InvalidInputError, match="probe"):
         envmap.render(scene, camera, probe="box")  # type: ignore[arg-type]
+    with pytest.raises(envmap.InvalidInputError, match="probe"):
+        envmap.render(scene, camera, mode="raytrace", probe=envmap.Probe(grey, (0, 5, 0)))

@@ -36,7 +36,9 @@ struct LatLongOut {
     const std::size_t a = std::size_t(i), b = std::size_t(j);
     return {sin_phi[a] * sin_theta[b], cos_theta[b], -cos_phi[a] * sin_theta[b]};
   }
-  Vec2 extent(int, int j) const { return {2.0f * kPi / float(w) * sin_theta[std::size_t(j)], kPi / float(h)}; }
+  Vec2 extent(int, int j) const {
+    return {2.0f * kPi / float(w) * sin_theta[std::size_t(j)], kPi / float(h)};
+  }
 };
 
 struct CubeOut {
@@ -44,7 +46,8 @@ struct CubeOut {
   Vec3 dir(int face, float x, float y) const { return cube_point(face, Vec2(x / float(n), y / float(n))); }
   Vec3 centre(int face, int i, int j) const { return dir(face, float(i) + 0.5f, float(j) + 0.5f); }
   Vec2 extent(int i, int j) const {
-    return Vec2(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f, 2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
+    return Vec2(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f,
+                                 2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
   }
 };
 
@@ -61,8 +64,8 @@ struct SphereOut {
 // Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst.
 // Src is a concrete (final) map type, so its calls are direct, not virtual.
 template <typename Src, typename Out>
-void convert(const Src& src, const Out& out, int width, int rows_per_image, int images, float* dst, Progress* progress,
-             int threads) {
+void convert(const Src& src, const Out& out, int width, int rows_per_image, int images, float* dst,
+             Progress* progress, int threads) {
   const int channels = src.channels();
   const std::size_t rows = std::size_t(rows_per_image) * std::size_t(images);
   if (progress) progress->start(rows);
@@ -91,8 +94,9 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
         const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
         for (int b = 0; b < ky; ++b) {
           for (int a = 0; a < kx; ++a) {
-            src.sample_cone_into(out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
-                                 Filter::Trilinear, cone, texel);
+            src.sample_cone_into(
+                out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
+                Filter::Trilinear, cone, texel);
             for (int c = 0; c < channels; ++c) sum[c] += texel[c];
           }
         }
@@ -104,8 +108,8 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
 }
 
 template <typename Out>
-void convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_per_image, int images, float* dst,
-                 Progress* progress, int threads) {
+void convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_per_image, int images,
+                 float* dst, Progress* progress, int threads) {
   if (const auto* p = dynamic_cast<const LatLongMap*>(&src)) {
     convert(*p, out, width, rows_per_image, images, dst, progress, threads);
   } else if (const auto* q = dynamic_cast<const CubeMap*>(&src)) {
@@ -119,7 +123,8 @@ void convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_
 
 void check_size(const char* what, int size, int minimum) {
   if (size < minimum || size > kMaxConvertSize) {
-    throw InvalidArgument(concat(what, " must be between ", minimum, " and ", kMaxConvertSize, ", got ", size));
+    throw InvalidArgument(
+        concat(what, " must be between ", minimum, " and ", kMaxConvertSize, ", got ", size));
   }
 }
 
@@ -130,9 +135,11 @@ int supersampling_for(float ratio) {
   return ratio >= 16.0f ? 8 : int(std::ceil(ratio * 0.5f));
 }
 
-std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, Progress* progress, int threads) {
+std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, Progress* progress,
+                                       int threads) {
   check_size("lat-long width", width, 2);
-  if (width % 2 != 0) throw InvalidArgument(concat("lat-long width must be even (height = width / 2), got ", width));
+  if (width % 2 != 0)
+    throw InvalidArgument(concat("lat-long width must be even (height = width / 2), got ", width));
   Image image(width, width / 2, source.channels());
   convert_any(source, LatLongOut{width, width / 2}, width, width / 2, 1, image.data(), progress, threads);
   return std::make_shared<LatLongMap>(std::move(image));
@@ -152,7 +159,8 @@ std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, con
   check_size("sphere map size", size, 1);
   check_rotation(eye_from_world, "sphere map view");
   Image image(size, size, source.channels());
-  convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress, threads);
+  convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress,
+              threads);
   return std::make_shared<SphereMap>(std::move(image), eye_from_world);
 }
 

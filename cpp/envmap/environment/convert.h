@@ -12,8 +12,7 @@
 ///     sqrt(ex ey / (kx ky)) (the sub-texel's size), i.e. at lod = log2(cone / a), a the
 ///     source's texel angle at that direction (mapping.h), and the reads are averaged.
 /// Same-size lat-long -> lat-long therefore reads every texel centre at lod 0 (a copy), and a
-/// 4096-wide map becomes 64^2 faces by averaging 8 x 8 reads at lod ~1.3 per texel (more near
-/// the poles, where lat-long texels are narrow).
+/// 4096-wide map becomes 64^2 faces by averaging 8 x 8 reads at lod ~1.3 per texel.
 /// Sphere-map texels outside the unit disk hold the rim direction (-z in eye space), so that
 /// filtering at the rim reads sensible values.
 /// Work is split over output rows by parallel_for (deterministic for any thread count);
@@ -39,8 +38,9 @@ std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, 
 std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progress* progress = nullptr,
                                  int threads = 0);
 /// A size x size sphere map for the view `eye_from_world` (a rotation); size 1..kMaxConvertSize.
-std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, const Mat3& eye_from_world = Mat3(1.0f),
-                                     Progress* progress = nullptr, int threads = 0);
+std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size,
+                                     const Mat3& eye_from_world = Mat3(1.0f), Progress* progress = nullptr,
+                                     int threads = 0);
 
 /// Sub-samples per axis for an output texel `ratio` times wider than the source's coarsest texel.
 int supersampling_for(float ratio);

@@ -3,8 +3,8 @@
 #include <algorithm>
 
 #include "envmap/core/error.h"
-#include "envmap/image/finite.h"
 #include "envmap/environment/mapping.h"
+#include "envmap/image/finite.h"
 
 namespace envmap {
 
@@ -16,14 +16,14 @@ CubeMap::CubeMap(int size, int channels, std::vector<float> faces)
   }
   const std::size_t expected = 6 * std::size_t(size) * std::size_t(size) * std::size_t(channels);
   if (m_data.size() != expected) {
-    throw InvalidArgument(concat("cube map: expected 6 x ", size, " x ", size, " x ", channels, " = ", expected,
-                                 " floats, got ", m_data.size()));
+    throw InvalidArgument(concat("cube map: expected 6 x ", size, " x ", size, " x ", channels, " = ",
+                                 expected, " floats, got ", m_data.size()));
   }
   if (const NonFinite found = find_non_finite(m_data.data(), m_data.size()); found.count() > 0) {
     const std::size_t c = std::size_t(channels), n = std::size_t(size), texel = found.first / c;
     throw InvalidArgument(concat("cube map: ", describe(found, m_data.size()), "; the first is face ",
-                                 kCubeFaceNames[texel / (n * n)], " pixel (x ", texel % n, ", y ", texel / n % n,
-                                 ") channel ", found.first % c, " = ", found.first_value));
+                                 kCubeFaceNames[texel / (n * n)], " pixel (x ", texel % n, ", y ",
+                                 texel / n % n, ") channel ", found.first % c, " = ", found.first_value));
   }
   m_levels = mip_level_count(size, size);
   m_level0 = std::make_unique<CubeLevel>(m_data.data(), size, channels);
@@ -37,8 +37,9 @@ std::vector<float> gather_faces(const std::array<Image, 6>& faces) {
     if (face.empty() || face.width() != face.height() || face.width() != first.width() ||
         face.channels() != first.channels()) {
       throw InvalidArgument(concat("cube map: faces must be square, of equal size and channel count; face ",
-                                   kCubeFaceNames[f], " is ", face.width(), "x", face.height(), "x", face.channels(),
-                                   ", face +X is ", first.width(), "x", first.height(), "x", first.channels()));
+                                   kCubeFaceNames[f], " is ", face.width(), "x", face.height(), "x",
+                                   face.channels(), ", face +X is ", first.width(), "x", first.height(), "x",
+                                   first.channels()));
     }
   }
   std::vector<float> data;
@@ -66,7 +67,8 @@ const CubeLevel& CubeMap::level(int l) const {
     for (int k = 1; k < m_levels; ++k) {
       const CubeLevel& prev = *m_view[std::size_t(k - 1)];
       std::vector<float> texels = cube_downsample(prev.texels(), prev.size(), m_channels);
-      m_mips.push_back(std::make_unique<CubeLevel>(nullptr, std::max(1, prev.size() / 2), m_channels, std::move(texels)));
+      m_mips.push_back(
+          std::make_unique<CubeLevel>(nullptr, std::max(1, prev.size() / 2), m_channels, std::move(texels)));
       m_view[std::size_t(k)] = m_mips.back().get();
     }
   });

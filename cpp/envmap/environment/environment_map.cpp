@@ -14,17 +14,23 @@ Filter parse_filter(const std::string& name) {
 
 const char* filter_name(Filter filter) {
   switch (filter) {
-    case Filter::Nearest: return "nearest";
-    case Filter::Bilinear: return "bilinear";
-    default: return "trilinear";
+    case Filter::Nearest:
+      return "nearest";
+    case Filter::Bilinear:
+      return "bilinear";
+    default:
+      return "trilinear";
   }
 }
 
 const char* layout_name(Layout layout) {
   switch (layout) {
-    case Layout::LatLong: return "latlong";
-    case Layout::Cube: return "cube";
-    default: return "sphere";
+    case Layout::LatLong:
+      return "latlong";
+    case Layout::Cube:
+      return "cube";
+    default:
+      return "sphere";
   }
 }
 

@@ -10,8 +10,9 @@ namespace envmap {
 
 LatLongMap::LatLongMap(Image image) : m_image(std::move(image)) {
   if (m_image.empty() || m_image.channels() > kMaxMapChannels) {
-    throw InvalidArgument(concat("lat-long map: expected a W x H image with 1 to ", kMaxMapChannels, " channels, got ",
-                                 m_image.width(), "x", m_image.height(), "x", m_image.channels()));
+    throw InvalidArgument(concat("lat-long map: expected a W x H image with 1 to ", kMaxMapChannels,
+                                 " channels, got ", m_image.width(), "x", m_image.height(), "x",
+                                 m_image.channels()));
   }
   require_finite(m_image, "lat-long map");
 }
@@ -44,7 +45,8 @@ void LatLongMap::sample_lod_into(const Vec3& dir, Filter filter, float lod, floa
 }
 
 void LatLongMap::sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
-  const float lod = filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
+  const float lod =
+      filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
   sample_lod_into(dir, filter, lod, out);
 }
 

@@ -23,24 +23,30 @@ struct Cell {
 // Where each face (in face order) sits in a layout, in units of N.
 std::array<Cell, 6> cells(FileLayout layout) {
   switch (layout) {
-    case FileLayout::Cross: return {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 1, false}, {3, 1, false}}};
-    case FileLayout::VCross: return {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 1, false}, {1, 3, true}}};
-    default: return {{{0, 0, false}, {1, 0, false}, {2, 0, false}, {3, 0, false}, {4, 0, false}, {5, 0, false}}};
+    case FileLayout::Cross:
+      return {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 1, false}, {3, 1, false}}};
+    case FileLayout::VCross:
+      return {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 1, false}, {1, 3, true}}};
+    default:
+      return {{{0, 0, false}, {1, 0, false}, {2, 0, false}, {3, 0, false}, {4, 0, false}, {5, 0, false}}};
   }
 }
 
 IVec2 grid(FileLayout layout) {
   switch (layout) {
-    case FileLayout::Cross: return {4, 3};
-    case FileLayout::VCross: return {3, 4};
-    default: return {6, 1};
+    case FileLayout::Cross:
+      return {4, 3};
+    case FileLayout::VCross:
+      return {3, 4};
+    default:
+      return {6, 1};
   }
 }
 
 // Face texel (i, j) <-> placed texel: mirror flips columns, rotate180 flips both; each is its own
 // inverse and they commute, so one function serves reading and writing.
-void copy_face(const float* src, std::size_t src_stride, float* dst, std::size_t dst_stride, int n, int channels,
-               bool flip_columns, bool flip_rows) {
+void copy_face(const float* src, std::size_t src_stride, float* dst, std::size_t dst_stride, int n,
+               int channels, bool flip_columns, bool flip_rows) {
   const std::size_t c = std::size_t(channels);
   for (int j = 0; j < n; ++j) {
     const int sj = flip_rows ? n - 1 - j : j;
@@ -88,10 +94,11 @@ std::shared_ptr<CubeMap> load_faces(const std::string& pattern, bool mirror) {
     faces[std::size_t(f)] = read_image(paths[std::size_t(f)]);
     const Image& face = faces[std::size_t(f)];
     const Image& first = faces[0];
-    if (face.width() != face.height() || face.width() != first.width() || face.channels() != first.channels()) {
-      throw InvalidArgument(concat("cube faces must be square and of equal size and channel count: ", paths[std::size_t(f)],
-                                   " is ", shape_of(face), "x", face.channels(), " but ", paths[0], " is ",
-                                   shape_of(first), "x", first.channels()));
+    if (face.width() != face.height() || face.width() != first.width() ||
+        face.channels() != first.channels()) {
+      throw InvalidArgument(concat("cube faces must be square and of equal size and channel count: ",
+                                   paths[std::size_t(f)], " is ", shape_of(face), "x", face.channels(),
+                                   " but ", paths[0], " is ", shape_of(first), "x", first.channels()));
     }
   }
   if (mirror)
@@ -113,12 +120,18 @@ FileLayout parse_file_layout(const std::string& name) {
 
 const char* file_layout_name(FileLayout layout) {
   switch (layout) {
-    case FileLayout::LatLong: return "latlong";
-    case FileLayout::Cross: return "cross";
-    case FileLayout::VCross: return "vcross";
-    case FileLayout::Strip: return "strip";
-    case FileLayout::Faces: return "faces";
-    default: return "sphere";
+    case FileLayout::LatLong:
+      return "latlong";
+    case FileLayout::Cross:
+      return "cross";
+    case FileLayout::VCross:
+      return "vcross";
+    case FileLayout::Strip:
+      return "strip";
+    case FileLayout::Faces:
+      return "faces";
+    default:
+      return "sphere";
   }
 }
 
@@ -129,85 +142,97 @@ FileLayout detect_layout(int width, int height, const std::string& what) {
     if (width % 3 == 0 && height % 4 == 0 && width / 3 == height / 4) return FileLayout::VCross;
     if (width == 6 * height) return FileLayout::Strip;
   }
-  throw InvalidArgument(concat(what.empty() ? std::string() : what + ": ", "cannot tell the environment-map layout of a ",
-                               width, "x", height,
-                               " image; accepted: lat-long 2:1 (W = 2H), horizontal cross 4:3 (4N x 3N), vertical "
-                               "cross 3:4 (3N x 4N), horizontal strip 6:1 (6N x N), six square files through a "
-                               "'{face}' pattern (posx negx posy negy posz negz), or a square sphere map with "
-                               "layout 'sphere'"));
+  throw InvalidArgument(
+      concat(what.empty() ? std::string() : what + ": ", "cannot tell the environment-map layout of a ",
+             width, "x", height,
+             " image; accepted: lat-long 2:1 (W = 2H), horizontal cross 4:3 (4N x 3N), vertical "
+             "cross 3:4 (3N x 4N), horizontal strip 6:1 (6N x N), six square files through a "
+             "'{face}' pattern (posx negx posy negy posz negz), or a square sphere map with "
+             "layout 'sphere'"));
 }
 
 Image cube_to_image(const CubeMap& cube, FileLayout layout, bool mirror) {
   if (layout != FileLayout::Cross && layout != FileLayout::VCross && layout != FileLayout::Strip) {
-    throw InvalidArgument(concat("cube_to_image: layout must be cross, vcross or strip, got ", file_layout_name(layout)));
+    throw InvalidArgument(
+        concat("cube_to_image: layout must be cross, vcross or strip, got ", file_layout_name(layout)));
   }
   const int n = cube.size(), c = cube.channels();
   const IVec2 g = grid(layout);
   Image image(g.x * n, g.y * n, c, 0.0f);
-  const std::size_t face_stride = std::size_t(n) * std::size_t(c), image_stride = std::size_t(image.width()) * std::size_t(c);
+  const std::size_t face_stride = std::size_t(n) * std::size_t(c),
+                    image_stride = std::size_t(image.width()) * std::size_t(c);
   const auto placed = cells(layout);
   for (int f = 0; f < 6; ++f) {
     const Cell& cell = placed[std::size_t(f)];
     const float* src = cube.data() + std::size_t(f) * std::size_t(n) * face_stride;
-    copy_face(src, face_stride, image.pixel(cell.col * n, cell.row * n), image_stride, n, c, mirror != cell.rotate180,
-              cell.rotate180);
+    copy_face(src, face_stride, image.pixel(cell.col * n, cell.row * n), image_stride, n, c,
+              mirror != cell.rotate180, cell.rotate180);
   }
   return image;
 }
 
-std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, bool mirror, const std::string& what) {
+std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, bool mirror,
+                                         const std::string& what) {
   if (layout != FileLayout::Cross && layout != FileLayout::VCross && layout != FileLayout::Strip) {
-    throw InvalidArgument(concat("cube_from_image: layout must be cross, vcross or strip, got ", file_layout_name(layout)));
+    throw InvalidArgument(
+        concat("cube_from_image: layout must be cross, vcross or strip, got ", file_layout_name(layout)));
   }
   const IVec2 g = grid(layout);
   const int n = image.width() / g.x;
   if (n < 1 || image.width() != g.x * n || image.height() != g.y * n) {
-    throw InvalidArgument(concat(what.empty() ? std::string() : what + ": ", "a ", file_layout_name(layout), " must be ",
-                                 g.x, "N x ", g.y, "N pixels, got ", shape_of(image)));
+    throw InvalidArgument(concat(what.empty() ? std::string() : what + ": ", "a ", file_layout_name(layout),
+                                 " must be ", g.x, "N x ", g.y, "N pixels, got ", shape_of(image)));
   }
   const int c = image.channels();
   if (c > kMaxMapChannels) {
     throw InvalidArgument(concat(what.empty() ? std::string() : what + ": ", "environment maps hold 1 to ",
                                  kMaxMapChannels, " channels, got ", c));
   }
-  check_allocation(6.0 * n * n * c * sizeof(float), concat(what.empty() ? std::string() : what + ": ",
-                                                           "a cube map of 6 x ", n, "x", n, "x", c, " floats"));
+  check_allocation(
+      6.0 * n * n * c * sizeof(float),
+      concat(what.empty() ? std::string() : what + ": ", "a cube map of 6 x ", n, "x", n, "x", c, " floats"));
   std::vector<float> faces(6 * std::size_t(n) * std::size_t(n) * std::size_t(c));
-  const std::size_t face_stride = std::size_t(n) * std::size_t(c), image_stride = std::size_t(image.width()) * std::size_t(c);
+  const std::size_t face_stride = std::size_t(n) * std::size_t(c),
+                    image_stride = std::size_t(image.width()) * std::size_t(c);
   const auto placed = cells(layout);
   for (int f = 0; f < 6; ++f) {
     const Cell& cell = placed[std::size_t(f)];
-    copy_face(image.pixel(cell.col * n, cell.row * n), image_stride, faces.data() + std::size_t(f) * std::size_t(n) * face_stride,
-              face_stride, n, c, mirror != cell.rotate180, cell.rotate180);
+    copy_face(image.pixel(cell.col * n, cell.row * n), image_stride,
+              faces.data() + std::size_t(f) * std::size_t(n) * face_stride, face_stride, n, c,
+              mirror != cell.rotate180, cell.rotate180);
   }
   if (what.empty()) return std::make_shared<CubeMap>(n, c, std::move(faces));
   return naming_file(what, [&] { return std::make_shared<CubeMap>(n, c, std::move(faces)); });
 }
 
-std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const std::string& layout_arg, bool mirror,
-                                                 const Mat3& eye_from_world) {
+std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const std::string& layout_arg,
+                                                 bool mirror, const Mat3& eye_from_world) {
   if (layout_arg != "auto") parse_file_layout(layout_arg);  // reject unknown names before touching the disk
   if (layout_arg == "faces" || (layout_arg == "auto" && has_face_pattern(path))) {
     if (!has_face_pattern(path)) {
-      throw InvalidArgument(concat(path, ": layout 'faces' needs a path with a '{face}' pattern, e.g. sky_{face}.exr"));
+      throw InvalidArgument(
+          concat(path, ": layout 'faces' needs a path with a '{face}' pattern, e.g. sky_{face}.exr"));
     }
     return load_faces(path, mirror);
   }
   Image image = read_image(path);
-  const FileLayout layout =
-      layout_arg == "auto" ? detect_layout(image.width(), image.height(), path) : parse_file_layout(layout_arg);
+  const FileLayout layout = layout_arg == "auto" ? detect_layout(image.width(), image.height(), path)
+                                                 : parse_file_layout(layout_arg);
   switch (layout) {
-    case FileLayout::LatLong: return naming_file(path, [&] { return std::make_shared<LatLongMap>(std::move(image)); });
+    case FileLayout::LatLong:
+      return naming_file(path, [&] { return std::make_shared<LatLongMap>(std::move(image)); });
     case FileLayout::Sphere:
       return naming_file(path, [&] { return std::make_shared<SphereMap>(std::move(image), eye_from_world); });
-    default: return cube_from_image(image, layout, mirror, path);
+    default:
+      return cube_from_image(image, layout, mirror, path);
   }
 }
 
-void save_environment(const EnvironmentMap& map, const std::string& path, const std::string& layout_arg, bool mirror) {
+void save_environment(const EnvironmentMap& map, const std::string& path, const std::string& layout_arg,
+                      bool mirror) {
   FileLayout layout;
   if (layout_arg.empty()) {
-    layout = map.layout() == Layout::LatLong ? FileLayout::LatLong
+    layout = map.layout() == Layout::LatLong  ? FileLayout::LatLong
              : map.layout() == Layout::Sphere ? FileLayout::Sphere
              : has_face_pattern(path)         ? FileLayout::Faces
                                               : FileLayout::Cross;
@@ -215,17 +240,24 @@ void save_environment(const EnvironmentMap& map, const std::string& path, const 
     layout = parse_file_layout(layout_arg);
   }
   const bool cube_layout = layout != FileLayout::LatLong && layout != FileLayout::Sphere;
-  const Layout needed = cube_layout ? Layout::Cube : (layout == FileLayout::LatLong ? Layout::LatLong : Layout::Sphere);
+  const Layout needed =
+      cube_layout ? Layout::Cube : (layout == FileLayout::LatLong ? Layout::LatLong : Layout::Sphere);
   if (map.layout() != needed) {
     throw InvalidArgument(concat("cannot save a ", layout_name(map.layout()), " map as layout '",
-                                 file_layout_name(layout), "': convert it to ", layout_name(needed), " first"));
+                                 file_layout_name(layout), "': convert it to ", layout_name(needed),
+                                 " first"));
   }
   switch (layout) {
-    case FileLayout::LatLong: write_image(path, static_cast<const LatLongMap&>(map).image()); return;
-    case FileLayout::Sphere: write_image(path, static_cast<const SphereMap&>(map).image()); return;
+    case FileLayout::LatLong:
+      write_image(path, static_cast<const LatLongMap&>(map).image());
+      return;
+    case FileLayout::Sphere:
+      write_image(path, static_cast<const SphereMap&>(map).image());
+      return;
     case FileLayout::Faces: {
       if (!has_face_pattern(path)) {
-        throw InvalidArgument(concat(path, ": layout 'faces' needs a path with a '{face}' pattern, e.g. sky_{face}.exr"));
+        throw InvalidArgument(
+            concat(path, ": layout 'faces' needs a path with a '{face}' pattern, e.g. sky_{face}.exr"));
       }
       const auto& cube = static_cast<const CubeMap&>(map);
       for (int f = 0; f < 6; ++f) {
@@ -234,7 +266,8 @@ void save_environment(const EnvironmentMap& map, const std::string& path, const 
       }
       return;
     }
-    default: write_image(path, cube_to_image(static_cast<const CubeMap&>(map), layout, mirror));
+    default:
+      write_image(path, cube_to_image(static_cast<const CubeMap&>(map), layout, mirror));
   }
 }
 

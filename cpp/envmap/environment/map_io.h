@@ -44,7 +44,8 @@ FileLayout detect_layout(int width, int height, const std::string& what = "");
 /// Throws FileNotFound / IoError from reading and InvalidArgument naming the file for a shape
 /// that does not fit the layout, unequal face sizes, or more than 4 channels.
 std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const std::string& layout = "auto",
-                                                 bool mirror = false, const Mat3& eye_from_world = Mat3(1.0f));
+                                                 bool mirror = false,
+                                                 const Mat3& eye_from_world = Mat3(1.0f));
 
 /// Writes `map`. `layout` "" chooses latlong / cross (faces if path holds "{face}") / sphere by
 /// the map's kind; a cube layout needs a CubeMap, "latlong" a LatLongMap, "sphere" a SphereMap

@@ -117,12 +117,18 @@ inline int cube_face(const TVec3<T>& d) {
 template <typename T>
 inline TVec3<T> cube_face_sc_tc_ma(int face, const TVec3<T>& d) {
   switch (face) {
-    case kPosX: return {-d.z, -d.y, d.x};
-    case kNegX: return {d.z, -d.y, -d.x};
-    case kPosY: return {d.x, d.z, d.y};
-    case kNegY: return {d.x, -d.z, -d.y};
-    case kPosZ: return {d.x, -d.y, d.z};
-    default: return {-d.x, -d.y, -d.z};
+    case kPosX:
+      return {-d.z, -d.y, d.x};
+    case kNegX:
+      return {d.z, -d.y, -d.x};
+    case kPosY:
+      return {d.x, d.z, d.y};
+    case kNegY:
+      return {d.x, -d.z, -d.y};
+    case kPosZ:
+      return {d.x, -d.y, d.z};
+    default:
+      return {-d.x, -d.y, -d.z};
   }
 }
 
@@ -141,12 +147,18 @@ template <typename T>
 inline TVec3<T> cube_point(int face, const TVec2<T>& st) {
   const T sc = T(2) * st.x - T(1), tc = T(2) * st.y - T(1);
   switch (face) {
-    case kPosX: return {T(1), -tc, -sc};
-    case kNegX: return {T(-1), -tc, sc};
-    case kPosY: return {sc, T(1), tc};
-    case kNegY: return {sc, T(-1), -tc};
-    case kPosZ: return {sc, -tc, T(1)};
-    default: return {-sc, -tc, T(-1)};
+    case kPosX:
+      return {T(1), -tc, -sc};
+    case kNegX:
+      return {T(-1), -tc, sc};
+    case kPosY:
+      return {sc, T(1), tc};
+    case kNegY:
+      return {sc, T(-1), -tc};
+    case kPosZ:
+      return {sc, -tc, T(1)};
+    default:
+      return {-sc, -tc, T(-1)};
   }
 }
 

@@ -31,23 +31,26 @@ std::vector<std::vector<Tap>> box_taps(int src, int dst) {
 // The common case, both sizes even: each target texel is the mean of 2 x 2 source texels.
 // Rows are independent, so they run in parallel (deterministic: one writer per row).
 void halve_raw(const float* src, int src_w, int channels, float* dst, int dst_w, int dst_h) {
-  const std::size_t c = std::size_t(channels), in_row = std::size_t(src_w) * c, out_row = std::size_t(dst_w) * c;
-  parallel_for(std::size_t(dst_h), std::max<std::size_t>(1, 65536 / out_row), 0, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t y = begin; y < end; ++y) {
-      const float* a = src + 2 * y * in_row;
-      const float* b = a + in_row;
-      float* out = dst + y * out_row;
-      for (std::size_t x = 0; x < std::size_t(dst_w); ++x)
-        for (std::size_t k = 0; k < c; ++k) {
-          const std::size_t i = 2 * x * c + k;
-          out[x * c + k] = 0.25f * ((a[i] + a[i + c]) + (b[i] + b[i + c]));
-        }
-    }
-  });
+  const std::size_t c = std::size_t(channels), in_row = std::size_t(src_w) * c,
+                    out_row = std::size_t(dst_w) * c;
+  parallel_for(std::size_t(dst_h), std::max<std::size_t>(1, 65536 / out_row), 0,
+               [&](std::size_t begin, std::size_t end) {
+                 for (std::size_t y = begin; y < end; ++y) {
+                   const float* a = src + 2 * y * in_row;
+                   const float* b = a + in_row;
+                   float* out = dst + y * out_row;
+                   for (std::size_t x = 0; x < std::size_t(dst_w); ++x)
+                     for (std::size_t k = 0; k < c; ++k) {
+                       const std::size_t i = 2 * x * c + k;
+                       out[x * c + k] = 0.25f * ((a[i] + a[i + c]) + (b[i] + b[i + c]));
+                     }
+                 }
+               });
 }
 
 // Separable box filter: rows first (src_w -> dst_w), then columns (src_h -> dst_h).
-void box_downsample_raw(const float* src, int src_w, int src_h, int channels, float* dst, int dst_w, int dst_h) {
+void box_downsample_raw(const float* src, int src_w, int src_h, int channels, float* dst, int dst_w,
+                        int dst_h) {
   if (src_w == 2 * dst_w && src_h == 2 * dst_h) {
     halve_raw(src, src_w, channels, dst, dst_w, dst_h);
     return;
@@ -60,7 +63,8 @@ void box_downsample_raw(const float* src, int src_w, int src_h, int channels, fl
     float* out = rows.data() + std::size_t(j) * std::size_t(dst_w) * c;
     for (int k = 0; k < dst_w; ++k)
       for (const Tap& tap : tx[std::size_t(k)])
-        for (std::size_t ch = 0; ch < c; ++ch) out[std::size_t(k) * c + ch] += tap.weight * in[std::size_t(tap.index) * c + ch];
+        for (std::size_t ch = 0; ch < c; ++ch)
+          out[std::size_t(k) * c + ch] += tap.weight * in[std::size_t(tap.index) * c + ch];
   }
   std::fill(dst, dst + std::size_t(dst_w) * std::size_t(dst_h) * c, 0.0f);
   const std::size_t row_len = std::size_t(dst_w) * c;
@@ -83,8 +87,8 @@ int mip_level_count(int width, int height) {
 
 Image box_downsample(const Image& src, int width, int height) {
   if (width < 1 || height < 1 || width > src.width() || height > src.height()) {
-    throw InvalidArgument(concat("box_downsample: target ", width, "x", height, " must be between 1x1 and the source ",
-                                 src.width(), "x", src.height()));
+    throw InvalidArgument(concat("box_downsample: target ", width, "x", height,
+                                 " must be between 1x1 and the source ", src.width(), "x", src.height()));
   }
   Image dst(width, height, src.channels());
   box_downsample_raw(src.data(), src.width(), src.height(), src.channels(), dst.data(), width, height);
@@ -96,7 +100,8 @@ std::vector<Image> build_mip_chain(const Image& level0) {
   const int levels = mip_level_count(level0.width(), level0.height());
   for (int l = 1; l < levels; ++l) {
     const Image& prev = l == 1 ? level0 : chain.back();
-    chain.push_back(box_downsample(prev, std::max(1, level0.width() >> l), std::max(1, level0.height() >> l)));
+    chain.push_back(
+        box_downsample(prev, std::max(1, level0.width() >> l), std::max(1, level0.height() >> l)));
   }
   return chain;
 }
@@ -127,7 +132,8 @@ std::vector<float> cube_downsample(const float* texels, int n, int channels) {
   const std::size_t src_face = std::size_t(n) * std::size_t(n) * std::size_t(channels);
   const std::size_t dst_face = std::size_t(m) * std::size_t(m) * std::size_t(channels);
   std::vector<float> out(6 * dst_face);
-  for (std::size_t f = 0; f < 6; ++f) box_downsample_raw(texels + f * src_face, n, n, channels, out.data() + f * dst_face, m, m);
+  for (std::size_t f = 0; f < 6; ++f)
+    box_downsample_raw(texels + f * src_face, n, n, channels, out.data() + f * dst_face, m, m);
   return out;
 }
 
@@ -150,7 +156,8 @@ CubeLevel::CubeLevel(const float* texels, int n, int channels, std::vector<float
         const int ii = std::clamp(int(std::floor(cc.st.x * n)), 0, n - 1);
         const int jj = std::clamp(int(std::floor(cc.st.y * n)), 0, n - 1);
         const float* src = texel(cc.face, ii, jj);
-        std::copy(src, src + c, m_edges.data() + ((std::size_t(f) * 4 + std::size_t(e)) * un + std::size_t(k)) * c);
+        std::copy(src, src + c,
+                  m_edges.data() + ((std::size_t(f) * 4 + std::size_t(e)) * un + std::size_t(k)) * c);
       }
     }
     // Corners: the mean of the three texels that meet at the cube corner.

@@ -54,10 +54,18 @@ inline void lerp_into(float* out, const float* a, const float* b, float w, int c
 template <typename F>
 inline void with_channels(int channels, F&& f) {
   switch (channels) {
-    case 1: f(std::integral_constant<int, 1>()); break;
-    case 2: f(std::integral_constant<int, 2>()); break;
-    case 3: f(std::integral_constant<int, 3>()); break;
-    default: f(std::integral_constant<int, 4>()); break;
+    case 1:
+      f(std::integral_constant<int, 1>());
+      break;
+    case 2:
+      f(std::integral_constant<int, 2>());
+      break;
+    case 3:
+      f(std::integral_constant<int, 3>());
+      break;
+    default:
+      f(std::integral_constant<int, 4>());
+      break;
   }
 }
 
@@ -271,7 +279,8 @@ inline int level_of(float lod, int levels) {
 
 /// True if d is finite and non-zero.
 inline bool valid_direction(const Vec3& d) {
-  return std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z) && (d.x != 0.0f || d.y != 0.0f || d.z != 0.0f);
+  return std::isfinite(d.x) && std::isfinite(d.y) && std::isfinite(d.z) &&
+         (d.x != 0.0f || d.y != 0.0f || d.z != 0.0f);
 }
 
 }  // namespace envmap

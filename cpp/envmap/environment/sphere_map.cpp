@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "envmap/core/error.h"
-#include "envmap/image/finite.h"
 #include "envmap/environment/mapping.h"
 #include "envmap/environment/sampling.h"
+#include "envmap/image/finite.h"
 
 namespace envmap {
 
@@ -15,11 +15,13 @@ void check_rotation(const Mat3& m, const char* what) {
   const Mat3 should_be_identity = glm::transpose(m) * m;
   float worst = 0.0f;
   for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) worst = std::max(worst, std::abs(should_be_identity[c][r] - (c == r ? 1.0f : 0.0f)));
+    for (int r = 0; r < 3; ++r)
+      worst = std::max(worst, std::abs(should_be_identity[c][r] - (c == r ? 1.0f : 0.0f)));
   const float det = glm::determinant(m);
   if (!(worst <= 1e-4f) || !(det > 0.0f)) {
-    throw InvalidArgument(concat(what, ": expected a rotation matrix (orthonormal, determinant +1), got |M^T M - I| = ",
-                                 worst, ", det = ", det));
+    throw InvalidArgument(
+        concat(what, ": expected a rotation matrix (orthonormal, determinant +1), got |M^T M - I| = ", worst,
+               ", det = ", det));
   }
 }
 
@@ -27,7 +29,8 @@ SphereMap::SphereMap(Image image, const Mat3& eye_from_world)
     : m_image(std::move(image)), m_eye_from_world(eye_from_world) {
   if (m_image.empty() || m_image.width() != m_image.height() || m_image.channels() > kMaxMapChannels) {
     throw InvalidArgument(concat("sphere map: expected a square S x S image with 1 to ", kMaxMapChannels,
-                                 " channels, got ", m_image.width(), "x", m_image.height(), "x", m_image.channels()));
+                                 " channels, got ", m_image.width(), "x", m_image.height(), "x",
+                                 m_image.channels()));
   }
   check_rotation(eye_from_world, "sphere map view");
   require_finite(m_image, "sphere map");
@@ -62,7 +65,8 @@ void SphereMap::sample_lod_into(const Vec3& dir, Filter filter, float lod, float
 }
 
 void SphereMap::sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
-  const float lod = filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
+  const float lod =
+      filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
   sample_lod_into(dir, filter, lod, out);
 }
 

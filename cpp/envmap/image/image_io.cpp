@@ -33,6 +33,10 @@ std::string lower(std::string s) {
 std::string extension_of(const std::string& path) { return lower(fs::path(path).extension().string()); }
 
 Format format_of(const std::string& path) {
+  // The C string OpenImageIO gets would end at the NUL: it would read or write another file.
+  if (const std::size_t nul = path.find('\0'); nul != std::string::npos) {
+    throw InvalidArgument(concat("'", path.substr(0, nul), "\\0...': a file path cannot contain a NUL character"));
+  }
   const std::string ext = extension_of(path);
   if (ext == ".exr") return Format::Exr;
   if (ext == ".hdr") return Format::Hdr;

@@ -47,6 +47,9 @@ void validate(const RenderOptions& options) {
   if (options.max_depth < 1 || options.max_depth > kMaxRaytraceDepth) {
     throw InvalidArgument(concat("max_depth must be in [1, ", kMaxRaytraceDepth, "], got ", options.max_depth));
   }
+  if (options.probe && options.mode != Mode::EnvMap) {
+    throw InvalidArgument(concat("probe applies to mode 'envmap' only, got mode '", mode_name(options.mode), "'"));
+  }
   for (const Aov aov : {Aov::Label, Aov::Flags}) {
     if (options.aovs.contains(aov) && options.mode != Mode::Raytrace) {
       throw InvalidArgument(concat("AOV '", aov_name(aov), "' needs mode 'raytrace', got mode '",

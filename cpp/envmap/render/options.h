@@ -82,7 +82,7 @@ struct RenderOptions {
 };
 
 /// Throws InvalidArgument naming the field unless spp, threads and max_depth are in range and
-/// the label/flags AOVs are asked of the raytrace mode only.
+/// the label/flags AOVs are asked of, and a probe given to, the raytrace / envmap mode only.
 void validate(const RenderOptions& options);
 
 }  // namespace envmap

@@ -26,8 +26,8 @@ bool is_specular(const Material& m) {
 // carry an error of a few ulps of the largest of |p|, the distance travelled and the origin.
 float ray_offset(const Vec3& p, const Ray& ray, float t) {
   const Vec3 a = glm::abs(p), o = glm::abs(ray.origin);
-  const float scale = std::max({1.0f, a.x, a.y, a.z, o.x, o.y, o.z, t});
-  return kRayOffset * scale;
+  const float scale = std::max({a.x, a.y, a.z, o.x, o.y, o.z, t});
+  return kRayOffset * std::max(scale, std::numeric_limits<float>::min());
 }
 
 // Accumulates the classification of one path (path_label.h's rules).

@@ -31,9 +31,10 @@
 /// |1 - eta| k w at each interface), so a comparison measures the approximation, not aliasing.
 ///
 /// Self-intersection: a secondary ray starts at the hit point moved along the geometric normal
-/// (to the side the ray leaves into) by kRayOffset * max(1, |p|_inf, t), |p|_inf the hit
-/// point's largest coordinate and t the distance it was reached at: float hit points are
-/// accurate to a few 1e-7 of these.
+/// (to the side the ray leaves into) by kRayOffset * max(|p|_inf, |o|_inf, t): |p|_inf the hit
+/// point's largest coordinate, |o|_inf the incoming ray origin's, t the distance travelled.
+/// Float hit points are accurate to a few 1e-7 of these, so the offset is scale-free (a scene
+/// a millimetre across works as well as one a kilometre across).
 ///
 /// The tracer is iterative over a fixed-size stack (max_depth <= kMaxRaytraceDepth), no heap
 /// allocation per ray. Thread-safe and deterministic.

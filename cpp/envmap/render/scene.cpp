@@ -141,7 +141,15 @@ Scene& Scene::operator=(const Scene& other) {
   return *this;
 }
 
+Scene::InUse::InUse(const Scene& scene) : m_count(scene.m_in_use) { m_count->fetch_add(1); }
+Scene::InUse::~InUse() { m_count->fetch_sub(1); }
+
+void Scene::check_mutable(const char* what) const {
+  if (m_in_use->load() > 0) throw Error(concat("cannot ", what, " while the scene is being rendered"));
+}
+
 std::uint32_t Scene::add(ObjectSource source, Material material, Role role, const Mat4& world_from_object) {
+  check_mutable("add an object");
   validate(material);
   check_transform(world_from_object);
   Mesh object_mesh = std::visit(SourceMesh{}, source);
@@ -210,17 +218,20 @@ const SceneObject& Scene::object(std::uint32_t id) const {
 }
 
 void Scene::set_material(std::uint32_t id, Material material) {
+  check_mutable("change a material");
   object(id);  // range check
   validate(material);
   m_objects[id].material = std::move(material);
 }
 
 void Scene::set_light(const Light& light) {
+  check_mutable("change the light");
   validate(light);
   m_light = light;
 }
 
 void Scene::set_environment(std::shared_ptr<const EnvironmentMap> environment) {
+  check_mutable("change the environment");
   if (!environment) throw InvalidArgument("scene environment must not be null");
   m_environment = std::move(environment);
 }

@@ -8,6 +8,7 @@
 /// Transforms compose like glTranslate/glRotate/glScale (core/transform.h); a sphere's transform
 /// must be a similarity (rotation, uniform scale, translation) so it stays a sphere.
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -144,14 +145,30 @@ class Scene {
   /// scene. The reference stays valid until the scene's objects change or it is destroyed.
   const EmbreeScene& embree_scene(bool tessellate_spheres = false) const;
 
+  /// Marks the scene as read by a job (a render) for the guard's lifetime. While any guard
+  /// lives, the mutating calls (add*, set_material, set_light, set_environment) throw Error
+  /// instead of racing the job (front ends that release the GIL take one before releasing it).
+  class InUse {
+   public:
+    explicit InUse(const Scene& scene);
+    ~InUse();
+    InUse(const InUse&) = delete;
+    InUse& operator=(const InUse&) = delete;
+
+   private:
+    std::shared_ptr<std::atomic<int>> m_count;
+  };
+
  private:
   struct Cache;
+  void check_mutable(const char* what) const;
   std::uint32_t append(SceneObject object);
 
   std::vector<SceneObject> m_objects;
   Light m_light;
   std::shared_ptr<const EnvironmentMap> m_environment;
   std::unique_ptr<Cache> m_cache;
+  std::shared_ptr<std::atomic<int>> m_in_use = std::make_shared<std::atomic<int>>(0);
 };
 
 }  // namespace envmap

@@ -20,7 +20,8 @@ Vec3 smooth(const Vec3& d_in) {
 std::shared_ptr<LatLongMap> smooth_latlong(int w) {
   Image img(w, w / 2, 3);
   for (int j = 0; j < w / 2; ++j)
-    for (int i = 0; i < w; ++i) img.set_rgb(i, j, smooth(latlong_dir(Vec2((i + 0.5f) / w, (j + 0.5f) / (w / 2)))));
+    for (int i = 0; i < w; ++i)
+      img.set_rgb(i, j, smooth(latlong_dir(Vec2((i + 0.5f) / w, (j + 0.5f) / (w / 2)))));
   return std::make_shared<LatLongMap>(std::move(img));
 }
 
@@ -49,8 +50,9 @@ TEST(EnvConvert, ConstantStaysConstantInEveryConversion) {
   const auto cube = to_cube(*c, 8);
   const auto sphere = to_sphere(*cube, 16);
   const auto back = to_latlong(*sphere, 32);
-  for (const EnvironmentMap* m : {static_cast<const EnvironmentMap*>(cube.get()), static_cast<const EnvironmentMap*>(sphere.get()),
-                                  static_cast<const EnvironmentMap*>(back.get())}) {
+  for (const EnvironmentMap* m :
+       {static_cast<const EnvironmentMap*>(cube.get()), static_cast<const EnvironmentMap*>(sphere.get()),
+        static_cast<const EnvironmentMap*>(back.get())}) {
     for (const Vec3& d : {Vec3(1, 0, 0), Vec3(0, -1, 0), Vec3(0.3f, 0.4f, -0.8f), Vec3(-1, 1, 1)}) {
       const Color v = m->sample(d, Filter::Trilinear, 0.3f);
       EXPECT_NEAR(v.r, 0.5f, 1e-6f);

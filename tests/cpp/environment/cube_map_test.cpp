@@ -60,8 +60,9 @@ TEST(EnvCubeMap, BilinearAgreesOnBothSidesOfEveryEdge) {
           float va[3], vb[3];
           level.bilinear<3>(a, float(sa.x), float(sa.y), va);
           level.bilinear<3>(b, float(sb.x), float(sb.y), vb);
-          ASSERT_LT(max_abs_diff(va, vb), 1e-5f) << "n " << n << " faces " << kCubeFaceNames[a] << "/" << kCubeFaceNames[b]
-                                                 << " k " << k << ": " << va[0] << " vs " << vb[0];
+          ASSERT_LT(max_abs_diff(va, vb), 1e-5f)
+              << "n " << n << " faces " << kCubeFaceNames[a] << "/" << kCubeFaceNames[b] << " k " << k << ": "
+              << va[0] << " vs " << vb[0];
         }
       }
     EXPECT_EQ(edges, 12);
@@ -80,7 +81,8 @@ TEST(EnvCubeMap, CornersReadTheSameFromAllThreeFaces) {
         float v[3];
         cube.level(0).bilinear<3>(face, float(st.x), float(st.y), v);
         if (axis == 0) std::copy(v, v + 3, first);
-        EXPECT_LT(max_abs_diff(v, first), 1e-5f) << "n " << n << " corner " << corner << " face " << kCubeFaceNames[face];
+        EXPECT_LT(max_abs_diff(v, first), 1e-5f)
+            << "n " << n << " corner " << corner << " face " << kCubeFaceNames[face];
       }
     }
   }
@@ -113,7 +115,8 @@ TEST(EnvCubeMap, SampledSmoothFunctionHasNoJumpAtEdges) {
       prev = c;
       prev_face = face;
     }
-    EXPECT_LE(across, 1.5f * within) << "path " << path << ": across-edge jump " << across << ", within-face " << within;
+    EXPECT_LE(across, 1.5f * within) << "path " << path << ": across-edge jump " << across << ", within-face "
+                                     << within;
   }
 }
 
@@ -131,8 +134,8 @@ TEST(EnvCubeMap, MipsArePerFaceBoxAveragesAndConstantStaysConstant) {
     const float* face = data.data() + f * n * n;
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 3; ++i) {
-        const float mean = 0.25f * (face[(2 * j) * n + 2 * i] + face[(2 * j) * n + 2 * i + 1] + face[(2 * j + 1) * n + 2 * i] +
-                                    face[(2 * j + 1) * n + 2 * i + 1]);
+        const float mean = 0.25f * (face[(2 * j) * n + 2 * i] + face[(2 * j) * n + 2 * i + 1] +
+                                    face[(2 * j + 1) * n + 2 * i] + face[(2 * j + 1) * n + 2 * i + 1]);
         EXPECT_NEAR(cube.level(1).texel(f, i, j)[0], mean, 1e-6f);
       }
     double total = 0.0;
@@ -143,7 +146,8 @@ TEST(EnvCubeMap, MipsArePerFaceBoxAveragesAndConstantStaysConstant) {
   std::normal_distribution<float> g;
   for (int k = 0; k < 300; ++k) {
     const Vec3 d(g(rng), g(rng), g(rng));
-    for (float lod = 0.0f; lod <= 3.0f; lod += 0.3f) ASSERT_NEAR(constant.sample_lod(d, Filter::Trilinear, lod).r, 0.25f, 1e-6f);
+    for (float lod = 0.0f; lod <= 3.0f; lod += 0.3f)
+      ASSERT_NEAR(constant.sample_lod(d, Filter::Trilinear, lod).r, 0.25f, 1e-6f);
   }
 }
 

@@ -72,10 +72,12 @@ TEST(EnvMapIo, LatLongAndSphereRoundTripsAreBitExact) {
   save_environment(*sphere, spath);
   const auto l = load_environment(lpath);
   ASSERT_EQ(l->layout(), Layout::LatLong);
-  EXPECT_TRUE(same_floats(static_cast<const LatLongMap&>(*l).image().data(), latlong->image().data(), latlong->image().size()));
+  EXPECT_TRUE(same_floats(static_cast<const LatLongMap&>(*l).image().data(), latlong->image().data(),
+                          latlong->image().size()));
   const auto s = load_environment(spath, "sphere");
   ASSERT_EQ(s->layout(), Layout::Sphere);
-  EXPECT_TRUE(same_floats(static_cast<const SphereMap&>(*s).image().data(), sphere->image().data(), sphere->image().size()));
+  EXPECT_TRUE(same_floats(static_cast<const SphereMap&>(*s).image().data(), sphere->image().data(),
+                          sphere->image().size()));
   // A square image is not detected: sphere maps are read only when asked for.
   EXPECT_THROW(load_environment(spath), InvalidArgument);
 }
@@ -98,7 +100,8 @@ void expect_edges_meet(const Image& img, int n, const std::string& layout) {
         const bool across_cells = (x / n != x2 / n) || (y / n != y2 / n);
         if (across_cells) ++pairs;
         ASSERT_LT(std::acos(std::min(1.0f, glm::dot(a, b))), limit)
-            << layout << ": pixels (" << x << "," << y << ") and (" << x2 << "," << y2 << ") are not neighbours";
+            << layout << ": pixels (" << x << "," << y << ") and (" << x2 << "," << y2
+            << ") are not neighbours";
       }
     }
   EXPECT_EQ(pairs, 5 * n) << layout << ": five face edges are joined in a cross";
@@ -120,8 +123,10 @@ TEST(EnvMapIo, CrossesUnfoldWithEdgesMeeting) {
   const struct {
     int col, row;
     Vec3 axis;
-  } cross_cells[] = {{1, 0, {0, 1, 0}}, {0, 1, {-1, 0, 0}}, {1, 1, {0, 0, 1}}, {2, 1, {1, 0, 0}}, {3, 1, {0, 0, -1}}, {1, 2, {0, -1, 0}}};
-  for (const auto& c : cross_cells) EXPECT_GT(glm::dot(centre(cross, c.col, c.row), c.axis), 0.95f) << c.col << "," << c.row;
+  } cross_cells[] = {{1, 0, {0, 1, 0}}, {0, 1, {-1, 0, 0}}, {1, 1, {0, 0, 1}},
+                     {2, 1, {1, 0, 0}}, {3, 1, {0, 0, -1}}, {1, 2, {0, -1, 0}}};
+  for (const auto& c : cross_cells)
+    EXPECT_GT(glm::dot(centre(cross, c.col, c.row), c.axis), 0.95f) << c.col << "," << c.row;
   EXPECT_GT(glm::dot(centre(vcross, 1, 3), Vec3(0, 0, -1)), 0.95f);
   // -Z in the vertical cross is rotated 180 degrees: its top row is the face's bottom row (y = -1).
   EXPECT_LT(vcross.rgb(n + n / 2, 3 * n).y, -0.5f);
@@ -142,17 +147,20 @@ TEST(EnvMapIo, MirrorFlipsEachFaceLeftRight) {
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c)
-          ASSERT_EQ(mirrored.data()[((f * n + j) * n + i) * 3 + c], cube->data()[((f * n + j) * n + (n - 1 - i)) * 3 + c]);
+          ASSERT_EQ(mirrored.data()[((f * n + j) * n + i) * 3 + c],
+                    cube->data()[((f * n + j) * n + (n - 1 - i)) * 3 + c]);
   // Saving mirrored and loading mirrored is the identity, in every cube layout.
   for (const char* layout : {"cross", "vcross", "strip"}) {
     const std::string p = (temp_dir() / (std::string("mirror_") + layout + ".exr")).string();
     save_environment(*cube, p, layout, true);
     const auto back = load_environment(p, layout, true);
-    EXPECT_TRUE(same_floats(static_cast<const CubeMap&>(*back).data(), cube->data(), 6 * n * n * 3)) << layout;
+    EXPECT_TRUE(same_floats(static_cast<const CubeMap&>(*back).data(), cube->data(), 6 * n * n * 3))
+        << layout;
   }
   const std::string faces = (temp_dir() / "mirror_{face}.exr").string();
   save_environment(*cube, faces, "faces", true);
-  EXPECT_TRUE(same_floats(static_cast<const CubeMap&>(*load_environment(faces, "faces", true)).data(), cube->data(), 6 * n * n * 3));
+  EXPECT_TRUE(same_floats(static_cast<const CubeMap&>(*load_environment(faces, "faces", true)).data(),
+                          cube->data(), 6 * n * n * 3));
 }
 
 void expect_invalid(const std::function<void()>& f, const std::vector<std::string>& needles) {
@@ -160,7 +168,8 @@ void expect_invalid(const std::function<void()>& f, const std::vector<std::strin
     f();
     ADD_FAILURE() << "no exception";
   } catch (const InvalidArgument& e) {
-    for (const std::string& s : needles) EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what() << " lacks " << s;
+    for (const std::string& s : needles)
+      EXPECT_NE(std::string(e.what()).find(s), std::string::npos) << e.what() << " lacks " << s;
   }
 }
 
@@ -175,7 +184,8 @@ TEST(EnvMapIo, DetectionNamesTheFileTheSizeAndTheAcceptedShapes) {
   expect_invalid([&] { load_environment(path); },
                  {path, "30x20", "2:1", "4:3", "3:4", "6:1", "{face}", "sphere"});
   expect_invalid([&] { load_environment(path, "cross"); }, {path, "4N x 3N", "30x20"});
-  expect_invalid([&] { load_environment(path, "cube"); }, {"unknown environment-map layout 'cube'", "vcross"});
+  expect_invalid([&] { load_environment(path, "cube"); },
+                 {"unknown environment-map layout 'cube'", "vcross"});
   expect_invalid([&] { load_environment(path, "faces"); }, {"{face}"});
   EXPECT_THROW(load_environment((temp_dir() / "missing.exr").string()), FileNotFound);
 }
@@ -191,7 +201,8 @@ TEST(EnvMapIo, UnequalFaceFilesAreRejected) {
 TEST(EnvMapIo, SavingNeedsTheMatchingKindOfMap) {
   const auto cube = random_cube(4, 3);
   const auto latlong = to_latlong(*cube, 16);
-  expect_invalid([&] { save_environment(*latlong, (temp_dir() / "x.exr").string(), "cross"); }, {"latlong", "cross", "cube"});
+  expect_invalid([&] { save_environment(*latlong, (temp_dir() / "x.exr").string(), "cross"); },
+                 {"latlong", "cross", "cube"});
   expect_invalid([&] { save_environment(*cube, (temp_dir() / "x.exr").string(), "faces"); }, {"{face}"});
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "envmap/core/parallel.h"
+#include "envmap/environment/cube_map.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
 #include "envmap/environment/sampling.h"
@@ -37,8 +39,8 @@ TEST(EnvSampling, EvenLevelsAreTwoByTwoBoxAverages) {
   for (int y = 0; y < 3; ++y)
     for (int x = 0; x < 4; ++x)
       for (int c = 0; c < 3; ++c) {
-        const float mean = 0.25f * (src.at(2 * x, 2 * y, c) + src.at(2 * x + 1, 2 * y, c) + src.at(2 * x, 2 * y + 1, c) +
-                                    src.at(2 * x + 1, 2 * y + 1, c));
+        const float mean = 0.25f * (src.at(2 * x, 2 * y, c) + src.at(2 * x + 1, 2 * y, c) +
+                                    src.at(2 * x, 2 * y + 1, c) + src.at(2 * x + 1, 2 * y + 1, c));
         EXPECT_NEAR(dst.at(x, y, c), mean, 1e-6f) << x << "," << y;
       }
 }
@@ -131,6 +133,32 @@ TEST(EnvSampling, InvalidDirectionsReadZeroNotGarbage) {
   const LatLongMap map(Image(8, 4, 3, 1.0f));
   for (const Vec3& d : {Vec3(0.0f), Vec3(std::nanf(""), 0.0f, 1.0f), Vec3(INFINITY, 0.0f, 0.0f)}) {
     EXPECT_EQ(map.sample(d, Filter::Bilinear), Color(0.0f));
+  }
+}
+
+TEST(EnvSampling, ConcurrentFirstTrilinearReadsBuildMipsOnceAndAgree) {
+  // Many threads hit fresh maps' lazy pyramids at once; every read must equal the one made
+  // afterwards on a single thread (the build is once-only and complete before any read).
+  const Image img = random_image(256, 128, 3, 9);
+  std::vector<float> faces(6 * 64 * 64 * 3);
+  std::copy(img.data(), img.data() + faces.size(), faces.data());
+  const LatLongMap latlong{Image(img)};
+  const CubeMap cube(64, 3, faces);
+  const std::size_t n = 20000;
+  std::vector<Color> parallel(2 * n);
+  auto dir = [](std::size_t k) {
+    const float a = 0.61803f * float(k), b = 0.1f + 0.0001f * float(k);
+    return Vec3(std::cos(a) * std::sin(b * 7), std::cos(b * 7), std::sin(a) * std::sin(b * 7));
+  };
+  parallel_for(n, 64, 0, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      parallel[k] = latlong.sample_lod(dir(k), Filter::Trilinear, 0.5f + float(k % 7));
+      parallel[n + k] = cube.sample_lod(dir(k), Filter::Trilinear, 0.5f + float(k % 6));
+    }
+  });
+  for (std::size_t k = 0; k < n; ++k) {
+    ASSERT_EQ(parallel[k], latlong.sample_lod(dir(k), Filter::Trilinear, 0.5f + float(k % 7))) << k;
+    ASSERT_EQ(parallel[n + k], cube.sample_lod(dir(k), Filter::Trilinear, 0.5f + float(k % 6))) << k;
   }
 }
 

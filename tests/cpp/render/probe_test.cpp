@@ -103,6 +103,9 @@ TEST(Probe, EnvmapModeReadsTheProbe) {
   // A uniform probe: object pixels read it, background pixels still the scene's map.
   options.probe = std::make_shared<Probe>(make_constant_environment(Color(0.5f)), Vec3(0, 5, 0));
   const RenderResult grey = render(scene, camera, options);
+  // Other modes refuse a probe rather than ignore it.
+  options.mode = Mode::Raytrace;
+  EXPECT_THROW(render(scene, camera, options), InvalidArgument);
   for (int j = 0; j < 32; ++j) {
     for (int i = 0; i < 32; ++i) {
       EXPECT_EQ(same.image.rgb(i, j), plain.image.rgb(i, j)) << i << "," << j;

@@ -111,6 +111,29 @@ TEST_P(ConvexMirror, AgreesWithEnvmapModeAndIsLabelledAgree) {
 INSTANTIATE_TEST_SUITE_P(Raytrace, ConvexMirror,
                          ::testing::Values(Filter::Nearest, Filter::Bilinear, Filter::Trilinear));
 
+// The ray offset is scale-free: a mirror sphere a millimetre or a kilometre across, seen from
+// four radii away, never reflects onto itself (a self-hit would label the pixel SELF).
+class ScaleFree : public ::testing::TestWithParam<float> {};
+
+TEST_P(ScaleFree, ConvexMirrorAtAnyScaleIsAgree) {
+  const float s = GetParam();
+  Scene scene(sky());
+  scene.add_sphere({0.3f * s, 0, 0}, s, Mirror{});
+  const Camera camera = Camera::look_at({0, 0, 4 * s}, {0, 0, 0}, {0, 1, 0}, 45.0f, 32, 32);
+  const RenderResult r = render(scene, camera, raytrace_options());
+  int object = 0;
+  for (int j = 0; j < 32; ++j) {
+    for (int i = 0; i < 32; ++i) {
+      if (!object_pixel(r, i, j)) continue;
+      ++object;
+      EXPECT_EQ(label_at(r, i, j), Label::Agree) << "scale " << s << " pixel " << i << "," << j;
+    }
+  }
+  EXPECT_GT(object, 200);
+}
+
+INSTANTIATE_TEST_SUITE_P(Raytrace, ScaleFree, ::testing::Values(1e-3f, 1.0f, 1e3f));
+
 // ---- a 90-degree mirror corner: every ray reflects off both faces (SELF), then escapes ----
 
 // Two mirror quads meeting along the y axis, opening towards +z: x = -s, z = s and x = s, z = s
