@@ -255,3 +255,34 @@ def test_environment_geometry_is_seen_but_never_occludes_lookups(
     # The side wall is in view and shaded as what it is.
     wall = b["object_id"] == 2
     assert wall.any() and np.all(b.image[wall] == (0.0, 1.0, 0.0))
+
+
+def test_a_scene_cannot_change_under_a_running_render(env: envmap.LatLongMap) -> None:
+    scene = _teapot_scene(env, level=6)
+    running, release = threading.Event(), threading.Event()
+    errors: list[BaseException] = []
+
+    def progress(fraction: float) -> None:
+        running.set()
+        if release.is_set():
+            raise RuntimeError("done")
+
+    def run() -> None:
+        try:
+            envmap.render(scene, _camera(400, 300), spp=64, threads=1, progress=progress)
+        except RuntimeError as error:
+            errors.append(error)
+
+    worker = threading.Thread(target=run)
+    worker.start()
+    try:
+        assert running.wait(timeout=30)
+        with pytest.raises(envmap.EnvmapError, match="being rendered"):
+            scene.add_sphere((3, 0, 0), 1.0, envmap.Mirror())
+        with pytest.raises(envmap.EnvmapError, match="being rendered"):
+            scene.light = envmap.Light()
+    finally:
+        release.set()
+        worker.join()
+    assert len(scene) == 3 and [str(e) for e in errors] == ["done"]
+    scene.add_sphere((3, 0, 0), 1.0, envmap.Mirror())  # free again afterwards

@@ -71,5 +71,22 @@ TEST(RenderScene, EmbreeSceneIsRebuiltWhenObjectsChange) {
   EXPECT_TRUE(copy.embree_scene().intersect(ray).has_value());
 }
 
+TEST(RenderScene, CannotChangeWhileInUse) {
+  Scene scene(make_constant_environment(Color(1.0f)));
+  scene.add_sphere({0, 0, 0}, 1.0f, Mirror{});
+  {
+    const Scene::InUse in_use(scene);
+    EXPECT_THROW(scene.add_sphere({3, 0, 0}, 1.0f, Mirror{}), Error);
+    EXPECT_THROW(scene.set_material(0, Glass{}), Error);
+    EXPECT_THROW(scene.set_light(Light{}), Error);
+    EXPECT_THROW(scene.set_environment(make_constant_environment(Color(0.5f))), Error);
+    const Scene copy = scene;  // a copy is a different scene, free to change
+    Scene changed = copy;
+    EXPECT_NO_THROW(changed.add_sphere({3, 0, 0}, 1.0f, Mirror{}));
+  }
+  EXPECT_NO_THROW(scene.add_sphere({3, 0, 0}, 1.0f, Mirror{}));
+  EXPECT_EQ(scene.objects().size(), 2u);
+}
+
 }  // namespace
 }  // namespace envmap
