@@ -20,7 +20,10 @@ def _parser() -> argparse.ArgumentParser:
     import envmap
 
     parser = argparse.ArgumentParser(
-        prog="envmap", description=__doc__.splitlines()[0] if __doc__ else None
+        prog="envmap",
+        description="Environment maps, an Embree ray caster, and a per-pixel comparison of "
+        "environment mapping with ray tracing.",
+        epilog="Run 'envmap COMMAND --help' for a command's options.",
     )
     parser.add_argument("--version", action="version", version=f"envmap {envmap.__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

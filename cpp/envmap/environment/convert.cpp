@@ -73,41 +73,36 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
   parallel_for(rows, grain, threads, [&](std::size_t begin, std::size_t end) {
     throw_if_cancelled(progress);
     float sum[kMaxMapChannels], texel[kMaxMapChannels];
-    // Tiles of kTile columns across the chunk's rows: neighbouring output texels read
-    // neighbouring source texels, which keeps them in cache where rows of the output curve
-    // through the source (cube faces near the lat-long poles).
-    constexpr int kTile = 32;
-    for (int tile = 0; tile < width; tile += kTile)
-      for (std::size_t r = begin; r < end; ++r) {
-        const int index = int(r / std::size_t(rows_per_image));
-        const int j = int(r % std::size_t(rows_per_image));
-        const float y = float(j);
-        float* row = dst + r * std::size_t(width) * std::size_t(channels);
-        for (int i = tile; i < std::min(width, tile + kTile); ++i) {
-          float* px = row + std::size_t(i) * std::size_t(channels);
-          const float x = float(i);
-          const Vec3 centre = out.centre(index, i, j);
-          const Vec2 extent = out.extent(i, j);
-          const float coarsest = src.texel_angle();
-          const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
-          const float cone = std::sqrt(extent.x * extent.y / float(kx * ky));
-          if (kx == 1 && ky == 1) {
-            src.sample_cone_into(centre, Filter::Trilinear, cone, px);
-            continue;
-          }
-          std::fill(sum, sum + channels, 0.0f);
-          const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
-          for (int b = 0; b < ky; ++b) {
-            for (int a = 0; a < kx; ++a) {
-              src.sample_cone_into(
-                  out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
-                  Filter::Trilinear, cone, texel);
-              for (int c = 0; c < channels; ++c) sum[c] += texel[c];
-            }
-          }
-          for (int c = 0; c < channels; ++c) px[c] = sum[c] * (step_x * step_y);
+    for (std::size_t r = begin; r < end; ++r) {
+      const int index = int(r / std::size_t(rows_per_image));
+      const int j = int(r % std::size_t(rows_per_image));
+      const float y = float(j);
+      float* row = dst + r * std::size_t(width) * std::size_t(channels);
+      for (int i = 0; i < width; ++i) {
+        float* px = row + std::size_t(i) * std::size_t(channels);
+        const float x = float(i);
+        const Vec3 centre = out.centre(index, i, j);
+        const Vec2 extent = out.extent(i, j);
+        const float coarsest = src.texel_angle();
+        const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
+        const float cone = std::sqrt(extent.x * extent.y / float(kx * ky));
+        if (kx == 1 && ky == 1) {
+          src.sample_cone_into(centre, Filter::Trilinear, cone, px);
+          continue;
         }
+        std::fill(sum, sum + channels, 0.0f);
+        const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
+        for (int b = 0; b < ky; ++b) {
+          for (int a = 0; a < kx; ++a) {
+            src.sample_cone_into(
+                out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
+                Filter::Trilinear, cone, texel);
+            for (int c = 0; c < channels; ++c) sum[c] += texel[c];
+          }
+        }
+        for (int c = 0; c < channels; ++c) px[c] = sum[c] * (step_x * step_y);
       }
+    }
     advance(progress, end - begin);
   });
 }

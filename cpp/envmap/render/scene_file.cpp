@@ -22,6 +22,7 @@
 #include "envmap/environment/convert.h"
 #include "envmap/environment/map_io.h"
 #include "envmap/image/image_io.h"
+#include "envmap/render/capture.h"
 
 namespace envmap {
 namespace fs = std::filesystem;
@@ -35,7 +36,8 @@ using OutJson = nlohmann::basic_json<nlohmann::ordered_map, std::vector, std::st
                                      std::uint64_t, float>;
 using Names = std::vector<std::string>;
 
-const Names kTopKeys{"$schema", "camera", "environment", "light", "objects", "render"};
+const Names kTopKeys{"$schema", "camera", "environment", "light", "objects", "probe", "render"};
+const Names kParallaxNames{"none", "box", "sphere"};
 const Names kBuiltins{"sky", "axes"};
 const Names kFileLayouts{"auto", "latlong", "cross", "vcross", "strip", "faces", "sphere"};
 const Names kBuiltinLayouts{"latlong", "cube", "sphere"};
@@ -345,10 +347,11 @@ Material parse_material(const Node& node) {
     return m;
   }
   if (type == "glass") {
-    node.object({"type", "ior", "tint"});
+    node.object({"type", "ior", "tint", "absorption"});
     Glass m;
     if (node.has("ior")) m.ior = node["ior"].positive();
     if (node.has("tint")) m.tint = node["tint"].color();
+    if (node.has("absorption")) m.absorption = node["absorption"].color();
     return m;
   }
   if (type == "phong") {
@@ -507,6 +510,36 @@ RenderOptions parse_options(const Node& node) {
   return options;
 }
 
+ProbeDeclaration parse_probe(const Node& node) {
+  node.object({"at", "size", "parallax", "proxy", "exclude_objects", "max_depth", "filter", "spp"}, {"at"});
+  ProbeDeclaration d;
+  d.at = node["at"].vec3();
+  if (node.has("size")) d.size = node["size"].integer(1, kMaxCaptureSize);
+  if (node.has("parallax")) d.parallax = parse_parallax(node["parallax"].name(kParallaxNames));
+  if (node.has("exclude_objects")) d.exclude_objects = node["exclude_objects"].boolean();
+  if (node.has("max_depth")) d.max_depth = node["max_depth"].integer(1, kMaxRaytraceDepth);
+  if (node.has("filter")) d.filter = parse_filter(node["filter"].name(kFilters));
+  if (node.has("spp")) d.spp = node["spp"].integer(1, 4096);
+  if (d.parallax == Parallax::None) {
+    if (node.has("proxy")) node["proxy"].fail("unexpected field \"proxy\": parallax \"none\" has no proxy");
+    return d;
+  }
+  const std::string kind = parallax_name(d.parallax);
+  const Node proxy = node["proxy"];
+  proxy.object({kind}, {kind});
+  const Node shape = proxy[kind];
+  if (d.parallax == Parallax::Box) {
+    if (shape.array() != 2) shape.expected("[[x0, y0, z0], [x1, y1, z1]]");
+    d.box = {shape[0].vec3(), shape[1].vec3()};
+    if (!(d.box.min.x < d.box.max.x && d.box.min.y < d.box.max.y && d.box.min.z < d.box.max.z))
+      shape[1].expected("a corner above the first on every axis");
+  } else {
+    shape.object({"center", "radius"}, {"center", "radius"});
+    d.sphere = {shape["center"].vec3(), shape["radius"].positive()};
+  }
+  return d;
+}
+
 // A built-in as the layout asked for (cube faces width / 4 and sphere maps width / 2 keep
 // about the lat-long map's texel angle).
 std::shared_ptr<const EnvironmentMap> builtin_environment_map(const ImageSource& source) {
@@ -585,7 +618,8 @@ struct Writer {
   OutJson material(const Material& material, std::uint32_t id) const {
     OutJson j{{"type", material_kind(material)}};
     if (auto* m = std::get_if<Mirror>(&material)) j["tint"] = out(m->tint);
-    if (auto* m = std::get_if<Glass>(&material)) j["ior"] = m->ior, j["tint"] = out(m->tint);
+    if (auto* m = std::get_if<Glass>(&material))
+      j["ior"] = m->ior, j["tint"] = out(m->tint), j["absorption"] = out(m->absorption);
     if (auto* m = std::get_if<Diffuse>(&material)) j["color"] = out(m->color);
     if (auto* m = std::get_if<Emissive>(&material)) j["color"] = out(m->color);
     if (auto* m = std::get_if<Phong>(&material)) {
@@ -638,6 +672,34 @@ struct Writer {
     return j;
   }
 };
+
+OutJson probe_json(const ProbeDeclaration& d) {
+  OutJson j{{"at", out(d.at)}, {"size", d.size}, {"parallax", parallax_name(d.parallax)}};
+  if (d.parallax == Parallax::Box) j["proxy"] = {{"box", {out(d.box.min), out(d.box.max)}}};
+  if (d.parallax == Parallax::Sphere)
+    j["proxy"] = {{"sphere", {{"center", out(d.sphere.center)}, {"radius", d.sphere.radius}}}};
+  j["exclude_objects"] = d.exclude_objects, j["max_depth"] = d.max_depth;
+  j["filter"] = filter_name(d.filter), j["spp"] = d.spp;
+  return j;
+}
+
+OutJson light_json(const Light& light) {
+  return {{"position", out(light.position)},
+          {"ambient", out(light.ambient)},
+          {"diffuse", out(light.diffuse)},
+          {"specular", out(light.specular)}};
+}
+
+// The canonical JSON of what a probe capture sees besides pixels and meshes (probe_cache.h):
+// the light and the objects it can hit, with paths absolute.
+std::string capture_scene_text(const Scene& scene, bool exclude_objects) {
+  const Writer writer{fs::path("/"), ""};
+  OutJson objects = OutJson::array();
+  for (const SceneObject& object : scene.objects()) {
+    if (!exclude_objects || object.role != Role::Object) objects.push_back(writer.object(object));
+  }
+  return OutJson{{"light", light_json(scene.light())}, {"objects", objects}}.dump();
+}
 
 // For callers other than the parser (which checks each field with its pointer).
 void check_source(const ImageSource& source, bool texture) {
@@ -712,6 +774,16 @@ SceneFile parse_scene(const std::string& text, const std::string& name, const st
   const std::size_t count = objects.array(0, "an array of objects");
   for (std::size_t k = 0; k < count; ++k) parse_object(objects[k], file.scene);
   if (top.has("render")) file.options = parse_options(top["render"]);
+  if (top.has("probe")) {
+    const Node node = top["probe"];
+    const ProbeDeclaration declaration = parse_probe(node);
+    file.probe = node.checked([&] {
+      return load_declared_probe(file.scene, declaration,
+                                 capture_scene_text(file.scene, declaration.exclude_objects),
+                                 file.options.threads);
+    });
+    if (file.options.mode == Mode::EnvMap) file.options.probe = file.probe->probe;
+  }
   return file;
 }
 
@@ -726,7 +798,8 @@ SceneFile load_scene(const std::string& path) {
 }
 
 std::string scene_to_json(const Scene& scene, const Camera& camera, const RenderOptions& options,
-                          const std::string& base_dir, const std::string& side_file_stem) {
+                          const std::string& base_dir, const std::string& side_file_stem,
+                          const std::optional<ProbeDeclaration>& probe) {
   validate(options);
   const Writer writer{fs::path(base_dir), side_file_stem};
   const Light& light = scene.light();
@@ -736,7 +809,7 @@ std::string scene_to_json(const Scene& scene, const Camera& camera, const Render
   for (int k = 0; k < kAovCount; ++k) {
     if (options.aovs.contains(Aov(k))) aovs.push_back(aov_name(Aov(k)));
   }
-  const OutJson root{
+  OutJson root{
       {"camera",
        {{"eye", out(camera.eye())},
         {"target", out(camera.target())},
@@ -745,11 +818,7 @@ std::string scene_to_json(const Scene& scene, const Camera& camera, const Render
         {"width", camera.width()},
         {"height", camera.height()}}},
       {"environment", writer.environment(scene.environment())},
-      {"light",
-       {{"position", out(light.position)},
-        {"ambient", out(light.ambient)},
-        {"diffuse", out(light.diffuse)},
-        {"specular", out(light.specular)}}},
+      {"light", light_json(light)},
       {"objects", objects},
       {"render",
        {{"mode", mode_name(options.mode)},
@@ -759,11 +828,12 @@ std::string scene_to_json(const Scene& scene, const Camera& camera, const Render
         {"max_depth", options.max_depth},
         {"aovs", aovs}}},
   };
+  if (probe) root["probe"] = probe_json(*probe);
   return root.dump(2) + "\n";
 }
 
 void save_scene(const std::string& path, const Scene& scene, const Camera& camera,
-                const RenderOptions& options) {
+                const RenderOptions& options, const std::optional<ProbeDeclaration>& probe) {
   const fs::path target = fs::absolute(path);
   std::error_code error;
   if (!fs::is_directory(target.parent_path(), error)) {
@@ -772,7 +842,7 @@ void save_scene(const std::string& path, const Scene& scene, const Camera& camer
   }
   const fs::path stem = target.parent_path() / target.stem();
   const std::string text =
-      scene_to_json(scene, camera, options, target.parent_path().string(), stem.string());
+      scene_to_json(scene, camera, options, target.parent_path().string(), stem.string(), probe);
   const fs::path temporary = fs::path(target.string() + ".tmp");
   {
     std::ofstream outfile(temporary, std::ios::binary | std::ios::trunc);

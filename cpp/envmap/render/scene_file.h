@@ -16,12 +16,14 @@
 /// folder. So save(load(f)) loads back to the same scene and saves to identical JSON.
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "envmap/environment/environment_map.h"
 #include "envmap/image/image.h"
 #include "envmap/render/camera.h"
 #include "envmap/render/options.h"
+#include "envmap/render/probe_cache.h"
 #include "envmap/render/scene.h"
 
 namespace envmap {
@@ -54,7 +56,11 @@ std::shared_ptr<const Image> make_texture(const ImageSource& source);
 struct SceneFile {
   Scene scene;
   Camera camera;
+  /// options.probe is the declared probe's when the file's mode is envmap (validate() refuses a
+  /// probe in the other modes); a front end overriding the mode takes it from `probe`.
   RenderOptions options;
+  /// The file's "probe", captured (or read from the cache, probe_cache.h) while loading.
+  std::optional<DeclaredProbe> probe;
 };
 
 /// Reads and validates a scene file (see the top of this file for the errors).
@@ -67,12 +73,14 @@ SceneFile parse_scene(const std::string& text, const std::string& name, const st
 /// make_texture (e.g. built from a numpy array) cannot be written by reference: throws
 /// InvalidArgument naming it, unless `side_file_stem` is given: then it is written beside, as
 /// "<side_file_stem>.environment.exr" / "<side_file_stem>.texture<id>.exr" (lat-long / as is).
+/// `probe`, if given, is written as the file's "probe" declaration (not its pixels).
 std::string scene_to_json(const Scene& scene, const Camera& camera, const RenderOptions& options,
-                          const std::string& base_dir, const std::string& side_file_stem = "");
+                          const std::string& base_dir, const std::string& side_file_stem = "",
+                          const std::optional<ProbeDeclaration>& probe = std::nullopt);
 
 /// Writes scene_to_json(...) to `path` (atomically: a temporary file renamed over it), with side
 /// files named after `path` without its extension. Throws IoError if the folder is unwritable.
 void save_scene(const std::string& path, const Scene& scene, const Camera& camera,
-                const RenderOptions& options);
+                const RenderOptions& options, const std::optional<ProbeDeclaration>& probe = std::nullopt);
 
 }  // namespace envmap
