@@ -72,6 +72,8 @@ int run(const Flags& flags) {
     options.aovs = envmap::AovSet();
     for (const std::string& name : flags.aovs) options.aovs.add(envmap::parse_aov(name));
   }
+  // The file's declared probe is read by the envmap mode only (whichever mode the file names).
+  options.probe = options.mode == envmap::Mode::EnvMap && file.probe ? file.probe->probe : nullptr;
   envmap::validate(options);
   const envmap::Camera& c = file.camera;
   const envmap::Camera camera =

@@ -268,6 +268,10 @@ void bind_environment(py::module_& m) {
 
   py::class_<EnvironmentMap, std::shared_ptr<EnvironmentMap>> base(
       m, "EnvironmentMap", "An environment map (LatLongMap, CubeMap, SphereMap).");
+  // Registered before the base class's methods so their signatures name these Python types.
+  py::class_<LatLongMap, EnvironmentMap, std::shared_ptr<LatLongMap>> latlong(m, "LatLongMap");
+  py::class_<CubeMap, EnvironmentMap, std::shared_ptr<CubeMap>> cube(m, "CubeMap");
+  py::class_<SphereMap, EnvironmentMap, std::shared_ptr<SphereMap>> sphere(m, "SphereMap");
   base.def_property_readonly("layout", [](const EnvironmentMap& e) { return layout_name(e.layout()); })
       .def_property_readonly("channels", &EnvironmentMap::channels)
       .def_property_readonly("mip_levels", &EnvironmentMap::mip_levels)
@@ -310,8 +314,7 @@ void bind_environment(py::module_& m) {
           "'{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face "
           "left-right.");
 
-  py::class_<LatLongMap, EnvironmentMap, std::shared_ptr<LatLongMap>>(m, "LatLongMap")
-      .def(py::init([](const py::array& image) {
+  latlong.def(py::init([](const py::array& image) {
              return std::make_shared<LatLongMap>(image_from_array(image, "image"));
            }),
            py::arg("image"))
@@ -326,8 +329,7 @@ void bind_environment(py::module_& m) {
                       ")");
       });
 
-  py::class_<CubeMap, EnvironmentMap, std::shared_ptr<CubeMap>>(m, "CubeMap")
-      .def(py::init([](const py::array& faces_in) {
+  cube.def(py::init([](const py::array& faces_in) {
              if (faces_in.dtype().kind() != 'f') {
                throw InvalidArgument(concat("faces: expected a float32 or float64 array, got dtype ",
                                             std::string(py::str(faces_in.dtype()))));
@@ -357,8 +359,7 @@ void bind_environment(py::module_& m) {
         return concat("CubeMap(size=", e.size(), ", channels=", e.channels(), ")");
       });
 
-  py::class_<SphereMap, EnvironmentMap, std::shared_ptr<SphereMap>>(m, "SphereMap")
-      .def(py::init([](const py::array& image, const py::object& view) {
+  sphere.def(py::init([](const py::array& image, const py::object& view) {
              return std::make_shared<SphereMap>(image_from_array(image, "image"), view_from(view));
            }),
            py::arg("image"), py::arg("view") = py::none())

@@ -107,7 +107,9 @@ void bind_probe(py::module_& m) {
                              })
       .def("lookup_direction", &lookup_directions, py::arg("points"), py::arg("dirs"),
            "(..., 3) points and directions -> (..., 3) float32 (unnormalised) lookup directions.");
+}
 
+void bind_capture(py::module_& m) {
   m.def(
       "capture",
       [](const Scene& scene, const py::object& at, int size, bool exclude_objects, const std::string& filter,

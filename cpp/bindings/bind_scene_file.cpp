@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,28 @@ ImageSource source_from(const std::string& builtin, int width, const std::string
   return source;
 }
 
+// (scene, camera, options, probe): probe None, or {probe, declaration (JSON text), hash,
+// cache_file, from_cache}. options carries no probe (the Python side adds it).
+py::tuple scene_file_tuple(SceneFile file) {
+  py::object probe = py::none();
+  if (file.probe) {
+    py::dict d;
+    d["probe"] = std::const_pointer_cast<Probe>(file.probe->probe);
+    d["declaration"] = probe_declaration_json(file.probe->declaration);
+    d["hash"] = file.probe->hash;
+    d["cache_file"] = file.probe->cache_file;
+    d["from_cache"] = file.probe->from_cache;
+    probe = d;
+  }
+  return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera), options_dict(file.options),
+                        probe);
+}
+
+std::optional<ProbeDeclaration> declaration_from(const std::string& probe) {
+  if (probe.empty()) return std::nullopt;
+  return parse_probe_declaration(probe, "probe");
+}
+
 }  // namespace
 
 void bind_scene_file(py::module_& m) {
@@ -69,10 +92,10 @@ void bind_scene_file(py::module_& m) {
           py::gil_scoped_release release;
           return load_scene(path);
         }();
-        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera),
-                              options_dict(file.options));
+        return scene_file_tuple(std::move(file));
       },
-      py::arg("path"), "Reads a scene file: (Scene, Camera, {mode, filter, spp, threads, aovs}).");
+      py::arg("path"),
+      "Reads a scene file: (Scene, Camera, {mode, filter, spp, threads, max_depth, aovs}, probe info or None).");
   m.def(
       "parse_scene",
       [](const std::string& text, const std::string& name, const std::string& base_dir) {
@@ -80,8 +103,7 @@ void bind_scene_file(py::module_& m) {
           py::gil_scoped_release release;
           return parse_scene(text, name, base_dir);
         }();
-        return py::make_tuple(py::cast(std::move(file.scene)), py::cast(file.camera),
-                              options_dict(file.options));
+        return scene_file_tuple(std::move(file));
       },
       py::arg("text"), py::arg("name") = "<string>", py::arg("base_dir") = ".",
       "As load_scene, from JSON text; `name` labels errors, `base_dir` resolves relative paths.");
@@ -89,27 +111,32 @@ void bind_scene_file(py::module_& m) {
       "save_scene",
       [](const std::string& path, const Scene& scene, const Camera& camera, const std::string& mode,
          const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs,
-         int max_depth) {
+         int max_depth, const std::string& probe) {
         const RenderOptions options = options_from(mode, filter, spp, threads, aovs, max_depth);
+        const std::optional<ProbeDeclaration> declaration = declaration_from(probe);
         py::gil_scoped_release release;
-        save_scene(path, scene, camera, options);
+        save_scene(path, scene, camera, options, declaration);
       },
       py::arg("path"), py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap",
       py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
-      py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8,
-      "Writes a canonical scene file (environment/texture side files beside it when needed).");
+      py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8, py::arg("probe") = "",
+      "Writes a canonical scene file (environment/texture side files beside it when needed); `probe`: "
+      "a probe declaration as JSON text, or empty.");
   m.def(
       "scene_to_json",
       [](const Scene& scene, const Camera& camera, const std::string& base_dir, const std::string& mode,
          const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs,
-         int max_depth) {
+         int max_depth, const std::string& probe) {
         return scene_to_json(scene, camera, options_from(mode, filter, spp, threads, aovs, max_depth),
-                             base_dir);
+                             base_dir, "", declaration_from(probe));
       },
       py::arg("scene"), py::arg("camera"), py::arg("base_dir") = ".", py::arg("mode") = "envmap",
       py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
-      py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8,
+      py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8, py::arg("probe") = "",
       "The canonical scene-file JSON text (no side files).");
+  m.def("probe_cache_dir", &probe_cache_dir,
+        "Where declared probes are cached: $ENVMAP_CACHE_DIR, $XDG_CACHE_HOME/envmap/probes or "
+        "$HOME/.cache/envmap/probes (\"\" if none is set).");
   m.def(
       "write_render",
       [](const std::string& path, const py::array& image, const py::dict& aovs) {

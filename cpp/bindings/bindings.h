@@ -11,5 +11,6 @@ void bind_geometry(pybind11::module_& m);
 void bind_render(pybind11::module_& m);
 void bind_scene_file(pybind11::module_& m);
 void bind_probe(pybind11::module_& m);
+void bind_capture(pybind11::module_& m);
 void bind_compare(pybind11::module_& m);
 }  // namespace envmap::bindings

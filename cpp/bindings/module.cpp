@@ -10,8 +10,11 @@ PYBIND11_MODULE(_core, m) {
   envmap::bindings::bind_material(m);
   envmap::bindings::bind_environment(m);
   envmap::bindings::bind_geometry(m);
-  envmap::bindings::bind_render(m);
-  envmap::bindings::bind_scene_file(m);
+  // Types before the functions that name them, so docstrings show Python types: Probe (an
+  // argument of render) before render; capture (which takes a Scene) after it.
   envmap::bindings::bind_probe(m);
+  envmap::bindings::bind_render(m);
+  envmap::bindings::bind_capture(m);
+  envmap::bindings::bind_scene_file(m);
   envmap::bindings::bind_compare(m);
 }

@@ -240,13 +240,16 @@ def _run_render(args: argparse.Namespace) -> int:
     from envmap import _core
     from envmap.render import render
     from envmap.scene import Camera
-    from envmap.scene_io import load_scene
+    from envmap.scene_io import load_scene_file
 
     _check_output(args.output)
-    scene, camera, options = load_scene(args.scene)
+    scene, camera, options, declared = load_scene_file(args.scene)
     for key in ("mode", "filter", "spp", "threads", "max_depth"):
         if getattr(args, key) is not None:
             options[key] = getattr(args, key)
+    options.pop("probe", None)  # the declared probe applies to the envmap mode only
+    if declared is not None and options["mode"] == "envmap":
+        options["probe"] = declared.probe
     if args.aov:
         options["aovs"] = args.aov
     if args.width or args.height:
@@ -345,13 +348,13 @@ def _run_compare(args: argparse.Namespace) -> int:
     from envmap.errors import InvalidInputError
     from envmap.probe import Probe, capture
     from envmap.scene import Camera
-    from envmap.scene_io import load_scene
+    from envmap.scene_io import load_scene_file
 
     if args.probe_at is None and (args.parallax != "none" or args.proxy is not None):
         raise InvalidInputError("--parallax and --proxy need --probe-at (the capture point)")
     if (args.parallax == "none") != (args.proxy is None):
         raise InvalidInputError("--proxy goes with --parallax box or sphere, and only with them")
-    scene, camera, settings = load_scene(args.scene)
+    scene, camera, settings, declared = load_scene_file(args.scene)
     options = {k: settings[k] for k in ("filter", "spp", "threads", "max_depth") if k in settings}
     for key in options.keys() | {"filter", "spp", "threads", "max_depth"}:
         if getattr(args, key) is not None:
@@ -365,7 +368,7 @@ def _run_compare(args: argparse.Namespace) -> int:
             args.width or camera.width,
             args.height or camera.height,
         )
-    probe = None
+    probe = None if declared is None else declared.probe  # --probe-at replaces the declared one
     if args.probe_at is not None:
         at = _numbers(args.probe_at, 3, "--probe-at")
         proxy = None
@@ -387,7 +390,7 @@ def _run_compare(args: argparse.Namespace) -> int:
         probe = Probe(cube, at, args.parallax, proxy)
     with _progress_bar(f"compare {args.scene}") as progress:
         result = compare(scene, camera, probe=probe, progress=progress, **options)
-    title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {args.parallax})")
+    title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {probe.parallax})")
     for path in result.save(args.output, title=title):
         print(path)
     print(result.table())

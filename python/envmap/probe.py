@@ -107,6 +107,13 @@ class Probe:
                 cubemap, point, _point(proxy[0], "proxy center"), float(radius)
             )
 
+    @classmethod
+    def _from_core(cls, core_probe: Any) -> Probe:
+        """Wraps a ``_core.Probe`` (e.g. one a scene file declared)."""
+        probe = cls.__new__(cls)
+        probe._probe = core_probe
+        return probe
+
     @property
     def map(self) -> Any:
         """The environment map the probe reads."""

@@ -762,7 +762,7 @@ SceneFile parse_scene(const std::string& text, const std::string& name, const st
   const Node environment = top["environment"];
   const ImageSource env_source = parse_image_source(environment, false);
   SceneFile file{Scene(environment.checked([&] { return make_environment(env_source); })), camera,
-                 RenderOptions{}};
+                 RenderOptions{}, std::nullopt};
   if (top.has("light")) {
     const Light light = parse_light(top["light"]);
     top["light"].checked([&] {
@@ -786,6 +786,19 @@ SceneFile parse_scene(const std::string& text, const std::string& name, const st
   }
   return file;
 }
+
+ProbeDeclaration parse_probe_declaration(const std::string& text, const std::string& name) {
+  Json root;
+  try {
+    root = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InvalidArgument(concat(name, ": not valid JSON: ", e.what()));
+  }
+  const Context context{name, fs::path(".")};
+  return parse_probe(Node(root, "/probe", context));
+}
+
+std::string probe_declaration_json(const ProbeDeclaration& declaration) { return probe_json(declaration).dump(); }
 
 SceneFile load_scene(const std::string& path) {
   std::error_code error;

@@ -68,6 +68,11 @@ SceneFile load_scene(const std::string& path);
 /// Parses scene-file text; `name` labels error messages, `base_dir` resolves relative paths.
 SceneFile parse_scene(const std::string& text, const std::string& name, const std::string& base_dir);
 
+/// A "probe" declaration as JSON text (the value of the key), checked as parse_scene checks it
+/// (errors labelled "<name>: /probe/..."), and back (canonical, one line).
+ProbeDeclaration parse_probe_declaration(const std::string& text, const std::string& name = "<probe>");
+std::string probe_declaration_json(const ProbeDeclaration& declaration);
+
 /// The canonical JSON text of a scene (2-space indent, trailing newline). Relative paths are
 /// written relative to `base_dir`. An environment map or texture not made by make_environment /
 /// make_texture (e.g. built from a numpy array) cannot be written by reference: throws
