@@ -43,12 +43,14 @@ test: install
 # allocations alive until exit by design). UBSan stops at the first finding.
 SANITIZE_DIR := build/sanitize
 SANITIZE_ENV := UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# Third-party leaks, each explained in the file; matching them needs the full malloc stack.
+LSAN_ENV := ASAN_OPTIONS=fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(abspath tests/cpp/reliability/lsan.supp)
 
 sanitize: install
 	PATH="$(abspath $(VENV))/bin:$$PATH" $(VENV)/bin/cmake -S . -B $(SANITIZE_DIR) -G Ninja \
 	  -DCMAKE_BUILD_TYPE=Release -DENVMAP_SANITIZE=ON -DENVMAP_BUILD_TESTS=ON -DPython_EXECUTABLE=$(abspath $(PY))
 	$(VENV)/bin/cmake --build $(SANITIZE_DIR) --target envmap_tests _core envmap-render
-	$(SANITIZE_ENV) $(VENV)/bin/ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
+	$(SANITIZE_ENV) $(LSAN_ENV) $(VENV)/bin/ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
 	$(SANITIZE_ENV) LD_PRELOAD="$$($(CXX) -print-file-name=libasan.so)" ASAN_OPTIONS=detect_leaks=0 \
 	  ENVMAP_DEV_BUILD=$(abspath $(SANITIZE_DIR)) PYTHONPATH=python $(PY) -m pytest -q
 

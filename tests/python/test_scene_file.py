@@ -17,9 +17,16 @@ import envmap
 import jsonschema
 import numpy as np
 import pytest
-from envmap import _core, environments, scenes
+from envmap import _core, compare_scenes, environments, scenes
 from envmap.render import AOVS, MODES
-from envmap.scene_io import load_scene, make_environment, parse_scene, save_scene
+from envmap.scene_io import (
+    load_scene,
+    load_scene_file,
+    make_environment,
+    parse_scene,
+    parse_scene_file,
+    save_scene,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
@@ -142,6 +149,30 @@ REFUSED = {
     "spp 0": ("render", {"spp": 0}),
     "unknown aov": ("render", {"aovs": ["albedo"]}),
     "teapot level 0": ("objects/0", {"type": "teapot", "level": 0, "material": {"type": "mirror"}}),
+    "negative absorption": ("objects/0/material/absorption", [0.1, -1, 0]),
+    "absorption of 2 numbers": ("objects/0/material/absorption", [0.1, 0]),
+    "probe without at": ("probe", {"size": 8}),
+    "probe unknown field": ("probe", {"at": [0, 0, 0], "sise": 8}),
+    "probe size 0": ("probe", {"at": [0, 0, 0], "size": 0}),
+    "probe unknown parallax": ("probe", {"at": [0, 0, 0], "parallax": "cube"}),
+    "probe box without proxy": ("probe", {"at": [0, 0, 0], "parallax": "box"}),
+    "probe proxy without parallax": (
+        "probe",
+        {"at": [0, 0, 0], "proxy": {"box": [[0] * 3, [1] * 3]}},
+    ),
+    "probe proxy of the other kind": (
+        "probe",
+        {"at": [0, 0, 0], "parallax": "sphere", "proxy": {"box": [[0] * 3, [1] * 3]}},
+    ),
+    "probe sphere radius 0": (
+        "probe",
+        {
+            "at": [0, 0, 0],
+            "parallax": "sphere",
+            "proxy": {"sphere": {"center": [0] * 3, "radius": 0}},
+        },
+    ),
+    "probe max_depth 65": ("probe", {"at": [0, 0, 0], "max_depth": 65}),
 }
 
 ACCEPTED = {
@@ -178,7 +209,30 @@ ACCEPTED = {
         ],
     ),
     "a cube-map builtin": ("environment", {"builtin": "sky", "width": 16, "layout": "cube"}),
+    "glass absorption": ("objects/0/material/absorption", [0.5, 0, 2]),
+    "a probe with defaults": ("probe", {"at": [0, 0, 0], "size": 2}),
+    "a sphere-proxy probe": (
+        "probe",
+        {
+            "at": [0, 1, 0],
+            "size": 2,
+            "parallax": "sphere",
+            "proxy": {"sphere": {"center": [0, 0, 0], "radius": 5}},
+            "exclude_objects": False,
+            "max_depth": 2,
+            "filter": "nearest",
+            "spp": 2,
+        },
+    ),
 }
+
+
+@pytest.fixture(autouse=True)
+def probe_cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """Declared probes are cached in the test's own folder, never in the user's cache."""
+    folder = tmp_path / "probe-cache"
+    monkeypatch.setenv("ENVMAP_CACHE_DIR", str(folder))
+    return folder
 
 
 @pytest.mark.parametrize("case", REFUSED, ids=list(REFUSED))
@@ -306,6 +360,7 @@ def test_scene_load_and_save_methods(tmp_path: Path) -> None:
         "type": "glass",
         "ior": 1.5,
         "tint": [1.0, 1.0, 1.0],
+        "absorption": [0.0, 0.0, 0.0],
     }
 
 
@@ -315,3 +370,307 @@ def test_the_documented_example_validates_and_loads() -> None:
     assert VALIDATOR.is_valid(example)
     scene, _, options = parse_scene(json.dumps(example), "scene-format.md")
     assert len(scene) == 2 and options["spp"] == 4
+
+
+# ---- glass absorption ----
+
+
+def test_glass_absorption_is_read_and_written_back(tmp_path: Path) -> None:
+    scene, camera, options = parse_scene(
+        json.dumps(mutated("objects/0/material/absorption", [0.25, 0.5, 2.0])), "test.json"
+    )
+    assert tuple(scene.material(0).absorption) == (0.25, 0.5, 2.0)
+    path = tmp_path / "saved.json"
+    save_scene(path, scene, camera, **options)
+    assert json.loads(path.read_text())["objects"][0]["material"]["absorption"] == [0.25, 0.5, 2.0]
+    assert tuple(load_scene(path)[0].material(0).absorption) == (0.25, 0.5, 2.0)
+
+
+# ---- declared probes ----
+
+PROBE = {"at": [0.5, 0.0, 0.0], "size": 8, "parallax": "box", "proxy": {"box": [[-2] * 3, [2] * 3]}}
+
+
+def probe_document(**changes: Any) -> dict[str, Any]:
+    """A mirror sphere in an open room (emissive floor, back and right walls; sky elsewhere),
+    with a probe; ``changes`` replace top-level entries, ``probe_<field>`` probe fields,
+    ``room_color`` the floor's colour."""
+    room_color = changes.pop("room_color", [0.9, 0.3, 0.1])
+    wall = {"type": "box", "role": "environment"}
+    document = {
+        "camera": {"eye": [0, 0.5, 1.8], "target": [0, 0, 0], "width": 16, "height": 16},
+        "environment": {"builtin": "sky", "width": 32},
+        "objects": [
+            {"type": "sphere", "radius": 0.5, "material": {"type": "mirror"}},
+            {**wall, "min": [-2, -2.1, -2], "max": [2, -2, 2],
+             "material": {"type": "emissive", "color": room_color}},
+            {**wall, "min": [-2, -2, -2.1], "max": [2, 2, -2],
+             "material": {"type": "emissive", "color": [0.1, 0.2, 0.8]}},
+            {**wall, "min": [2, -2, -2], "max": [2.1, 2, 2],
+             "material": {"type": "emissive", "color": [0.2, 0.8, 0.2]}},
+        ],
+        "probe": dict(PROBE),
+    }  # fmt: skip
+    for key, value in changes.items():
+        if key.startswith("probe_"):
+            document["probe"][key[len("probe_") :]] = value
+        else:
+            document[key] = value
+    return document
+
+
+def test_a_declared_probe_equals_a_direct_capture_and_is_cached(probe_cache: Path) -> None:
+    text = json.dumps(probe_document())
+    first = parse_scene_file(text, "test.json")
+    assert first.probe is not None and not first.probe.from_cache
+    assert first.probe.cache_file == str(probe_cache / f"{first.probe.hash}.exr")
+    direct = envmap.capture(first.scene, PROBE["at"], PROBE["size"])
+    loaded = first.probe.probe
+    assert np.array_equal(loaded.map.data, direct.data)  # bit-exact
+    assert (loaded.at, loaded.parallax) == (tuple(PROBE["at"]), "box")
+    assert loaded.proxy == ((-2.0, -2.0, -2.0), (2.0, 2.0, 2.0))
+    # The cache file holds the strip +X -X +Y -Y +Z -Z, as the independent OpenImageIO reads it.
+    import OpenImageIO as oiio
+
+    strip = oiio.ImageBuf(first.probe.cache_file).get_pixels(oiio.FLOAT)
+    assert np.array_equal(strip, np.concatenate(list(direct.data), axis=1))
+
+    second = parse_scene_file(text, "test.json")
+    assert second.probe is not None and second.probe.from_cache
+    assert second.probe.hash == first.probe.hash
+    assert np.array_equal(second.probe.probe.map.data, direct.data)
+
+
+def test_the_cache_file_is_what_a_second_load_reads(probe_cache: Path) -> None:
+    text = json.dumps(probe_document())
+    cache_file = Path(parse_scene_file(text, "test.json").probe.cache_file)
+    envmap.imwrite(cache_file, np.full((8, 48, 3), 0.5, np.float32))
+    planted = parse_scene_file(text, "test.json").probe
+    assert planted.from_cache and np.all(planted.probe.map.data == 0.5)
+
+
+@pytest.mark.parametrize(
+    "corrupt",
+    [b"not an exr", b""],
+    ids=["garbage", "empty"],
+)
+def test_a_corrupt_cache_file_is_recaptured(corrupt: bytes) -> None:
+    text = json.dumps(probe_document())
+    first = parse_scene_file(text, "test.json").probe
+    Path(first.cache_file).write_bytes(corrupt)
+    again = parse_scene_file(text, "test.json").probe
+    assert not again.from_cache
+    assert np.array_equal(again.probe.map.data, first.probe.map.data)
+    assert parse_scene_file(text, "test.json").probe.from_cache  # rewritten whole
+
+
+def test_a_cache_file_of_the_wrong_size_is_recaptured() -> None:
+    text = json.dumps(probe_document())
+    first = parse_scene_file(text, "test.json").probe
+    envmap.imwrite(first.cache_file, np.zeros((4, 24, 3), np.float32))
+    again = parse_scene_file(text, "test.json").probe
+    assert not again.from_cache and np.array_equal(again.probe.map.data, first.probe.map.data)
+
+
+def _hash(**changes: Any) -> str:
+    return parse_scene_file(json.dumps(probe_document(**changes)), "test.json").probe.hash
+
+
+def test_the_hash_follows_what_the_capture_sees() -> None:
+    base = _hash()
+    moved_sphere = probe_document()
+    moved_sphere["objects"][0]["radius"] = 0.25
+    seen = probe_document(probe_exclude_objects=False)
+    seen_moved = copy.deepcopy(seen)
+    seen_moved["objects"][0]["radius"] = 0.25
+    changed = {
+        "room colour": _hash(room_color=[0.9, 0.3, 0.2]),
+        "room geometry deleted": _hash(objects=probe_document()["objects"][:3]),
+        "environment": _hash(environment={"builtin": "axes", "width": 32}),
+        "environment width": _hash(environment={"builtin": "sky", "width": 34}),
+        "light": _hash(light={"position": [1, 2, 3]}),
+        "capture point": _hash(probe_at=[0.5, 0.0, 0.25]),
+        "size": _hash(probe_size=4),
+        "max_depth": _hash(probe_max_depth=3),
+        "filter": _hash(probe_filter="nearest"),
+        "spp": _hash(probe_spp=2),
+        "exclude_objects": _hash(probe_exclude_objects=False),
+    }
+    assert all(h != base for h in changed.values()), changed
+    assert len(set(changed.values())) == len(changed)
+    h = lambda d: parse_scene_file(json.dumps(d), "test.json").probe.hash  # noqa: E731
+    # Not seen by the capture: the studied objects (exclude_objects), the camera, the parallax.
+    assert h(moved_sphere) == base
+    assert _hash(camera={"eye": [0, 1, 1.8], "target": [0, 0, 0], "width": 8}) == base
+    none = probe_document()
+    none["probe"] = {"at": PROBE["at"], "size": PROBE["size"]}
+    assert h(none) == base
+    assert h(seen_moved) != h(seen)
+
+
+def test_the_probe_is_in_the_options_in_envmap_mode_only() -> None:
+    for mode in ("envmap", "raytrace", "fixed-function"):
+        loaded = parse_scene_file(json.dumps(probe_document(render={"mode": mode})), "t.json")
+        assert loaded.probe is not None
+        assert ("probe" in loaded.options) == (mode == "envmap")
+        assert envmap.render(loaded.scene, loaded.camera, **loaded.options).shape == (16, 16, 3)
+    scene, camera, options = parse_scene(json.dumps(probe_document()), "t.json")
+    with_probe = envmap.render(scene, camera, **options)
+    assert np.array_equal(with_probe, envmap.render(scene, camera, probe=options["probe"]))
+    assert not np.array_equal(with_probe, envmap.render(scene, camera))
+
+
+def test_saving_writes_the_declaration_back(tmp_path: Path) -> None:
+    loaded = parse_scene_file(json.dumps(probe_document()), "t.json")
+    first, second = tmp_path / "first.json", tmp_path / "second.json"
+    save_scene(first, loaded.scene, loaded.camera, **loaded.options)
+    written = json.loads(first.read_text())["probe"]
+    assert (
+        written
+        == loaded.probe.declaration
+        == {
+            **PROBE,
+            "at": [0.5, 0.0, 0.0],
+            "proxy": {"box": [[-2.0] * 3, [2.0] * 3]},
+            "exclude_objects": True,
+            "max_depth": 8,
+            "filter": "bilinear",
+            "spp": 1,
+        }
+    )
+    again = load_scene_file(first)
+    assert again.probe.from_cache and again.probe.declaration == written
+    save_scene(second, again.scene, again.camera, **again.options)
+    assert first.read_text() == second.read_text()
+    # In another mode the probe is not in the options; the DeclaredProbe saves it.
+    raytrace = {**loaded.options, "mode": "raytrace"}
+    del raytrace["probe"]
+    save_scene(first, loaded.scene, loaded.camera, probe=loaded.probe, **raytrace)
+    assert json.loads(first.read_text())["probe"] == written
+    # A probe made in Python has no declaration to write.
+    with pytest.raises(envmap.InvalidInputError, match="declared by a scene file"):
+        save_scene(
+            first,
+            loaded.scene,
+            loaded.camera,
+            probe=envmap.Probe(loaded.probe.probe.map, (0, 0, 0)),
+        )
+
+
+@pytest.mark.parametrize(
+    ("probe", "message"),
+    [
+        (
+            {**PROBE, "proxy": {"box": [[1] * 3, [-1] * 3]}},
+            r"/probe/proxy/box/1: expected a corner",
+        ),
+        ({"at": [0, 0, 0], "parallax": "bx"}, r"/probe/parallax: .*did you mean 'box'"),
+        ({"at": [0, 0, 0], "parallax": "box"}, r"/probe: missing required field \"proxy\""),
+        ({"at": [0, 0, 0], "size": 9000}, r"/probe/size: expected an integer in \[1, 8192\]"),
+        ({"at": [0, "x", 0]}, r"/probe/at/1: expected a finite number"),
+        (
+            {**PROBE, "proxy": {"sphere": {"center": [0] * 3, "radius": 1}}},
+            r"/probe/proxy/sphere: unknown",
+        ),
+    ],
+)
+def test_bad_probe_fields_name_their_path(probe: dict[str, Any], message: str) -> None:
+    with pytest.raises(envmap.InvalidInputError, match=r"^test\.json: " + message):
+        parse_scene(json.dumps({**BASE, "probe": probe}), "test.json")
+
+
+# ---- the comparison scenes as examples ----
+
+COMPARE_EXAMPLES = {
+    name: ROOT / "examples" / f"compare_{name}.json" for name in compare_scenes.NAMES
+}
+ROOM_CENTRE = [(lo + hi) / 2 for lo, hi in zip(compare_scenes.ROOM_MIN, compare_scenes.ROOM_MAX)]
+
+
+@pytest.mark.parametrize("name", compare_scenes.NAMES)
+def test_compare_example_is_the_comparison_scene(name: str) -> None:
+    document = json.loads(COMPARE_EXAMPLES[name].read_text())
+    document.pop("$schema")
+    probe = document.pop("probe", None)
+    assert document == compare_scenes.scene_description(name)
+    if name.startswith("room_probe"):  # the probe compare_scenes.build captures
+        box = name.endswith("_box")
+        assert probe == {
+            "at": ROOM_CENTRE,
+            "size": 128,
+            "parallax": "box" if box else "none",
+            **(
+                {"proxy": {"box": [list(compare_scenes.ROOM_MIN), list(compare_scenes.ROOM_MAX)]}}
+                if box
+                else {}
+            ),
+        }
+    else:
+        assert probe is None
+
+
+def test_the_room_example_probe_is_the_demo_capture() -> None:
+    loaded = load_scene_file(COMPARE_EXAMPLES["room_probe_box"])
+    *_, demo_probe = compare_scenes.build("room_probe_box")
+    assert np.array_equal(loaded.probe.probe.map.data, demo_probe.map.data)
+    assert (loaded.probe.probe.parallax, loaded.probe.probe.proxy) == ("box", demo_probe.proxy)
+
+
+def _room_comparison(probe: envmap.Probe | None, size: int = 96) -> Any:
+    loaded = load_scene_file(COMPARE_EXAMPLES["room_probe_box"])
+    c = loaded.camera
+    camera = envmap.Camera.look_at(c.eye, c.target, c.up, c.fov_y, size, size)
+    options = {k: loaded.options[k] for k in ("filter", "spp", "max_depth")}
+    return envmap.compare(loaded.scene, camera, probe=probe or loaded.probe.probe, **options)
+
+
+def test_box_parallax_of_the_room_example_cuts_parallax_error_tenfold() -> None:
+    declared = load_scene_file(COMPARE_EXAMPLES["room_probe_box"]).probe.probe
+    box = _room_comparison(declared).stats["PARALLAX"]
+    plain = _room_comparison(envmap.Probe(declared.map, declared.at)).stats["PARALLAX"]
+    assert box["fraction"] >= 0.5 and plain["fraction"] >= 0.5, (box, plain)
+    assert box["mean_error"] * 10 <= plain["mean_error"], (box, plain)
+
+
+def test_envmap_compare_runs_the_room_example_with_its_probe(tmp_path: Path) -> None:
+    from envmap.cli import main
+
+    example = str(COMPARE_EXAMPLES["room_probe_box"])
+    assert (
+        main(["compare", example, "-o", str(tmp_path / "out"), "--width", "48", "--height", "48"])
+        == 0
+    )
+    written = json.loads((tmp_path / "out" / "stats.json").read_text())["stats"]
+    assert written == _room_comparison(None, 48).stats
+    assert {p.name for p in (tmp_path / "out").iterdir()} >= {
+        "envmap.exr",
+        "stats.json",
+        "report.png",
+    }
+
+
+def test_front_ends_overriding_the_mode_to_envmap_read_the_declared_probe(tmp_path: Path) -> None:
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    from envmap.cli import main
+
+    dev = os.environ.get("ENVMAP_DEV_BUILD")
+    binaries = [Path(dev) / "envmap-render"] if dev else []
+    binaries.append(Path(sys.executable).parent / "envmap-render")
+    binary = next((str(b) for b in binaries if b.is_file()), shutil.which("envmap-render"))
+    assert binary, f"envmap-render not found at {binaries} or on PATH"
+
+    example = str(COMPARE_EXAMPLES["room_probe_box"])  # mode raytrace in the file
+    loaded = load_scene_file(example)
+    c = loaded.camera
+    camera = envmap.Camera.look_at(c.eye, c.target, c.up, c.fov_y, 40, 32)
+    expected = envmap.render(loaded.scene, camera, probe=loaded.probe.probe)
+    assert not np.array_equal(expected, envmap.render(loaded.scene, camera))
+    size = ["--mode", "envmap", "--width", "40", "--height", "32"]
+    assert main(["render", example, "-o", str(tmp_path / "py.exr"), *size]) == 0
+    subprocess.run([binary, "-q", example, "-o", str(tmp_path / "cpp.exr"), *size], check=True)
+    for name in ("py.exr", "cpp.exr"):
+        assert np.array_equal(envmap.imread(tmp_path / name), expected), name

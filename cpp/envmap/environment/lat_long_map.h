@@ -25,6 +25,22 @@ class LatLongMap final : public EnvironmentMap {
   const Image& level(int l) const { return m_pyramid.image(l); }
 
   void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
+  /// sample_lod(dir, filter, 0) for a 3-channel map and filter Nearest or Bilinear, inline and
+  /// without dispatch (the renderers' common case); other maps or filters go the general way.
+  Color sample_level0_rgb(const Vec3& dir, Filter filter) const {
+    if (m_image.channels() != 3 || filter == Filter::Trilinear) return sample_lod(dir, filter, 0.0f);
+    if (!valid_direction(dir)) return Color(0.0f);
+    const Vec2 uv = latlong_uv_fast(dir);
+    const FlatLevel& img = m_pyramid.level(0);
+    const float x = uv.x * float(img.width), y = uv.y * float(img.height);
+    float out[3];
+    if (filter == Filter::Nearest) {
+      nearest_flat<3, true>(img, x, y, out);
+    } else {
+      bilinear_flat<3, true>(img, x, y, out);
+    }
+    return {out[0], out[1], out[2]};
+  }
   void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
   /// 2 pi / W everywhere: a texel's height (its width at the equator). Near the poles texels
   /// narrow along u; choosing the level from their height keeps smooth content exact there

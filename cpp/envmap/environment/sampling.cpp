@@ -118,6 +118,7 @@ void FlatPyramid::build() const {
       const Image& img = m_mips[l - 1];
       m_view[l] = {img.data(), img.width(), img.height()};
     }
+    m_built.store(true, std::memory_order_release);
   });
 }
 

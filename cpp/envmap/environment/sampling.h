@@ -25,12 +25,17 @@
 /// texels, the same from all three faces. These borders are built once per level.
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <type_traits>
 #include <vector>
 
 #include "envmap/image/image.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace envmap {
 
@@ -89,11 +94,54 @@ inline float fast_atan2(float y, float x) {
   return std::signbit(y) ? -r : r;
 }
 
+#if defined(__SSE2__)
+/// fast_atan2 of two (y, x) pairs at once, lane by lane the same IEEE operations in the same
+/// order (so bit-identical to two fast_atan2 calls); falls back to them when a lane has
+/// x = y = 0 (std::atan2's signed zeros).
+inline void fast_atan2_pair(float y0, float x0, float y1, float x1, float& r0, float& r1) {
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 y = _mm_setr_ps(y0, y1, 0.0f, 0.0f), x = _mm_setr_ps(x0, x1, 0.0f, 0.0f);
+  const __m128 ax = _mm_andnot_ps(sign, x), ay = _mm_andnot_ps(sign, y);
+  const __m128 hi = _mm_max_ps(ax, ay), lo = _mm_min_ps(ax, ay);  // finite inputs: as the ternaries
+  if ((_mm_movemask_ps(_mm_cmpeq_ps(hi, _mm_setzero_ps())) & 3) != 0) {
+    r0 = fast_atan2(y0, x0);
+    r1 = fast_atan2(y1, x1);
+    return;
+  }
+  const __m128 a = _mm_div_ps(lo, hi), s = _mm_mul_ps(a, a);
+  __m128 r = _mm_set1_ps(-4.055116852e-03f);
+  r = _mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(2.186489062e-02f));
+  r = _mm_sub_ps(_mm_mul_ps(r, s), _mm_set1_ps(5.591502655e-02f));
+  r = _mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(9.642387759e-02f));
+  r = _mm_sub_ps(_mm_mul_ps(r, s), _mm_set1_ps(1.390870072e-01f));
+  r = _mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(1.994657912e-01f));
+  r = _mm_sub_ps(_mm_mul_ps(r, s), _mm_set1_ps(3.332986189e-01f));
+  r = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(9.999993358e-01f)), a);
+  const __m128 steep = _mm_cmpgt_ps(ay, ax);
+  r = _mm_or_ps(_mm_and_ps(steep, _mm_sub_ps(_mm_set1_ps(1.57079632679f), r)), _mm_andnot_ps(steep, r));
+  const __m128 negative_x = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(x), 31));
+  r = _mm_or_ps(_mm_and_ps(negative_x, _mm_sub_ps(_mm_set1_ps(3.14159265359f), r)),
+                _mm_andnot_ps(negative_x, r));
+  r = _mm_xor_ps(r, _mm_and_ps(y, sign));  // signbit(y) ? -r : r
+  alignas(16) float lanes[4];
+  _mm_store_ps(lanes, r);
+  r0 = lanes[0];
+  r1 = lanes[1];
+}
+#else
+inline void fast_atan2_pair(float y0, float x0, float y1, float x1, float& r0, float& r1) {
+  r0 = fast_atan2(y0, x0);
+  r1 = fast_atan2(y1, x1);
+}
+#endif
+
 /// mapping.h's latlong_uv with fast_atan2 (what the samplers use).
 inline Vec2 latlong_uv_fast(const Vec3& d) {
-  float u = 0.5f + fast_atan2(-d.x, d.z) * (0.5f / 3.14159265359f);
+  float phi, theta;
+  fast_atan2_pair(-d.x, d.z, std::sqrt(d.x * d.x + d.z * d.z), d.y, phi, theta);
+  float u = 0.5f + phi * (0.5f / 3.14159265359f);
   if (u >= 1.0f) u -= 1.0f;
-  const float v = fast_atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y) * (1.0f / 3.14159265359f);
+  const float v = theta * (1.0f / 3.14159265359f);
   return {u, v};
 }
 
@@ -141,11 +189,13 @@ inline void bilinear_flat(const FlatLevel& img, float x, float y, float* out) {
   const float* p10 = img.data + (row0 + std::size_t(i1)) * C;
   const float* p01 = img.data + (row1 + std::size_t(i0)) * C;
   const float* p11 = img.data + (row1 + std::size_t(i1)) * C;
+  float result[C];  // a local result: out may not alias the texels, so no runtime alias checks
   for (int k = 0; k < C; ++k) {
     const float top = p00[k] + fx * (p10[k] - p00[k]);
     const float bottom = p01[k] + fx * (p11[k] - p01[k]);
-    out[k] = top + fy * (bottom - top);
+    result[k] = top + fy * (bottom - top);
   }
+  for (int k = 0; k < C; ++k) out[k] = result[k];
 }
 
 /// The mip pyramid of a flat image (lat-long, sphere map): level 0 is the image itself (not
@@ -160,7 +210,7 @@ class FlatPyramid {
   /// Level l, clamped to [0, levels() - 1].
   const FlatLevel& level(int l) const {
     if (l <= 0) return m_view[0];
-    build();
+    if (!m_built.load(std::memory_order_acquire)) build();  // std::call_once costs a TLS access
     return m_view[std::size_t(l < m_levels ? l : m_levels - 1)];
   }
   const Image& image(int l) const;
@@ -171,6 +221,7 @@ class FlatPyramid {
   const Image& m_level0;
   int m_levels;
   mutable std::once_flag m_once;
+  mutable std::atomic<bool> m_built{false};
   mutable std::vector<Image> m_mips;
   mutable std::array<FlatLevel, 32> m_view{};
 };

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
+#include "envmap/environment/lat_long_map.h"
 #include "envmap/render/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/render/scene.h"
@@ -43,6 +44,7 @@ class EnvmapRenderer {
   const RenderOptions& m_options;
   const EmbreeScene& m_accel;
   const EnvironmentMap& m_environment;
+  const LatLongMap* m_latlong;  ///< m_environment when it is a lat-long map (its inline fast path)
   Mat4 m_eye_from_world;
   float m_spread;
 };

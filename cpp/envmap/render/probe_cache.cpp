@@ -55,7 +55,8 @@ void hash_environment(Fnv1a& h, const EnvironmentMap& map) {
   h.value(int(map.layout()));
   if (auto* cube = dynamic_cast<const CubeMap*>(&map)) {
     h.value(cube->size()), h.value(cube->channels());
-    h.array(cube->data(), 6 * std::size_t(cube->size()) * std::size_t(cube->size()) * std::size_t(cube->channels()));
+    h.array(cube->data(),
+            6 * std::size_t(cube->size()) * std::size_t(cube->size()) * std::size_t(cube->channels()));
   } else if (auto* latlong = dynamic_cast<const LatLongMap*>(&map)) {
     h.image(latlong->image());
   } else if (auto* sphere = dynamic_cast<const SphereMap*>(&map)) {
@@ -89,7 +90,8 @@ std::shared_ptr<const CubeMap> read_cached(const std::string& file, int size) {
 
 std::string probe_cache_dir() {
   if (const std::string dir = env("ENVMAP_CACHE_DIR"); !dir.empty()) return dir;
-  if (const std::string xdg = env("XDG_CACHE_HOME"); !xdg.empty()) return (fs::path(xdg) / "envmap" / "probes").string();
+  if (const std::string xdg = env("XDG_CACHE_HOME"); !xdg.empty())
+    return (fs::path(xdg) / "envmap" / "probes").string();
   if (const std::string home = env("HOME"); !home.empty())
     return (fs::path(home) / ".cache" / "envmap" / "probes").string();
   return "";
@@ -126,7 +128,8 @@ DeclaredProbe load_declared_probe(const Scene& scene, const ProbeDeclaration& de
   const std::string dir = probe_cache_dir();
   if (!dir.empty()) out.cache_file = (fs::path(dir) / (out.hash + ".exr")).string();
 
-  std::shared_ptr<const CubeMap> map = out.cache_file.empty() ? nullptr : read_cached(out.cache_file, declaration.size);
+  std::shared_ptr<const CubeMap> map =
+      out.cache_file.empty() ? nullptr : read_cached(out.cache_file, declaration.size);
   out.from_cache = map != nullptr;
   if (!map) {
     RenderOptions options;

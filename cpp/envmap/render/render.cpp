@@ -53,24 +53,28 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
   const bool want_aovs = !options.aovs.empty();
   // spp > 1: one more pass through the pixel centres for the AOVs (k == spp).
   const int passes = options.spp + (want_aovs && options.spp > 1 ? 1 : 0);
+  // Pixels are visited row by row (p = (y - y0) * width + (x - x0)) without per-pixel division.
   for (int k = 0; k < passes; ++k) {
-    for (int p = 0; p < n; ++p) {
-      const int x = tile.x0 + p % tile.width(), y = tile.y0 + p / tile.width();
-      rays[std::size_t(p)] = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
-    }
+    std::size_t p = 0;
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x = tile.x0; x < tile.x1; ++x, ++p)
+        rays[p] = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
     renderer.accel().intersect_many(rays.data(), hits.data(), std::size_t(n));
-    for (int p = 0; p < n; ++p) {
-      const ShadedSample s = renderer.shade(rays[std::size_t(p)], hits[std::size_t(p)]);
-      const int x = tile.x0 + p % tile.width(), y = tile.y0 + p / tile.width();
-      if (k < options.spp) sum[std::size_t(p)] += s.color;
-      if (want_aovs && (k == options.spp || options.spp == 1)) write_aovs(result, x, y, s);
+    const bool aov_pass = want_aovs && (k == options.spp || options.spp == 1);
+    p = 0;
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      for (int x = tile.x0; x < tile.x1; ++x, ++p) {
+        const ShadedSample s = renderer.shade(rays[p], hits[p]);
+        if (k < options.spp) sum[p] += s.color;
+        if (aov_pass) write_aovs(result, x, y, s);
+      }
     }
   }
   const float inverse_spp = 1.0f / float(options.spp);
-  for (int p = 0; p < n; ++p) {
-    const int x = tile.x0 + p % tile.width(), y = tile.y0 + p / tile.width();
-    result.image.set_rgb(x, y, options.spp == 1 ? sum[std::size_t(p)] : sum[std::size_t(p)] * inverse_spp);
-  }
+  std::size_t p = 0;
+  for (int y = tile.y0; y < tile.y1; ++y)
+    for (int x = tile.x0; x < tile.x1; ++x, ++p)
+      result.image.set_rgb(x, y, options.spp == 1 ? sum[p] : sum[p] * inverse_spp);
 }
 
 template <typename Renderer>

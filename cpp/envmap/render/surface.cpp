@@ -31,7 +31,7 @@ Vec2 sphere_uv(const Vec3& q) {  // geometry/shapes.h make_uv_sphere: uv = (phi 
 }  // namespace
 
 SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit& hit, bool exact_sphere,
-                           bool object_space) {
+                           bool object_space, bool curvature) {
   SurfacePoint sp;
   Vec3 outward;
   if (object.is_sphere && exact_sphere) {
@@ -54,7 +54,7 @@ SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit&
     outward = w * n[0] + u * n[1] + v * n[2];
     const float length = glm::length(outward);
     outward = length > 0.0f ? outward / length : hit.geometric_normal;
-    sp.curvature = triangle_curvature(p, n);
+    if (curvature) sp.curvature = triangle_curvature(p, n);  // six square roots: only when asked
     if (object_space) {
       if (!mesh.uvs.empty()) sp.mesh_uv = w * mesh.uvs[tri.x] + u * mesh.uvs[tri.y] + v * mesh.uvs[tri.z];
       sp.object_position = transform_point(object.object_from_world, sp.position);

@@ -22,9 +22,10 @@ struct SurfacePoint {
 /// The hit's surface point. Spheres (when `exact_sphere`) use the exact normal at the hit point;
 /// triangles interpolate the vertex normals and positions with the hit's barycentrics
 /// (point = (1-u-v) p0 + u p1 + v p2). object_position, object_normal and mesh_uv are filled
-/// only when `object_space` (surface texture mappings need them; nothing else does).
+/// only when `object_space` (surface texture mappings need them; nothing else does);
+/// curvature only when `curvature` (ray cones need it; it is left 0 otherwise).
 SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit& hit, bool exact_sphere,
-                           bool object_space = true);
+                           bool object_space = true, bool curvature = true);
 
 /// Texture coordinates of a surface mapping at an object-space point and normal (material.h).
 /// `mesh_uv` is used for SurfaceMapping::UV.

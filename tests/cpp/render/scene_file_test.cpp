@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -180,6 +182,54 @@ TEST(SceneFile, SaveWritesAFileThatLoadsBack) {
       save_scene((dir / "missing_folder" / "x.json").string(), first.scene, first.camera, first.options),
       IoError);
   fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace envmap
+
+namespace envmap {
+namespace {
+
+TEST(SceneFile, GlassAbsorptionRoundTrips) {
+  const SceneFile file = parse_scene(with_object(R"({"type": "sphere", "radius": 1,
+      "material": {"type": "glass", "absorption": [0.25, 0.5, 2]}})"),
+                                     "scene.json", ".");
+  const Glass& glass = std::get<Glass>(file.scene.objects()[2].material);
+  EXPECT_EQ(glass.absorption, Color(0.25f, 0.5f, 2.0f));
+  const SceneFile again = parse_scene(save_text(file), "saved.json", ".");
+  EXPECT_EQ(std::get<Glass>(again.scene.objects()[2].material).absorption, glass.absorption);
+  std::string text = save_text(file);
+  text.erase(std::remove_if(text.begin(), text.end(), [](char c) { return std::isspace(c); }), text.end());
+  EXPECT_NE(text.find(R"("absorption":[0.25,0.5,2.0])"), std::string::npos) << text;
+}
+
+TEST(SceneFile, ProbeDeclarationRoundTripsCanonically) {
+  const ProbeDeclaration d = parse_probe_declaration(
+      R"({"at": [0, 1, 0], "size": 16, "parallax": "sphere", "proxy": {"sphere": {"center": [0, 0, 0], "radius": 4}}})");
+  EXPECT_EQ(d.parallax, Parallax::Sphere);
+  EXPECT_EQ(d.sphere.radius, 4.0f);
+  const std::string text = probe_declaration_json(d);
+  EXPECT_EQ(text,
+            R"({"at":[0.0,1.0,0.0],"size":16,"parallax":"sphere","proxy":{"sphere":{"center":[0.0,0.0,0.0],)"
+            R"("radius":4.0}},"exclude_objects":true,"max_depth":8,"filter":"bilinear","spp":1})");
+  EXPECT_EQ(probe_declaration_json(parse_probe_declaration(text)), text);
+}
+
+TEST(SceneFileErrors, BadProbeFieldsNameTheirPointer) {
+  const auto message = [](const std::string& probe) {
+    try {
+      parse_probe_declaration(probe, "scene.json");
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message(R"({"at": [0, 0, 0], "parallax": "box", "proxy": {"box": [[1, 1, 1], [0, 2, 2]]}})"),
+            "scene.json: /probe/proxy/box/1: expected a corner above the first on every axis, got [0,2,2]");
+  EXPECT_EQ(message(R"({"at": [0, 0, 0], "parallax": "box"})"),
+            R"(scene.json: /probe: missing required field "proxy")");
+  EXPECT_EQ(message(R"({"at": [0, 0, 0], "size": 0})"),
+            "scene.json: /probe/size: expected an integer in [1, 8192], got 0");
 }
 
 }  // namespace
