@@ -40,7 +40,9 @@ test: install
 
 # AddressSanitizer + UndefinedBehaviorSanitizer: the C++ tests, then the Python suite against the
 # sanitized extension with the ASan runtime preloaded (leak checks off there: CPython keeps some
-# allocations alive until exit by design). UBSan stops at the first finding.
+# allocations alive until exit by design; libstdc++ preloaded too, or ASan's __cxa_throw
+# interceptor finds no real __cxa_throw and aborts at the first C++ exception). UBSan stops at
+# the first finding.
 SANITIZE_DIR := build/sanitize
 SANITIZE_ENV := UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 # Third-party leaks, each explained in the file; matching them needs the full malloc stack.
@@ -51,7 +53,8 @@ sanitize: install
 	  -DCMAKE_BUILD_TYPE=Release -DENVMAP_SANITIZE=ON -DENVMAP_BUILD_TESTS=ON -DPython_EXECUTABLE=$(abspath $(PY))
 	$(VENV)/bin/cmake --build $(SANITIZE_DIR) --target envmap_tests _core envmap-render
 	$(SANITIZE_ENV) $(LSAN_ENV) $(VENV)/bin/ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
-	$(SANITIZE_ENV) LD_PRELOAD="$$($(CXX) -print-file-name=libasan.so)" ASAN_OPTIONS=detect_leaks=0 \
+	$(SANITIZE_ENV) LD_PRELOAD="$$($(CXX) -print-file-name=libasan.so) $$($(CXX) -print-file-name=libstdc++.so)" \
+	  ASAN_OPTIONS=detect_leaks=0 \
 	  ENVMAP_DEV_BUILD=$(abspath $(SANITIZE_DIR)) PYTHONPATH=python $(PY) -m pytest -q
 
 RUFF := "ruff==0.17.7"

@@ -10,8 +10,12 @@ import argparse
 import contextlib
 import sys
 from collections.abc import Callable, Iterator, Sequence
+from typing import TYPE_CHECKING
 
 from envmap.errors import EnvmapError
+
+if TYPE_CHECKING:
+    from envmap.scene import Camera
 
 __all__ = ["main"]
 
@@ -201,6 +205,45 @@ def _run_info(args: argparse.Namespace) -> int:
     return 0
 
 
+# ---- options shared by render, compare and capture ----
+
+_TRACE_KEYS = ("filter", "spp", "threads", "max_depth")
+
+
+def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -> None:
+    """--filter, --spp, --max-depth, --threads (and --width, --height when image_size)."""
+    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
+    if image_size:
+        p.add_argument("--width", type=_pixels)
+        p.add_argument("--height", type=_pixels)
+    p.add_argument("--spp", type=_pixels, help="samples per pixel")
+    p.add_argument("--max-depth", type=_pixels, help="raytrace mode: most bounces (default 8)")
+    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+
+
+def _trace_options(settings: dict, args: argparse.Namespace) -> dict:
+    """The scene file's filter/spp/threads/max_depth settings, overridden by the flags given."""
+    options = {k: settings[k] for k in _TRACE_KEYS if k in settings}
+    options.update({k: getattr(args, k) for k in _TRACE_KEYS if getattr(args, k) is not None})
+    return options
+
+
+def _resized(camera: Camera, args: argparse.Namespace) -> Camera:
+    """The camera with --width/--height applied (the same view)."""
+    if not (args.width or args.height):
+        return camera
+    from envmap.scene import Camera
+
+    return Camera.look_at(
+        camera.eye,
+        camera.target,
+        camera.up,
+        camera.fov_y,
+        args.width or camera.width,
+        args.height or camera.height,
+    )
+
+
 # ---- render and demo (scenes) ----
 
 
@@ -218,12 +261,7 @@ def _add_render_command(sub: argparse._SubParsersAction) -> None:
         "-o", "--output", required=True, metavar="OUT", help=".exr (linear) or .png (sRGB)"
     )
     p.add_argument("--mode", choices=MODES)
-    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
-    p.add_argument("--width", type=_pixels)
-    p.add_argument("--height", type=_pixels)
-    p.add_argument("--spp", type=_pixels, help="samples per pixel")
-    p.add_argument("--max-depth", type=_pixels, help="raytrace mode: most bounces")
-    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    _add_trace_options(p)
     p.add_argument(
         "--aov",
         action="append",
@@ -239,28 +277,19 @@ def _run_render(args: argparse.Namespace) -> int:
 
     from envmap import _core
     from envmap.render import render
-    from envmap.scene import Camera
     from envmap.scene_io import load_scene_file
 
     _check_output(args.output)
     scene, camera, options, declared = load_scene_file(args.scene)
-    for key in ("mode", "filter", "spp", "threads", "max_depth"):
-        if getattr(args, key) is not None:
-            options[key] = getattr(args, key)
+    options.update(_trace_options(options, args))
+    if args.mode is not None:
+        options["mode"] = args.mode
     options.pop("probe", None)  # the declared probe applies to the envmap mode only
     if declared is not None and options["mode"] == "envmap":
         options["probe"] = declared.probe
     if args.aov:
         options["aovs"] = args.aov
-    if args.width or args.height:
-        camera = Camera.look_at(
-            camera.eye,
-            camera.target,
-            camera.up,
-            camera.fov_y,
-            args.width or camera.width,
-            args.height or camera.height,
-        )
+    camera = _resized(camera, args)
     with _progress_bar(f"render {args.scene}") as progress:
         result = render(scene, camera, progress=progress, **options)
     image, aovs = (result, {}) if isinstance(result, np.ndarray) else (result.image, result.aovs)
@@ -309,12 +338,7 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
-    p.add_argument("--max-depth", type=_pixels, help="raytrace mode: most bounces (default 8)")
-    p.add_argument("--spp", type=_pixels, help="samples per pixel (both modes)")
-    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
-    p.add_argument("--width", type=_pixels)
-    p.add_argument("--height", type=_pixels)
-    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    _add_trace_options(p)
     p.add_argument(
         "--probe-at", metavar="X,Y,Z", help="capture a probe at this point (--probe-at=-1,0,0)"
     )
@@ -347,7 +371,6 @@ def _run_compare(args: argparse.Namespace) -> int:
     from envmap.compare import compare
     from envmap.errors import InvalidInputError
     from envmap.probe import Probe, capture
-    from envmap.scene import Camera
     from envmap.scene_io import load_scene_file
 
     if args.probe_at is None and (args.parallax != "none" or args.proxy is not None):
@@ -355,19 +378,8 @@ def _run_compare(args: argparse.Namespace) -> int:
     if (args.parallax == "none") != (args.proxy is None):
         raise InvalidInputError("--proxy goes with --parallax box or sphere, and only with them")
     scene, camera, settings, declared = load_scene_file(args.scene)
-    options = {k: settings[k] for k in ("filter", "spp", "threads", "max_depth") if k in settings}
-    for key in options.keys() | {"filter", "spp", "threads", "max_depth"}:
-        if getattr(args, key) is not None:
-            options[key] = getattr(args, key)
-    if args.width or args.height:
-        camera = Camera.look_at(
-            camera.eye,
-            camera.target,
-            camera.up,
-            camera.fov_y,
-            args.width or camera.width,
-            args.height or camera.height,
-        )
+    options = _trace_options(settings, args)
+    camera = _resized(camera, args)
     probe = None if declared is None else declared.probe  # --probe-at replaces the declared one
     if args.probe_at is not None:
         at = _numbers(args.probe_at, 3, "--probe-at")
@@ -416,10 +428,7 @@ def _add_capture_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--include-objects", action="store_true", help="let the probe see role=object geometry"
     )
-    p.add_argument("--max-depth", type=_pixels, help="most bounces per path (default 8)")
-    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
-    p.add_argument("--spp", type=_pixels, help="samples per texel")
-    p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    _add_trace_options(p, image_size=False)
     p.set_defaults(run=_run_capture)
 
 
@@ -437,10 +446,7 @@ def _run_capture(args: argparse.Namespace) -> int:
     at = _numbers(args.at, 3, "--at")
     _check_output(args.output)
     scene, _, settings = load_scene(args.scene)
-    options = {k: settings[k] for k in ("filter", "spp", "threads", "max_depth") if k in settings}
-    for key in ("filter", "spp", "threads", "max_depth"):
-        if getattr(args, key) is not None:
-            options[key] = getattr(args, key)
+    options = _trace_options(settings, args)
     with _progress_bar(f"capture {args.scene} at {args.at}") as progress:
         cube = capture(
             scene,

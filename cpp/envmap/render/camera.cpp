@@ -56,22 +56,6 @@ Camera Camera::look_at(const Vec3& eye, const Vec3& target, const Vec3& up, floa
   return c;
 }
 
-Ray Camera::ray_at(float px, float py) const {
-  const float aspect = float(m_width) / float(m_height);
-  const float x = (2.0f * px / float(m_width) - 1.0f) * m_tan_half_fov * aspect;
-  const float y = (1.0f - 2.0f * py / float(m_height)) * m_tan_half_fov;
-  Ray ray;
-  ray.origin = m_eye;
-  ray.direction = glm::normalize(x * m_right + y * m_true_up - m_back);
-  return ray;
-}
-
-Ray Camera::ray(int i, int j, int k, int spp) const {
-  if (spp == 1) return ray_at(float(i) + 0.5f, float(j) + 0.5f);
-  const Vec2 offset = sample_offset(k, spp);
-  return ray_at(float(i) + offset.x, float(j) + offset.y);
-}
-
 Vec2 Camera::sample_offset(int k, int spp) {
   const float x = (float(k) + 0.5f) / float(spp);
   float y = radical_inverse_base2(std::uint32_t(k)) + 0.5f / float(spp);

@@ -35,9 +35,22 @@ class Camera {
   const Vec3& back() const { return m_back; }
 
   /// The primary ray through continuous image position (px, py) in pixels; t_min = 0.
-  Ray ray_at(float px, float py) const;
+  /// (Inline: render loops call it once per pixel.)
+  Ray ray_at(float px, float py) const {
+    const float aspect = float(m_width) / float(m_height);
+    const float x = (2.0f * px / float(m_width) - 1.0f) * m_tan_half_fov * aspect;
+    const float y = (1.0f - 2.0f * py / float(m_height)) * m_tan_half_fov;
+    Ray ray;
+    ray.origin = m_eye;
+    ray.direction = glm::normalize(x * m_right + y * m_true_up - m_back);
+    return ray;
+  }
   /// The ray of sample `k` of `spp` in pixel (i, j): at (i, j) + sample_offset(k, spp).
-  Ray ray(int i, int j, int k, int spp) const;
+  Ray ray(int i, int j, int k, int spp) const {
+    if (spp == 1) return ray_at(float(i) + 0.5f, float(j) + 0.5f);
+    const Vec2 offset = sample_offset(k, spp);
+    return ray_at(float(i) + offset.x, float(j) + offset.y);
+  }
   /// Offset in [0, 1)^2 of sample k of spp within a pixel: a fixed stratified (shifted
   /// Hammersley) pattern x = (k + 0.5) / spp, y = frac(radical_inverse_base2(k) + 0.5 / spp);
   /// spp = 1 gives the centre (0.5, 0.5). Identical for every pixel and thread count.
