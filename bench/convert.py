@@ -30,7 +30,6 @@ Times are the best of a few runs; envmap runs on every core (nproc below), py360
 
 from __future__ import annotations
 
-import os
 import platform
 import time
 from collections.abc import Callable
@@ -39,21 +38,11 @@ from typing import Any
 import envmap
 import numpy as np
 import py360convert
+from machine import describe
 from py360convert import utils as p360
 
 WIDTH, HEIGHT, FACE = 2048, 1024, 512
 LOOKUPS, CHUNK = 10_000_000, 1_000_000
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def versions() -> str:
@@ -142,7 +131,7 @@ def agreement(a: np.ndarray, b: np.ndarray) -> str:
 
 def main() -> None:
     image = source_map()
-    print(f"machine: {os.cpu_count()} CPUs (nproc), {cpu_model()}")
+    print(f"machine: {describe()}")
     print(f"versions: {versions()}")
     print(f"source: {WIDTH} x {HEIGHT} x 3 float32 lat-long map\n")
 

@@ -37,8 +37,6 @@ script says the speed comparison is void. Run: python bench/raytrace.py
 
 from __future__ import annotations
 
-import os
-import platform
 import subprocess
 import sys
 import tempfile
@@ -50,6 +48,7 @@ from typing import Any
 import envmap
 import numpy as np
 from envmap import compare_scenes
+from machine import describe
 
 SPEED_SIZE, CHECK_SIZE, DEPTH, CHECK_DEPTH, ENV_WIDTH = 512, 128, 8, 32, 1024
 SCENES = ("glass_teapot", "two_mirror_spheres", "glass_sphere_true")
@@ -312,8 +311,9 @@ def main() -> None:
             variants.append(variant)
         else:
             print(f"Mitsuba variant {variant} does not run here; skipped")
-    print(f"envmap {envmap.__version__}, Mitsuba {mi.__version__}, {platform.machine()}, "
-          f"{os.cpu_count()} cores; {SPEED_SIZE}x{SPEED_SIZE}, 1 spp, depth {DEPTH}")  # fmt: skip
+    print(f"machine: {describe()}")
+    print(f"envmap {envmap.__version__}, Mitsuba {mi.__version__}; "
+          f"{SPEED_SIZE}x{SPEED_SIZE}, 1 spp, depth {DEPTH}")  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
         for name in SCENES:

@@ -28,19 +28,9 @@ from embreex import rtcore_scene
 from embreex.mesh_construction import TriangleMesh
 from envmap import _core
 from envmap.scene_io import make_environment
+from machine import describe
 
 SIZE, LEVEL, REPEATS = 1024, 40, 3
-
-
-def cpu_model() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown CPU"
 
 
 def best_of(run: Callable[[], float | None], repeats: int = REPEATS) -> float:
@@ -106,10 +96,7 @@ def main() -> None:
         "(a) embreex intersect": best_of(embreex_run),
     }
 
-    load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
-    print(
-        f"machine: {cpu_model()}, {os.cpu_count()} hardware threads, {platform.system()}, load {load}"
-    )
+    print(f"machine: {describe()}")
     print(
         f"envmap {envmap.__version__}, numpy {np.__version__}, Python {platform.python_version()}"
     )

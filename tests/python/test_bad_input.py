@@ -569,7 +569,8 @@ def test_envmap_render_one_line_exit_2(
 
 def test_catalogue_lists_every_case() -> None:
     """docs/errors.md has a row for every case id checked here, and no row without a test."""
-    table = (ROOT / "docs" / "errors.md").read_text()
+    # The case tables follow the policies, from the "## Python API" section on.
+    table = (ROOT / "docs" / "errors.md").read_text().partition("\n## Python API\n")[2]
     documented = set(re.findall(r"^\| `([^`]+)` \|", table, flags=re.M))
     checked = {c.id for c in CASES} | {c[0] for c in CLI_CASES} | {c[0] for c in RENDER_CLI_CASES}
     assert checked - documented == set(), (

@@ -7,7 +7,7 @@ acceptable outcomes are success or an :class:`envmap.EnvmapError`; anything else
 exception type, a crash of the process, which ends the test run) is a bug. Inputs that once
 failed live in tests/data/fuzz_regressions/ and are replayed by the last test.
 
-Budget: hypothesis is derandomized (the same inputs on every run) with ``max_examples`` =
+Budget: hypothesis is derandomized (a fixed seed, no example database) with ``max_examples`` =
 ``EXAMPLES`` per test (ENVMAP_FUZZ_EXAMPLES overrides it for a longer local run), no deadline;
 each test takes a few seconds (under 20 s with the sanitizers). Run with ``-s`` to see the
 summary line of each test: inputs executed, accepted, refused and by which error type.

@@ -26,9 +26,10 @@ std::size_t parse_budget(const std::string& text) {
     if (!std::isspace(static_cast<unsigned char>(c))) s += char(std::tolower(static_cast<unsigned char>(c)));
   if (s == "none" || s == "unlimited") return 0;
   auto invalid = [&]() {
-    return InvalidArgument(concat(kVariable, "='", text,
-                                  "': expected a size in bytes with an optional K, M, G or T suffix (e.g. 8G), "
-                                  "or 'unlimited'"));
+    return InvalidArgument(
+        concat(kVariable, "='", text,
+               "': expected a size in bytes with an optional K, M, G or T suffix (e.g. 8G), "
+               "or 'unlimited'"));
   };
   char* end = nullptr;
   const double number = std::strtod(s.c_str(), &end);
@@ -37,11 +38,16 @@ std::size_t parse_budget(const std::string& text) {
   if (suffix.size() == 3 && suffix.compare(1, 2, "ib") == 0) suffix.resize(1);  // "GiB" -> "g"
   if (suffix.size() == 2 && suffix[1] == 'b') suffix.resize(1);                 // "GB" -> "g"
   double scale = 1.0;
-  if (suffix == "k") scale = 1024.0;
-  else if (suffix == "m") scale = 1024.0 * 1024.0;
-  else if (suffix == "g") scale = 1024.0 * 1024.0 * 1024.0;
-  else if (suffix == "t") scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-  else if (!suffix.empty() && suffix != "b") throw invalid();
+  if (suffix == "k")
+    scale = 1024.0;
+  else if (suffix == "m")
+    scale = 1024.0 * 1024.0;
+  else if (suffix == "g")
+    scale = 1024.0 * 1024.0 * 1024.0;
+  else if (suffix == "t")
+    scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+  else if (!suffix.empty() && suffix != "b")
+    throw invalid();
   const double bytes = number * scale;
   // Clamp so the conversion is defined; a budget beyond 2^63 bytes is unlimited in practice.
   return bytes >= 9.2e18 ? std::size_t(9.2e18) : std::size_t(bytes);

@@ -30,8 +30,9 @@ void require_finite(const Image& image, const std::string& what) {
   if (found.count() == 0) return;
   const std::size_t c = std::size_t(image.channels()), pixel = found.first / c;
   const std::size_t w = std::size_t(image.width());
-  throw InvalidArgument(concat(what, ": ", describe(found, image.size()), "; the first is pixel (x ", pixel % w, ", y ",
-                               pixel / w, ") channel ", found.first % c, " = ", found.first_value));
+  throw InvalidArgument(concat(what, ": ", describe(found, image.size()), "; the first is pixel (x ",
+                               pixel % w, ", y ", pixel / w, ") channel ", found.first % c, " = ",
+                               found.first_value));
 }
 
 }  // namespace envmap

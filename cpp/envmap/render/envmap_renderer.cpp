@@ -23,7 +23,8 @@ EnvmapRenderer::EnvmapRenderer(const Scene& scene, const Camera& camera, const R
 
 Color EnvmapRenderer::environment(const Vec3& direction, float cone_angle) const {
   // Nearest and Bilinear read level 0 whatever the cone (environment_map.h): the inline path.
-  if (m_latlong && m_options.filter != Filter::Trilinear) return m_latlong->sample_level0_rgb(direction, m_options.filter);
+  if (m_latlong && m_options.filter != Filter::Trilinear)
+    return m_latlong->sample_level0_rgb(direction, m_options.filter);
   return m_environment.sample(direction, m_options.filter, cone_angle);
 }
 
@@ -44,7 +45,8 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
   const auto* phong_material = std::get_if<Phong>(&object.material);
   const bool object_space = phong_material && phong_material->texture && phong_material->texgen == TexGen::None;
   // Only trilinear lookups read the cone angle (environment_map.h), so only they need curvature.
-  const SurfacePoint sp = surface_point(object, ray, *hit, true, object_space, m_options.filter == Filter::Trilinear);
+  const bool need_curvature = m_options.filter == Filter::Trilinear;
+  const SurfacePoint sp = surface_point(object, ray, *hit, true, object_space, need_curvature);
   out.depth = hit->t;
   out.position = sp.position;
   out.normal = sp.normal;

@@ -20,7 +20,9 @@ class BudgetVariable {
     if (const char* old = std::getenv("ENVMAP_MEMORY_BUDGET")) m_old = old, m_had = true;
     value ? setenv("ENVMAP_MEMORY_BUDGET", value, 1) : unsetenv("ENVMAP_MEMORY_BUDGET");
   }
-  ~BudgetVariable() { m_had ? setenv("ENVMAP_MEMORY_BUDGET", m_old.c_str(), 1) : unsetenv("ENVMAP_MEMORY_BUDGET"); }
+  ~BudgetVariable() {
+    m_had ? setenv("ENVMAP_MEMORY_BUDGET", m_old.c_str(), 1) : unsetenv("ENVMAP_MEMORY_BUDGET");
+  }
 
  private:
   std::string m_old;
@@ -31,9 +33,10 @@ constexpr std::size_t kKiB = 1024, kMiB = kKiB * 1024, kGiB = kMiB * 1024;
 
 TEST(MemoryBudget, ParsesSizesWithBinarySuffixes) {
   const std::pair<const char*, std::size_t> cases[] = {
-      {"1000", 1000},       {"512k", 512 * kKiB}, {"512KiB", 512 * kKiB}, {"3M", 3 * kMiB}, {"3 MB", 3 * kMiB},
-      {"1.5G", kGiB * 3 / 2}, {"2GiB", 2 * kGiB},  {"1t", 1024 * kGiB},    {"0", 0},         {"unlimited", 0},
-      {"None", 0},
+      {"1000", 1000},     {"512k", 512 * kKiB}, {"512KiB", 512 * kKiB},
+      {"3M", 3 * kMiB},   {"3 MB", 3 * kMiB},   {"1.5G", kGiB * 3 / 2},
+      {"2GiB", 2 * kGiB}, {"1t", 1024 * kGiB},  {"0", 0},
+      {"unlimited", 0},   {"None", 0},
   };
   for (const auto& [text, bytes] : cases) {
     BudgetVariable v(text);
@@ -48,7 +51,8 @@ TEST(MemoryBudget, RefusesUnparsableValuesNamingTheVariable) {
       memory_budget();
       ADD_FAILURE() << "accepted ENVMAP_MEMORY_BUDGET=" << text;
     } catch (const InvalidArgument& e) {
-      EXPECT_NE(std::string(e.what()).find(std::string("ENVMAP_MEMORY_BUDGET='") + text + "'"), std::string::npos)
+      EXPECT_NE(std::string(e.what()).find(std::string("ENVMAP_MEMORY_BUDGET='") + text + "'"),
+                std::string::npos)
           << e.what();
     }
   }
@@ -67,7 +71,8 @@ TEST(MemoryBudget, RefusalGivesBothFigures) {
     check_allocation(37.2 * kGiB, "a huge render");
     ADD_FAILURE() << "37.2 GiB passed a 12 GiB budget";
   } catch (const InvalidArgument& e) {
-    EXPECT_STREQ(e.what(), "a huge render would need 37.2 GiB, over the budget of 12.0 GiB (set ENVMAP_MEMORY_BUDGET)");
+    EXPECT_STREQ(e.what(),
+                 "a huge render would need 37.2 GiB, over the budget of 12.0 GiB (set ENVMAP_MEMORY_BUDGET)");
   }
 }
 
