@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bindings.h"
+#include "render_options_args.h"
 #include "envmap/render/compare.h"
 #include "job.h"
 #include "numpy_convert.h"
@@ -39,11 +40,7 @@ void bind_compare(py::module_& m) {
       "compare",
       [](const Scene& scene, const Camera& camera, const std::string& filter, int spp, int threads,
          int max_depth, const py::object& probe, const py::object& progress) {
-        RenderOptions options;
-        options.filter = parse_filter(filter);
-        options.spp = spp;
-        options.threads = threads;
-        options.max_depth = max_depth;
+        RenderOptions options = render_options("envmap", filter, spp, threads, max_depth);
         if (!probe.is_none()) options.probe = probe.cast<std::shared_ptr<Probe>>();
         const auto [envmap_options, raytrace_options] = comparison_options(options);
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to compare");

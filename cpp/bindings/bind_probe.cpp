@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bindings.h"
+#include "render_options_args.h"
 #include "envmap/core/error.h"
 #include "envmap/render/capture.h"
 #include "envmap/render/path_label.h"
@@ -114,12 +115,7 @@ void bind_capture(py::module_& m) {
       "capture",
       [](const Scene& scene, const py::object& at, int size, bool exclude_objects, const std::string& filter,
          int max_depth, int spp, int threads, const py::object& progress) {
-        RenderOptions options;
-        options.mode = Mode::Raytrace;
-        options.filter = parse_filter(filter);
-        options.max_depth = max_depth;
-        options.spp = spp;
-        options.threads = threads;
+        RenderOptions options = render_options("raytrace", filter, spp, threads, max_depth);
         const Vec3 point = three(at, "at");
         validate(options);
         return run_job([&](Progress& p) { return capture(scene, point, size, exclude_objects, options, &p); },

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "render_options_args.h"
 #include "envmap/core/error.h"
 #include "envmap/render/render.h"
 #include "job.h"
@@ -364,14 +365,8 @@ void bind_render_function(py::module_& m) {
       [](const Scene& scene, const Camera& camera, const std::string& mode, const std::string& filter,
          int spp, int threads, const std::vector<std::string>& aovs, const py::object& progress,
          int max_depth, std::shared_ptr<Probe> probe) {
-        RenderOptions options;
-        options.max_depth = max_depth;
+        RenderOptions options = render_options(mode, filter, spp, threads, max_depth, aovs);
         options.probe = std::move(probe);
-        options.mode = parse_mode(mode);
-        options.filter = parse_filter(filter);
-        options.spp = spp;
-        options.threads = threads;
-        for (const std::string& name : aovs) options.aovs.add(parse_aov(name));
         validate(options);
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to render");
         // Taken with the GIL held, so no Python thread can change the scene once the job runs.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "render_options_args.h"
 #include "envmap/environment/builtin_environments.h"
 #include "envmap/render/render_output.h"
 #include "envmap/render/scene_file.h"
@@ -37,13 +38,7 @@ py::dict options_dict(const RenderOptions& options) {
 
 RenderOptions options_from(const std::string& mode, const std::string& filter, int spp, int threads,
                            const std::vector<std::string>& aovs, int max_depth) {
-  RenderOptions options;
-  options.max_depth = max_depth;
-  options.mode = parse_mode(mode);
-  options.filter = parse_filter(filter);
-  options.spp = spp;
-  options.threads = threads;
-  for (const std::string& name : aovs) options.aovs.add(parse_aov(name));
+  RenderOptions options = render_options(mode, filter, spp, threads, max_depth, aovs);
   validate(options);
   return options;
 }

@@ -91,25 +91,44 @@ def _cancel_midway(job: Callable[[Callable[[float], None]], object]) -> float:
     return seen[0]
 
 
+def _cancel_some_size(
+    make_job: Callable[[int], Callable[[Callable[[float], None] | None], object]],
+    sizes: tuple[int, ...],
+) -> int:
+    """The first size whose job is cancelled mid-way (fraction < 1 at the first progress
+    call). Whether a job outlives the first 50 ms poll depends on the machine's speed, so
+    the test grows the job until it does rather than trusting one size."""
+    for size in sizes:
+        if _cancel_midway(make_job(size)) < 1.0:
+            return size
+    pytest.fail(f"every job finished before its first progress call (sizes {sizes})")
+
+
 def test_cancelled_render_leaves_scene_usable(world: tuple) -> None:
     scene, _, _ = world
-    camera = _camera(160)  # long enough (several 50 ms polls) to be cancelled mid-way
 
-    def render(progress: Callable[[float], None] | None = None) -> np.ndarray:
-        return envmap.render(scene, camera, mode="raytrace", spp=4, progress=progress)
+    def make_render(size: int) -> Callable[[Callable[[float], None] | None], np.ndarray]:
+        camera = _camera(size)
+        return lambda progress=None: envmap.render(
+            scene, camera, mode="raytrace", spp=4, progress=progress
+        )
 
-    fresh = render()
-    fraction = _cancel_midway(render)
-    assert fraction < 1.0, "the render finished before the first progress call: not mid-way"
-    assert np.array_equal(render(), fresh), "a render after a cancelled one differs"
+    size = _cancel_some_size(make_render, (160, 320, 640))
+    fresh = make_render(size)(None)
+    _cancel_midway(make_render(size))
+    assert np.array_equal(make_render(size)(None), fresh), "a render after a cancelled one differs"
 
 
 def test_cancelled_conversion_leaves_map_usable(world: tuple) -> None:
     _, sky, _ = world
-    fresh = sky.to_cube(512).data.copy()
-    fraction = _cancel_midway(lambda progress: sky.to_cube(512, progress=progress))
-    assert fraction < 1.0, "the conversion finished before the first progress call"
-    assert np.array_equal(sky.to_cube(512).data, fresh)
+
+    def make_conversion(size: int) -> Callable[[Callable[[float], None] | None], np.ndarray]:
+        return lambda progress=None: sky.to_cube(size, progress=progress).data.copy()
+
+    size = _cancel_some_size(make_conversion, (512, 1024, 2048))
+    fresh = make_conversion(size)(None)
+    _cancel_midway(make_conversion(size))
+    assert np.array_equal(make_conversion(size)(None), fresh)
 
 
 def test_cancel_one_while_others_render(world: tuple) -> None:
