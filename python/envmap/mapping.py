@@ -20,6 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from envmap import _core
+from envmap._arrays import real_array
 from envmap.errors import InvalidInputError
 
 __all__ = ["SphereRange", "cubic", "cylindrical", "spherical"]
@@ -167,12 +168,7 @@ def cubic(
 
 def _positions(value: ArrayLike, name: str) -> np.ndarray:
     """``value`` as a C-contiguous float32 ``(..., 3)`` array of finite numbers."""
-    try:
-        a = np.asarray(value)
-    except (TypeError, ValueError) as e:
-        raise InvalidInputError(f"{name}: expected an array of real numbers ({e})") from None
-    if a.dtype.kind not in "iuf":
-        raise InvalidInputError(f"{name}: expected real numbers, got dtype {a.dtype}")
+    a = real_array(value, name)
     if a.ndim < 1 or a.shape[-1] != 3:
         raise InvalidInputError(f"{name}: expected an array of shape (..., 3), got shape {a.shape}")
     with np.errstate(over="ignore"):

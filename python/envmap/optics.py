@@ -21,6 +21,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from envmap import _core
+from envmap._arrays import real_array
 from envmap.errors import InvalidInputError
 
 __all__ = ["IOR", "IorTable", "fresnel", "reflect", "refract", "schlick"]
@@ -156,13 +157,7 @@ def _result_dtype(*values: Any) -> np.dtype:
 
 
 def _real(value: Any, name: str, dtype: np.dtype) -> np.ndarray:
-    try:
-        a = np.asarray(value)
-    except (TypeError, ValueError) as e:
-        raise InvalidInputError(f"{name}: expected an array of real numbers ({e})") from None
-    if a.dtype.kind not in "iuf":
-        raise InvalidInputError(f"{name}: expected real numbers, got dtype {a.dtype}")
-    return a.astype(dtype, copy=False)
+    return real_array(value, name).astype(dtype, copy=False)
 
 
 def _reject(name: str, bad: np.ndarray, values: np.ndarray, expected: str) -> None:
