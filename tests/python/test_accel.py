@@ -8,17 +8,12 @@ import pytest
 from embreex import rtcore_scene
 from embreex.mesh_construction import TriangleMesh
 from envmap import _core, geometry
+from helpers import unit_vectors
 
 # float32 intersection at distances ~10: a few ulps are ~1e-6; 1e-4 leaves room for Embree's
 # different kernels (ours: robust single/16-wide, embreex: its defaults) without hiding a bug
 # (a wrong triangle is off by > 1e-3 at this tessellation).
 T_TOL = 1e-4
-
-
-def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
-    """n directions uniform on the sphere (float64)."""
-    v = rng.normal(size=(n, 3))
-    return v / np.linalg.norm(v, axis=1, keepdims=True)
 
 
 def teapot_rays(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:

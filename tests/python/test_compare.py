@@ -11,9 +11,9 @@ from pathlib import Path
 
 import envmap
 import numpy as np
-import OpenImageIO as oiio
 import pytest
 from envmap.plot import ERROR_RANGE, LABEL_COLORS
+from helpers import wheel_read
 
 W, H = 96, 72
 
@@ -119,15 +119,6 @@ def test_progress_exception_cancels(scene_file: Path) -> None:
         envmap.compare(scene, camera, spp=16, progress=stop)
 
 
-def _wheel_read(path: Path, fmt: str = "float") -> np.ndarray:
-    inp = oiio.ImageInput.open(str(path))
-    assert inp is not None, oiio.geterror()
-    spec = inp.spec()
-    pixels = np.asarray(inp.read_image(fmt)).reshape(spec.height, spec.width, spec.nchannels)
-    inp.close()
-    return pixels
-
-
 def test_save_writes_every_file(result: envmap.Comparison, tmp_path: Path) -> None:
     folder = tmp_path / "out" / "nested"
     paths = result.save(folder, title="three spheres")
@@ -135,15 +126,15 @@ def test_save_writes_every_file(result: envmap.Comparison, tmp_path: Path) -> No
              "labels.png", "stats.json", "report.png"]  # fmt: skip
     assert [p.name for p in paths] == names and all(p.is_file() for p in paths)
     assert sorted(os.listdir(folder)) == sorted(names), "no temporary files left behind"
-    assert np.array_equal(_wheel_read(folder / "envmap.exr"), result.envmap)
-    assert np.array_equal(_wheel_read(folder / "raytrace.exr"), result.raytrace)
+    assert np.array_equal(wheel_read(folder / "envmap.exr"), result.envmap)
+    assert np.array_equal(wheel_read(folder / "raytrace.exr"), result.raytrace)
     # PNG renders: 8-bit sRGB of the clipped linear values, within 8-bit rounding.
-    png = _wheel_read(folder / "raytrace.png", "uint8").astype(np.float64) / 255
+    png = wheel_read(folder / "raytrace.png", "uint8").astype(np.float64) / 255
     x = np.clip(result.raytrace.astype(np.float64), 0, 1)
     srgb = np.where(x <= 0.0031308, 12.92 * x, 1.055 * x ** (1 / 2.4) - 0.055)
     assert np.abs(png - srgb).max() <= 0.5 / 255 + 1e-6
     # Labels: exactly the documented colours.
-    labels = _wheel_read(folder / "labels.png", "uint8")
+    labels = wheel_read(folder / "labels.png", "uint8")
     assert np.array_equal(labels, np.asarray(LABEL_COLORS, np.uint8)[result.labels])
     # Error: matplotlib's inferno at log10 position between ERROR_RANGE, within 8-bit rounding.
     from matplotlib import colormaps
@@ -152,12 +143,12 @@ def test_save_writes_every_file(result: envmap.Comparison, tmp_path: Path) -> No
     with np.errstate(divide="ignore"):
         position = np.clip((np.log10(result.error.astype(np.float64)) - lo) / (hi - lo), 0, 1)
     want = np.round(colormaps["inferno"](position)[..., :3] * 255)
-    heat = _wheel_read(folder / "error.png", "uint8").astype(np.float64)
+    heat = wheel_read(folder / "error.png", "uint8").astype(np.float64)
     assert np.abs(heat - want).max() <= 1
     stats = json.loads((folder / "stats.json").read_text())
     assert stats["stats"] == result.stats and stats["object_pixels"] == result.object_pixels
     assert stats["labels"] == {label.name: int(label) for label in envmap.Label}
-    report = _wheel_read(folder / "report.png", "uint8")
+    report = wheel_read(folder / "report.png", "uint8")
     assert report.shape[0] > 400 and report.shape[1] > 600 and report.std() > 10
 
 
@@ -220,7 +211,7 @@ def test_cli_writes_files_and_prints_stats(scene_file: Path, tmp_path: Path) -> 
     stats = json.loads((out / "stats.json").read_text())["stats"]
     assert sum(s["pixels"] for s in stats.values()) == 48 * 36
     assert "REFRACTION" in proc.stdout and str(out / "report.png") in proc.stdout
-    assert _wheel_read(out / "envmap.exr").shape == (36, 48, 3)
+    assert wheel_read(out / "envmap.exr").shape == (36, 48, 3)
 
 
 @pytest.mark.parametrize(

@@ -10,21 +10,12 @@ from pathlib import Path
 
 import envmap
 import numpy as np
-import OpenImageIO as oiio
 import pytest
 from envmap import cli, compare_scenes, scenes
 from envmap.demo import CAPTION_HEIGHT, SHEET_COLUMNS
+from helpers import wheel_read
 
 QUICK_SIZE, QUICK_ENV_WIDTH = 128, 256
-
-
-def wheel_read(path: Path, fmt: str = "float") -> np.ndarray:
-    inp = oiio.ImageInput.open(str(path))
-    assert inp is not None, oiio.geterror()
-    spec = inp.spec()
-    pixels = np.asarray(inp.read_image(fmt)).reshape(spec.height, spec.width, spec.nchannels)
-    inp.close()
-    return pixels
 
 
 @pytest.fixture(scope="module")

@@ -10,8 +10,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
-
-from tests.python.conftest import unit_vectors
+from helpers import unit_vectors
 
 # face: (major axis, its sign, sc as (axis, sign), tc as (axis, sign)); axes 0 = x, 1 = y, 2 = z.
 GL_CUBE_TABLE = {

@@ -9,12 +9,7 @@ from collections.abc import Callable
 import envmap
 import numpy as np
 import pytest
-
-
-def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
-    """n directions uniform on the sphere."""
-    v = rng.normal(size=(n, 3))
-    return v / np.linalg.norm(v, axis=1, keepdims=True)
+from helpers import unit_vectors
 
 
 def pairs(rng: np.random.Generator, n: int) -> tuple[np.ndarray, np.ndarray]:
