@@ -265,6 +265,7 @@ def test_arguments_broadcast_like_numpy(rng: np.random.Generator) -> None:
         ),
         (lambda: envmap.reflect([1j, 0, 0], [0, 1, 0]), "real numbers"),
         (lambda: envmap.reflect("up", [0, 1, 0]), "real numbers"),
+        (lambda: envmap.reflect([True, False, False], [0, 1, 0]), "got dtype bool"),
         (
             lambda: envmap.refract([1, -1, 0], [0, 1, 0], 0.0),
             "eta is 0.0; expected a finite number > 0",

@@ -161,6 +161,7 @@ def test_shapes_broadcast_and_are_kept() -> None:
         (lambda: mapping.spherical([[1, 0, 0]], partial=(0, 1, 0, 4.0)), "phi_max"),
         (lambda: mapping.spherical([[1, 0, 0]], partial=(0, 1)), "partial"),
         (lambda: mapping.spherical([["a", "b", "c"]]), "real numbers"),
+        (lambda: mapping.cylindrical([[True, False, True]]), "got dtype bool"),
         (lambda: mapping.cubic([[0, 0, 0]], [[0, 0, 0]]), "normals at index (0,) is a zero vector"),
         (lambda: mapping.cubic([[0, 0, 0]], [0, 0, 1], bounds=([0, 0, 0], [1, -1, 1])), "upper.y"),
         (lambda: mapping.cubic([[0, 0, 0]], [0, 0, 1], bounds=([0, 0], [1, 1])), "bounds"),
