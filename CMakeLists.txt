@@ -6,6 +6,7 @@ option(ENVMAP_BUILD_TESTS "Build the GoogleTest suite (envmap_tests) and registe
 option(ENVMAP_BUILD_APPS "Build the standalone envmap-render executable" ON)
 option(ENVMAP_BUILD_PYTHON "Build the pybind11 extension envmap._core" ON)
 option(ENVMAP_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(ENVMAP_WERROR "Treat warnings in envmap's own targets as errors (on in CI)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -19,7 +20,7 @@ endif()
 include(third_party/dependencies.cmake)
 
 add_library(envmap_warnings INTERFACE)
-target_compile_options(envmap_warnings INTERFACE -Wall -Wextra)
+target_compile_options(envmap_warnings INTERFACE -Wall -Wextra $<$<BOOL:${ENVMAP_WERROR}>:-Werror>)
 
 if(ENVMAP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

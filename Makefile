@@ -8,10 +8,12 @@ PY := $(VENV)/bin/python
 BUILD_DIR := build/release
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 DEMO_DIR ?= demo-output
+# ON turns warnings in envmap's own targets into errors (.ci/run sets it).
+ENVMAP_WERROR ?= OFF
 
 export CMAKE_BUILD_PARALLEL_LEVEL := $(JOBS)
 
-.PHONY: demo test install apt venv lint format sanitize bench stubs clean
+.PHONY: demo test test-other-debian versions install apt venv lint format sanitize bench stubs clean
 
 apt:
 	@bash third_party/install-apt.sh
@@ -29,6 +31,7 @@ install: venv
 	$(PY) -m pip install -q --no-build-isolation \
 	  -C build-dir=$(BUILD_DIR) -C cmake.build-type=Release \
 	  -C cmake.define.ENVMAP_BUILD_TESTS=ON -C cmake.define.ENVMAP_BUILD_APPS=ON \
+	  -C cmake.define.ENVMAP_WERROR=$(ENVMAP_WERROR) \
 	  ".[test]"
 
 demo: install
@@ -37,6 +40,15 @@ demo: install
 test: install
 	$(VENV)/bin/ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 	$(PY) -m pytest -q
+
+# The whole suite (`make test`) in a chroot of the other Debian release (13 on a 12 host, 12 on a
+# 13 host), from a fresh clone of HEAD; needs root. See tools/test-other-debian.sh.
+test-other-debian:
+	ENVMAP_WERROR=$(ENVMAP_WERROR) bash tools/test-other-debian.sh
+
+# The Debian release, toolchain and package versions the build uses.
+versions:
+	@bash third_party/print-versions.sh
 
 # AddressSanitizer + UndefinedBehaviorSanitizer: the C++ tests, then the Python suite against the
 # sanitized extension with the ASan runtime preloaded (leak checks off there: CPython keeps some
@@ -50,7 +62,7 @@ LSAN_ENV := ASAN_OPTIONS=fast_unwind_on_malloc=0 LSAN_OPTIONS=suppressions=$(abs
 
 sanitize: install
 	PATH="$(abspath $(VENV))/bin:$$PATH" $(VENV)/bin/cmake -S . -B $(SANITIZE_DIR) -G Ninja \
-	  -DCMAKE_BUILD_TYPE=Release -DENVMAP_SANITIZE=ON -DENVMAP_BUILD_TESTS=ON -DPython_EXECUTABLE=$(abspath $(PY))
+	  -DCMAKE_BUILD_TYPE=Release -DENVMAP_SANITIZE=ON -DENVMAP_BUILD_TESTS=ON -DENVMAP_WERROR=$(ENVMAP_WERROR) -DPython_EXECUTABLE=$(abspath $(PY))
 	$(VENV)/bin/cmake --build $(SANITIZE_DIR) --target envmap_tests _core envmap-render
 	$(SANITIZE_ENV) $(LSAN_ENV) $(VENV)/bin/ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS)
 	$(SANITIZE_ENV) LD_PRELOAD="$$($(CXX) -print-file-name=libasan.so) $$($(CXX) -print-file-name=libstdc++.so)" \
@@ -61,13 +73,14 @@ RUFF := "ruff==0.17.7"
 
 lint: venv
 	$(PY) -m pip install -q $(RUFF)
-	$(PY) -m ruff check python tests bench
-	$(PY) -m ruff format --check python tests bench
+	$(PY) tools/check_includes.py
+	$(PY) -m ruff check python tests bench tools
+	$(PY) -m ruff format --check python tests bench tools
 
 format: venv
 	$(PY) -m pip install -q $(RUFF)
-	$(PY) -m ruff format python tests bench
-	$(PY) -m ruff check --fix python tests bench
+	$(PY) -m ruff format python tests bench tools
+	$(PY) -m ruff check --fix python tests bench tools
 
 bench: install
 	$(PY) -m pip install -q ".[bench]" --no-build-isolation -C build-dir=$(BUILD_DIR)

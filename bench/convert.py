@@ -22,7 +22,7 @@ float32 lat-long map:
    ``xyz2uv`` and ``uv2coor``; py360convert has no public call for arbitrary directions), in
    chunks of 1 M directions. Both place texel centres at +0.5 and wrap u; they differ only
    within half a texel of the poles, where py360convert reads across the pole and envmap
-   clamps v (DESIGN.md), so agreement is reported away from the poles and overall.
+   clamps v (docs/conventions.md), so agreement is reported away from the poles and overall.
 
 Times are the best of a few runs; envmap runs on every core (nproc below), py360convert on one
 (scipy's map_coordinates; OpenCV, if installed, is reported). Run: python bench/convert.py
@@ -61,7 +61,7 @@ def versions() -> str:
 
 
 def latlong_dirs(h: int, w: int) -> np.ndarray:
-    """Texel-centre directions of an h x w lat-long map (DESIGN.md section 3)."""
+    """Texel-centre directions of an h x w lat-long map (docs/conventions.md)."""
     u = (np.arange(w) + 0.5) / w
     v = (np.arange(h) + 0.5) / h
     uu, vv = np.meshgrid(u, v)

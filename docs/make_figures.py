@@ -16,7 +16,7 @@ import numpy as np
 from envmap.environments import axes
 
 OUT = Path(__file__).parent / "img"
-# DESIGN.md's horizontal cross, face -> (column, row).
+# The horizontal cross of docs/conventions.md, face -> (column, row).
 CROSS = {0: (2, 1), 1: (0, 1), 2: (1, 0), 3: (1, 2), 4: (1, 1), 5: (3, 1)}
 NAMES = ["+X", "-X", "+Y", "-Y", "+Z", "-Z"]
 

@@ -5,8 +5,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "bindings.h"
 #include "render_options_args.h"
@@ -23,7 +25,7 @@ template <typename T>
 py::array plane(const std::vector<T>& values, int width, int height) {
   py::array_t<T> a({height, width});
   std::copy(values.begin(), values.end(), a.mutable_data());
-  return std::move(a);
+  return a;
 }
 
 // The Python enum's spelling: envmap.Label.AGREE.

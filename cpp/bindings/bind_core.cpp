@@ -1,6 +1,7 @@
 // Errors, version and threads; exception translation to the classes in envmap/errors.py.
 #include <pybind11/pybind11.h>
 
+#include <exception>
 #include <string>
 
 #include "bindings.h"

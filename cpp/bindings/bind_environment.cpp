@@ -5,8 +5,12 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "bindings.h"
 #include "envmap/core/parallel.h"
@@ -75,7 +79,7 @@ py::array map_vectors(const py::array& input, bool direction, const char* what, 
     T* o = out.mutable_data();
     const T* i = in.data();
     for (std::size_t k = 0; k < n; ++k) f(i + k * InDim, o + k * OutDim);
-    return std::move(out);
+    return out;
   };
   return is_float32(input, what) ? run(float(), f32) : run(double(), f64);
 }
@@ -142,7 +146,7 @@ py::array cube_dir_impl(const py::array& face_in, const py::array& st_in) {
     const TVec3<T> d = cube_dir(int(f[k]), TVec2<T>(s[2 * k], s[2 * k + 1]));
     o[3 * k] = d.x, o[3 * k + 1] = d.y, o[3 * k + 2] = d.z;
   }
-  return std::move(out);
+  return out;
 }
 
 // A 3 x 3 rotation from Python (None = identity); rows of the array are rows of the matrix.
@@ -163,7 +167,7 @@ py::array view_to_array(const Mat3& m) {
   py::array_t<double> a({3, 3});
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) a.mutable_at(r, c) = m[c][r];
-  return std::move(a);
+  return a;
 }
 
 py::array read_only(py::array a) {
@@ -212,7 +216,7 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
       }
     });
   }
-  return std::move(out);
+  return out;
 }
 
 std::string cube_layout_arg(const py::object& layout) {

@@ -3,8 +3,11 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "bindings.h"
 #include "render_options_args.h"
@@ -57,7 +60,7 @@ py::array lookup_directions(const Probe& probe, const py::array& points, const p
       po[3 * k + 2] = r.z;
     }
   }
-  return std::move(out);
+  return out;
 }
 
 }  // namespace

@@ -5,8 +5,11 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "bindings.h"
@@ -76,7 +79,7 @@ py::array matrix_array(const Mat4& m) {
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) a.mutable_at(r, c) = m[c][r];
   }
-  return std::move(a);
+  return a;
 }
 
 std::shared_ptr<const Image> texture(const py::object& value) {

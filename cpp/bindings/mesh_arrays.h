@@ -4,7 +4,9 @@
 #include <pybind11/pybind11.h>
 
 #include <cmath>
+#include <cstdint>
 #include <string>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/geometry/mesh.h"
@@ -64,7 +66,7 @@ py::object table(const Items& items, py::ssize_t width) {
   T* out = a.mutable_data();
   for (const auto& item : items)
     for (py::ssize_t k = 0; k < width; ++k) *out++ = T(item[int(k)]);
-  return std::move(a);
+  return a;
 }
 
 /// (vertices float32 (N, 3), indices int32 (M, 3), normals float32 (N, 3) or None, uvs float32 (N, 2) or

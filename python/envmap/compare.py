@@ -1,4 +1,4 @@
-"""Where and why environment mapping departs from ray tracing, pixel by pixel (DESIGN.md §4.4).
+"""Where and why environment mapping departs from ray tracing, pixel by pixel (docs/compare.md).
 
 :func:`compare` renders the same pixels twice, in ``envmap`` mode (classic environment mapping)
 and in ``raytrace`` mode (true multi-bounce ray tracing), with the same samples per pixel and
@@ -70,7 +70,7 @@ LABEL_MEANINGS: dict[Label, str] = {
     Label.TIR: "total internal reflection inside the object",
     Label.DEPTH: "the true path was cut by max_depth",
 }
-"""What each label means (DESIGN.md §4)."""
+"""What each label means (docs/compare.md)."""
 
 STAT_FIELDS = ("pixels", "fraction", "mean_error", "max_error")
 """The per-label statistics, in table order."""

@@ -6,7 +6,7 @@ Writes into one folder, printing each file and how long it took:
 - ``contact_sheet.png``: the scene PNGs tiled unscaled (each tile holds exactly the pixels of
   its PNG), three to a row, each under a caption strip;
 - ``env_<name>_cross.png`` and ``env_<name>_sphere.png`` for the built-in environments ``sky``
-  and ``axes``: a horizontal cube cross (DESIGN.md §3) and a sphere map seen from +z.
+  and ``axes``: a horizontal cube cross (docs/conventions.md) and a sphere map seen from +z.
 - ``compare_<name>/`` for every scene of :mod:`envmap.compare_scenes`: both renders, the
   error heat map, the label map, ``stats.json`` and the ``report.png`` figure.
 """

@@ -1,6 +1,6 @@
 """Rendering a :class:`~envmap.Scene` through a :class:`~envmap.Camera`.
 
-Modes (DESIGN.md §4): ``"envmap"`` — classic per-pixel environment mapping: the reflected (and,
+Modes (docs/compare.md): ``"envmap"`` — classic per-pixel environment mapping: the reflected (and,
 for glass, single-interface refracted) direction looks the environment map up, with no
 occlusion and no inter-reflection; ``"fixed-function"`` — what an OpenGL 1.x program did:
 per-vertex texgen and lighting interpolated across each triangle, combined by the texture

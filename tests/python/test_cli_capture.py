@@ -14,7 +14,7 @@ from envmap.cli import main
 LO, HI, AT = np.array([-2.0, -1, -3]), np.array([2.0, 3, 1]), np.array([0.0, 1, -1])
 COLOR = np.array([0.7, 0.5, 0.3])
 LIGHT = {"position": [1.0, 2.5, 0.5], "ambient": [0.1, 0.2, 0.15], "diffuse": [0.9, 0.8, 1.0]}
-# Horizontal cross (DESIGN.md §3): +Y above +Z; row -X, +Z, +X, -Z; -Y below +Z.
+# Horizontal cross (docs/conventions.md): +Y above +Z; row -X, +Z, +X, -Z; -Y below +Z.
 CROSS_CELL = {0: (2, 1), 1: (0, 1), 2: (1, 0), 3: (1, 2), 4: (1, 1), 5: (3, 1)}
 AXES = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], float)
 

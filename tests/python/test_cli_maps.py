@@ -1,7 +1,7 @@
 """`envmap convert` and `envmap info`, run as subprocesses, checked with numpy and the OIIO wheel.
 
 The input is a lat-long map whose colour *is* the direction of each texel (linear EXR, so
-negative values survive), written by the OpenImageIO wheel from DESIGN.md's formula. Every
+negative values survive), written by the OpenImageIO wheel from the formula of docs/conventions.md. Every
 output texel must then hold, as its colour, the direction the convention assigns to it: for
 cube faces, the OpenGL cube-map table below (written out from the specification, not taken
 from envmap); for sphere maps, the GL_SPHERE_MAP formula.
@@ -30,7 +30,7 @@ GL_CUBE_TABLE = {
 }
 FACES = ["+X", "-X", "+Y", "-Y", "+Z", "-Z"]
 FILE_NAMES = dict(zip(FACES, ["posx", "negx", "posy", "negy", "posz", "negz"]))
-# (column, row) of each face in the horizontal cross (DESIGN.md) and the vertical cross
+# (column, row) of each face in the horizontal cross (docs/conventions.md) and the vertical cross
 # (map_io.h; its -Z is turned 180 degrees).
 CROSS = {"+Y": (1, 0), "-X": (0, 1), "+Z": (1, 1), "+X": (2, 1), "-Z": (3, 1), "-Y": (1, 2)}
 VCROSS = {"+Y": (1, 0), "-X": (0, 1), "+Z": (1, 1), "+X": (2, 1), "-Y": (1, 2), "-Z": (1, 3)}
@@ -49,7 +49,7 @@ def gl_face_dirs(face: str, n: int) -> np.ndarray:
 
 
 def latlong_dirs(h: int, w: int) -> np.ndarray:
-    """d = (sin 2πu sin πv, cos πv, -cos 2πu sin πv) at texel centres (DESIGN.md)."""
+    """d = (sin 2πu sin πv, cos πv, -cos 2πu sin πv) at texel centres (docs/conventions.md)."""
     uu, vv = np.meshgrid((np.arange(w) + 0.5) / w, (np.arange(h) + 0.5) / h)
     s = np.sin(np.pi * vv)
     return np.stack(

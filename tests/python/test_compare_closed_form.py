@@ -3,7 +3,7 @@
 Camera rays from the documented formula (x = (2(i+0.5)/W − 1)·tan(fov_y/2)·W/H,
 y = (1 − 2(j+0.5)/H)·tan(fov_y/2), direction ∝ x·right + y·up − back), ray–sphere and
 ray–box intersections, reflection, Snell's law, the exact unpolarised Fresnel equations and the
-lat-long lookup of DESIGN.md §3 are re-derived here. The ray tracer's branch rules
+lat-long lookup of docs/conventions.md are re-derived here. The ray tracer's branch rules
 (raytrace_renderer.h, path_label.h) are re-implemented as stated there: a path has at most
 max_depth interactions, a ray after the last one reads the map in its direction, and a branch of
 weight < 1e-3 is not traced but reads the map in its direction.

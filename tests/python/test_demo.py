@@ -67,7 +67,7 @@ def test_contact_sheet_tile_is_the_png(demo: tuple[Path, str], index: int) -> No
 
 
 # The axes environment's hue per face (environments.axis_hues), and where each face sits in a
-# horizontal cross of 4 x 3 cells (DESIGN.md §3: +Y above +Z; -X +Z +X -Z; -Y below +Z).
+# horizontal cross of 4 x 3 cells (docs/conventions.md: +Y above +Z; -X +Z +X -Z; -Y below +Z).
 CROSS_CELLS = {"+x": (2, 1), "-x": (0, 1), "+y": (1, 0), "-y": (1, 2), "+z": (1, 1), "-z": (3, 1)}
 
 

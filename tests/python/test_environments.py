@@ -1,4 +1,4 @@
-"""Built-in environments against the lat-long convention restated here in numpy (DESIGN.md §3):
+"""Built-in environments against the lat-long convention restated here in numpy (docs/conventions.md):
 texel (i, j) at u = (i + 0.5)/W, v = (j + 0.5)/H looks along
 d = (sin 2πu sin πv, cos πv, −cos 2πu sin πv)."""
 

@@ -2,7 +2,7 @@
 
 The cube-map table is the OpenGL specification's (OpenGL 4.6 core, section 8.13, table 8.19
 "Selection of cube map images"), written out below as data; the lat-long and sphere-map
-formulas are DESIGN.md section 3's, written in numpy.
+formulas are docs/conventions.md's, written in numpy.
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ import pytest
 
 from tests.python.test_mapping_conventions import gl_dir, np_latlong_dir, np_latlong_uv
 
-# DESIGN.md: horizontal cross: +Y above +Z; middle row -X, +Z, +X, -Z; -Y below +Z.
+# docs/conventions.md: horizontal cross: +Y above +Z; middle row -X, +Z, +X, -Z; -Y below +Z.
 # face -> (column, row) in units of the face size.
 CROSS_CELLS = {2: (1, 0), 1: (0, 1), 4: (1, 1), 0: (2, 1), 5: (3, 1), 3: (1, 2)}
 

@@ -194,7 +194,10 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
 
 
 _CTRL_C_SCRIPT = """
-import sys, numpy as np, envmap
+import signal, sys, numpy as np, envmap
+# A shell that runs commands in the background starts them with SIGINT ignored, and children
+# inherit that: take Python's own handler back so SIGINT raises KeyboardInterrupt here.
+signal.signal(signal.SIGINT, signal.default_int_handler)
 scene = envmap.Scene(envmap.LatLongMap(np.ones((8, 16, 3), np.float32)))
 scene.add_teapot(envmap.Mirror(), level=6)
 camera = envmap.Camera.look_at((0, 2, 6), (0, 1, 0), (0, 1, 0), 40.0, 2048, 2048)
@@ -226,7 +229,9 @@ def test_ctrl_c_stops_a_render_within_a_second() -> None:
         out, err = proc.communicate(timeout=10)
         elapsed = time.monotonic() - start
     finally:
-        proc.kill()
+        if proc.poll() is None:
+            proc.kill()
+        proc.communicate()  # reaps the child and closes its pipes, whatever happened above
     assert proc.returncode == 3 and "interrupted" in out, (proc.returncode, out, err)
     # A tile of 256 pixels x 256 samples is the longest uninterruptible piece (~0.1 s here);
     # the poll is every 50 ms. One second is the promise; allow slack for a loaded machine.

@@ -1,7 +1,7 @@
 """Renders against closed forms written independently in numpy (float64).
 
 Camera rays from the formula of issue 3, ray-sphere intersection, normals, reflection,
-Snell's law, the exact Fresnel equations, the lat-long lookup of DESIGN.md §3 and the
+Snell's law, the exact Fresnel equations, the lat-long lookup of docs/conventions.md and the
 OpenGL sphere-map texgen are all re-derived here; none of envmap's code computes a reference.
 """
 

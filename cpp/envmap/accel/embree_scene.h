@@ -3,6 +3,7 @@
 /// differences stay in the .cpp). Build with add_*(), then commit(), then intersect from any
 /// number of threads. Geometry ids are dense, in order of addition, starting at 0.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>

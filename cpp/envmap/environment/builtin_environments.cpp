@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include "envmap/core/error.h"
 #include "envmap/core/parallel.h"

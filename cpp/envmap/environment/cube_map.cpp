@@ -1,6 +1,7 @@
 #include "envmap/environment/cube_map.h"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/mapping.h"

@@ -5,6 +5,7 @@
 /// Bilinear and trilinear reads are seamless across face edges and corners (sampling.h).
 
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <mutex>
 #include <vector>

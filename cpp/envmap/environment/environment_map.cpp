@@ -1,3 +1,5 @@
+#include <utility>
+
 #include "envmap/environment/environment_map.h"
 
 #include "envmap/core/error.h"

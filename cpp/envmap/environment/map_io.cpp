@@ -1,6 +1,10 @@
 #include "envmap/environment/map_io.h"
 
+#include <algorithm>
 #include <array>
+#include <cstddef>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/error.h"
 #include "envmap/core/memory_budget.h"

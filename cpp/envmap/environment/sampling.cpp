@@ -1,6 +1,7 @@
 #include "envmap/environment/sampling.h"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "envmap/core/error.h"
 #include "envmap/core/parallel.h"

@@ -1,6 +1,8 @@
 #include "envmap/geometry/mesh.h"
 
 #include <cmath>
+#include <cstddef>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/core/transform.h"

@@ -2,6 +2,7 @@
 /// A validated triangle mesh in its own (object) space. Counter-clockwise winding seen from
 /// outside: the geometric normal (p1 - p0) x (p2 - p0) points out of closed meshes.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 

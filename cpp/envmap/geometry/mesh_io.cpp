@@ -6,6 +6,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <system_error>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/error.h"
 

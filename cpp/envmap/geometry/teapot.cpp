@@ -1,7 +1,9 @@
 #include "envmap/geometry/teapot.h"
 
 #include <cmath>
+#include <cstddef>
 #include <unordered_map>
+#include <utility>
 
 #include "envmap/core/error.h"
 

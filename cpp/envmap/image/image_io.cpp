@@ -8,9 +8,11 @@
 #include <atomic>
 #include <cctype>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <set>
+#include <system_error>
 
 #include "envmap/core/error.h"
 #include "envmap/core/memory_budget.h"

@@ -1,6 +1,7 @@
 #include "envmap/image/metrics.h"
 
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "envmap/core/error.h"

@@ -1,6 +1,6 @@
 #pragma once
 /// Image differences, resolution-independent: per-pixel errors and their summary, for image
-/// tests (the three tiers of STYLE.md habit 9) and the `compare` mode.
+/// tests (three tiers: a per-pixel threshold, the fraction of pixels allowed over it, a hard limit for any pixel) and the `compare` mode.
 ///
 /// The per-pixel error is the mean over the RGB channels of |a - b| in linear values (images
 /// with fewer than 3 channels: over the channels they have; channels beyond the third are

@@ -1,6 +1,7 @@
 #include "envmap/render/camera.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include "envmap/core/error.h"
 

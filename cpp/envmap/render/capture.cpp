@@ -1,6 +1,8 @@
 #include "envmap/render/capture.h"
 
 #include <cmath>
+#include <cstddef>
+#include <utility>
 #include <vector>
 
 #include "envmap/core/memory_budget.h"

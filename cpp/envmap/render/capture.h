@@ -1,5 +1,5 @@
 #pragma once
-/// Probe capture: the cube map a reflection probe at a point holds (DESIGN.md §4, `capture`).
+/// Probe capture: the cube map a reflection probe at a point holds (docs/architecture.md).
 ///
 /// Texel (i, j) of face f (mapping.h: +X, -X, +Y, -Y, +Z, -Z, row 0 at t = 0) holds the mean,
 /// over options.spp samples at (s, t) = ((i, j) + Camera::sample_offset(k, spp)) / size (spp = 1:

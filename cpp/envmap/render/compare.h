@@ -1,5 +1,5 @@
 #pragma once
-/// The comparison of DESIGN.md §4 mode 4: the same pixels rendered in envmap mode (classic
+/// The comparison (docs/compare.md): the same pixels rendered in envmap mode (classic
 /// environment mapping) and in raytrace mode (true multi-bounce ray tracing), with the SAME
 /// camera rays, samples per pixel and environment filter, so that their difference measures
 /// the approximation, not aliasing.
@@ -39,7 +39,7 @@ struct LabelStats {
   double max_error = 0.0;
 };
 
-/// Both renders and the per-pixel and per-label comparison of DESIGN.md §4 mode 4.
+/// Both renders and the per-pixel and per-label comparison of docs/compare.md.
 struct Comparison {
   Image envmap;                               ///< height x width x 3, linear RGB
   Image raytrace;                             ///< height x width x 3, linear RGB

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <variant>
 
 #include "envmap/core/transform.h"
 #include "envmap/material/optics.h"

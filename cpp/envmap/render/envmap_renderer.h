@@ -1,5 +1,5 @@
 #pragma once
-/// Classic per-pixel environment mapping (DESIGN.md §4.1): the primary ray's hit is shaded from
+/// Classic per-pixel environment mapping (docs/architecture.md, step 4): the primary ray's hit is shaded from
 /// the environment map in the reflected / refracted direction, with no occlusion, no
 /// inter-reflection and no second interface; Phong, Diffuse and Emissive surfaces are shaded
 /// directly (per pixel) with the scene's light. Misses show the environment (background).

@@ -1,5 +1,5 @@
 #pragma once
-/// What the report's OpenGL 1.x program did (DESIGN.md §4.2), with a ray caster standing in for
+/// What the report's OpenGL 1.x program did (docs/architecture.md, step 4), with a ray caster standing in for
 /// the rasteriser: for the triangle a primary ray hits, the per-vertex quantities OpenGL
 /// computes at its three vertices in eye space are interpolated with the hit's barycentrics
 /// (for a pinhole camera the barycentrics of the 3-D hit point are exactly the

@@ -8,6 +8,8 @@
 /// space like OpenGL, with GL's default non-local viewer (v = (0, 0, 1) in eye space); the
 /// envmap renderer uses world space with the true direction to the eye (a local viewer).
 
+#include <cmath>
+
 #include "envmap/core/types.h"
 #include "envmap/render/material.h"
 

@@ -35,7 +35,7 @@ struct Glass {
   Color absorption{0.0f};
 };
 
-/// A surface texture mapping (DESIGN.md §3), evaluated in object space: UV reads the mesh's
+/// A surface texture mapping (docs/conventions.md), evaluated in object space: UV reads the mesh's
 /// per-vertex uvs (zero where the mesh has none; spheres use the uv-sphere parametrisation
 /// of geometry/shapes.h at the exact hit); the others are the functions of
 /// material/texture_mapping.h at the object-space hit point (axis +z through the origin):
@@ -49,7 +49,7 @@ enum class SurfaceMapping { UV, Cylindrical, Spherical, Cubic };
 enum class TexEnv { Modulate, Decal, Blend };
 
 /// OpenGL texture-coordinate generation: None (use `mapping`), Sphere (GL_SPHERE_MAP: the
-/// material's texture is read as a sphere map at the (s, t) of DESIGN.md §3 from the eye-space
+/// material's texture is read as a sphere map at the (s, t) of docs/conventions.md from the eye-space
 /// position and normal), Reflection (GL_REFLECTION_MAP: the eye-space reflection vector, turned
 /// back to world space as by a texture matrix holding the inverse view rotation, looks up the
 /// scene's environment map; `texture` is then unused).

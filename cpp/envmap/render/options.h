@@ -14,9 +14,9 @@ namespace envmap {
 /// Largest RenderOptions::max_depth (the raytracer's fixed stack holds one frame per level).
 constexpr int kMaxRaytraceDepth = 64;
 
-/// EnvMap: classic per-pixel environment mapping (DESIGN.md §4.1). FixedFunction: per-vertex
-/// texgen and lighting interpolated across triangles, as OpenGL 1.x (DESIGN.md §4.2).
-/// Raytrace: true multi-bounce (Whitted) ray tracing (DESIGN.md §4.3, raytrace_renderer.h).
+/// EnvMap: classic per-pixel environment mapping (docs/architecture.md, step 4). FixedFunction: per-vertex
+/// texgen and lighting interpolated across triangles, as OpenGL 1.x (docs/architecture.md, step 4).
+/// Raytrace: true multi-bounce (Whitted) ray tracing (raytrace_renderer.h).
 /// Compare: reserved for the comparison (compare.h); render() rejects it.
 enum class Mode { EnvMap, FixedFunction, Raytrace, Compare };
 

@@ -1,5 +1,5 @@
 #pragma once
-/// Path labels and flags (DESIGN.md §4 mode 4): which assumption of environment mapping the
+/// Path labels and flags (docs/compare.md): which assumption of environment mapping the
 /// true (raytraced) light path of a pixel breaks. The raytrace renderer classifies every path
 /// as it traces it; they come out as the `label` and `flags` AOVs of a raytrace render
 /// (options.h), always of the pixel-centre ray (deterministic, whatever spp).
@@ -43,7 +43,7 @@
 
 namespace envmap {
 
-/// The codes of DESIGN.md §4 mode 4 (stable: files and Python use the numbers).
+/// The codes of docs/compare.md (stable: files and Python use the numbers).
 enum class Label : std::uint8_t {
   Background = 0,  ///< no role=object geometry hit by the primary ray
   Agree = 1,       ///< the true path escapes to the map after the same first bounce

@@ -1,5 +1,6 @@
 #include "envmap/render/probe.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <utility>

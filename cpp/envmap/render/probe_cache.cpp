@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <system_error>
+#include <variant>
 #include <vector>
 
 #include "envmap/core/error.h"

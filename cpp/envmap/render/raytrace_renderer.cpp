@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <variant>
 
 #include "envmap/core/transform.h"
 #include "envmap/material/optics.h"

@@ -1,5 +1,5 @@
 #pragma once
-/// True multi-bounce (Whitted) ray tracing, DESIGN.md §4 mode 3, with the path classification
+/// True multi-bounce (Whitted) ray tracing, with the path classification
 /// of path_label.h.
 ///
 /// What a path does at a hit, by material (`weight` = product of tints and Fresnel factors so

@@ -5,6 +5,7 @@
 /// cancellation is checked before each tile (Cancelled is thrown, no partial result).
 
 #include <array>
+#include <cstddef>
 
 #include "envmap/core/progress.h"
 #include "envmap/image/image.h"

@@ -1,5 +1,6 @@
 #include "envmap/render/render_output.h"
 
+#include <cstddef>
 #include <filesystem>
 
 #include "envmap/image/image_io.h"

@@ -29,7 +29,7 @@ inline Color apply_tex_env(TexEnv mode, const Color& cf, const Vec4& ct, const C
   return cf;
 }
 
-/// GL_SPHERE_MAP texture coordinates (DESIGN.md §3) of a vertex at eye-space `eye_position`
+/// GL_SPHERE_MAP texture coordinates (docs/conventions.md) of a vertex at eye-space `eye_position`
 /// (not the origin) with unit eye-space normal `eye_normal`: r = u - 2 n (n.u), u = unit
 /// vector eye -> point; (s, t) = spheremap_st(r).
 Vec2 sphere_map_texgen(const Vec3& eye_position, const Vec3& eye_normal);

@@ -1,8 +1,12 @@
 // Conversions between lat-long, cube and sphere maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <memory>
 #include <random>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/convert.h"
@@ -71,7 +75,7 @@ TEST(EnvConvert, SmoothEnvironmentSurvivesEveryPairOfLayouts) {
   // a first-order term, about a quarter weight times |grad f| <= 0.6 times the corner texel's
   // 1.7 texel-widths of 0.0137 rad, ~ 2e-3 for N = 64; 3e-3 bounds both after two conversions.
   // That holds more than 8 degrees from the lat-long poles. Within half a texel of a pole the
-  // read clamps v (DESIGN.md) and interpolates along the first ring of texels, whose values
+  // read clamps v (docs/conventions.md) and interpolates along the first ring of texels, whose values
   // differ from the pole's by |grad f| * (half a texel): first order, <= 0.6 * pi / 256 =
   // 7.4e-3 for the 256-wide outputs; 1e-2 bounds that.
   const auto latlong = smooth_latlong(512);

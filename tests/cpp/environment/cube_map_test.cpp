@@ -1,8 +1,13 @@
 // Cube maps: seamless bilinear filtering across every edge and corner, and per-face mips.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/cube_map.h"

@@ -3,8 +3,16 @@
 // are named.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <filesystem>
+#include <functional>
+#include <memory>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/convert.h"
@@ -118,7 +126,7 @@ TEST(EnvMapIo, CrossesUnfoldWithEdgesMeeting) {
   ASSERT_EQ(vcross.width(), 3 * n);
   ASSERT_EQ(vcross.height(), 4 * n);
   expect_edges_meet(vcross, n, "vcross");
-  // DESIGN.md: +Y above +Z; the middle row -X, +Z, +X, -Z; -Y below +Z. Cell centres point along the axes.
+  // docs/conventions.md: +Y above +Z; the middle row -X, +Z, +X, -Z; -Y below +Z. Cell centres point along the axes.
   auto centre = [&](const Image& img, int col, int row) { return img.rgb(col * n + n / 2, row * n + n / 2); };
   const struct {
     int col, row;

@@ -1,8 +1,12 @@
 // Mip pyramids, box filters, trilinear level selection and the fast atan2 of the samplers.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/parallel.h"
 #include "envmap/environment/cube_map.h"

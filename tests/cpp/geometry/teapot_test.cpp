@@ -5,10 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <map>
 #include <queue>
 #include <random>
 #include <set>
+#include <tuple>
+#include <vector>
 
 #include "envmap/accel/embree_scene.h"
 

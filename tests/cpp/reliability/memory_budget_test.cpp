@@ -6,6 +6,7 @@
 
 #include <cstdlib>
 #include <string>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/image/image.h"

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "envmap/core/error.h"
 #include "envmap/core/transform.h"

@@ -2,8 +2,11 @@
 // the closed-form shading of the walls of a room.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <memory>
+#include <string>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/builtin_environments.h"

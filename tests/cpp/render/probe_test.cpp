@@ -2,9 +2,12 @@
 // mode reading a probe.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/builtin_environments.h"

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/builtin_environments.h"

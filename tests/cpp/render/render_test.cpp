@@ -1,7 +1,9 @@
 // Renders of the simplest scenes against closed forms: one triangle, the white furnace.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <optional>
 
 #include "envmap/core/error.h"
