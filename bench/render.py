@@ -44,7 +44,7 @@ def best_of(run: Callable[[], float | None], repeats: int = REPEATS) -> float:
 
 
 def primary_rays(camera: envmap.Camera) -> tuple[np.ndarray, np.ndarray]:
-    """The pixel-centre rays of render/camera.h, as (n, 3) float32 origins and directions."""
+    """The pixel-centre rays of scene/camera.h, as (n, 3) float32 origins and directions."""
     w, h = camera.width, camera.height
     tan_half = np.tan(np.radians(camera.fov_y) / 2)
     x = (2 * (np.arange(w) + 0.5) / w - 1) * tan_half * w / h

@@ -18,7 +18,7 @@
 #include "envmap/image/image_io.h"
 #include "envmap/render/render.h"
 #include "envmap/render/render_output.h"
-#include "envmap/render/scene_file.h"
+#include "envmap/scene_file/scene_file.h"
 
 namespace {
 

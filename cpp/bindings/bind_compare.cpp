@@ -1,4 +1,4 @@
-// Bindings of cpp/envmap/render/compare.h: compare(), the C++ side of envmap.compare in
+// Bindings of cpp/envmap/compare/compare.h: compare(), the C++ side of envmap.compare in
 // python/envmap/compare.py.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -12,7 +12,7 @@
 
 #include "bindings.h"
 #include "render_options_args.h"
-#include "envmap/render/compare.h"
+#include "envmap/compare/compare.h"
 #include "job.h"
 #include "numpy_convert.h"
 
@@ -76,7 +76,7 @@ void bind_compare(py::module_& m) {
       py::arg("scene"), py::arg("camera"), py::arg("filter") = "bilinear", py::arg("spp") = 1,
       py::arg("threads") = 0, py::arg("max_depth") = 8, py::arg("probe") = py::none(),
       py::arg("progress") = py::none(),
-      "Renders envmap and raytrace modes alike and compares them (render/compare.h); returns a dict of "
+      "Renders envmap and raytrace modes alike and compares them (compare/compare.h); returns a dict of "
       "envmap, "
       "raytrace (H x W x 3), error (H x W float32), labels (H x W uint8), flags (H x W uint32) and stats "
       "(label name -> pixels, fraction, mean_error, max_error). The GIL is released while it runs; progress "

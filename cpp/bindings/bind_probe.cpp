@@ -1,4 +1,4 @@
-// Bindings of render/probe.h, render/capture.h and the path labels of render/path_label.h
+// Bindings of environment/probe.h, probe/capture.h and the path labels of render/path_label.h
 // (the C++ side of python/envmap/probe.py).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -12,9 +12,9 @@
 #include "bindings.h"
 #include "render_options_args.h"
 #include "envmap/core/error.h"
-#include "envmap/render/capture.h"
+#include "envmap/probe/capture.h"
 #include "envmap/render/path_label.h"
-#include "envmap/render/probe.h"
+#include "envmap/environment/probe.h"
 #include "job.h"
 #include "numpy_convert.h"
 

@@ -163,7 +163,7 @@ void bind_materials(py::module_& m) {
       });
 
   py::class_<Phong>(m, "Phong",
-                    "OpenGL fixed-function material, optionally textured (see render/material.h).")
+                    "OpenGL fixed-function material, optionally textured (see material/material.h).")
       .def(py::init([](const py::object& c, const py::object& specular, double shininess,
                        const py::object& tex, const std::string& mapping, const std::string& texenv,
                        const py::object& texgen, const py::object& blend_color) {
@@ -249,7 +249,7 @@ void bind_materials(py::module_& m) {
 }
 
 void bind_camera(py::module_& m) {
-  py::class_<Camera>(m, "Camera", "A pinhole camera like gluLookAt + gluPerspective (render/camera.h).")
+  py::class_<Camera>(m, "Camera", "A pinhole camera like gluLookAt + gluPerspective (scene/camera.h).")
       .def_static(
           "look_at",
           [](const py::object& eye, const py::object& target, const py::object& up, double fov_y, int width,
@@ -281,7 +281,7 @@ void bind_camera(py::module_& m) {
 
 void bind_scene(py::module_& m) {
   auto role = [](const std::string& name) { return parse_role(name); };
-  py::class_<Scene>(m, "Scene", "Objects, a light and an environment map (render/scene.h).")
+  py::class_<Scene>(m, "Scene", "Objects, a light and an environment map (scene/scene.h).")
       .def(
           py::init([](std::shared_ptr<EnvironmentMap> environment) { return Scene(std::move(environment)); }),
           py::arg("environment"))

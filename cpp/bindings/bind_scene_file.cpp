@@ -1,4 +1,4 @@
-// Bindings of render/scene_file.h and environment/builtin_environments.h (wrapped by
+// Bindings of scene_file/scene_file.h and environment/builtin_environments.h (wrapped by
 // python/envmap/scene_io.py). File work runs with the GIL released.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -15,7 +15,7 @@
 #include "render_options_args.h"
 #include "envmap/environment/builtin_environments.h"
 #include "envmap/render/render_output.h"
-#include "envmap/render/scene_file.h"
+#include "envmap/scene_file/scene_file.h"
 #include "numpy_convert.h"
 
 namespace py = pybind11;

@@ -207,7 +207,7 @@ class Glass:
 
 class Phong:
     """
-    OpenGL fixed-function material, optionally textured (see render/material.h).
+    OpenGL fixed-function material, optionally textured (see material/material.h).
     """
     def __init__(
         self,
@@ -278,7 +278,7 @@ class Light:
 
 class Camera:
     """
-    A pinhole camera like gluLookAt + gluPerspective (render/camera.h).
+    A pinhole camera like gluLookAt + gluPerspective (scene/camera.h).
     """
     @staticmethod
     def look_at(
@@ -318,7 +318,7 @@ class Camera:
 
 class Scene:
     """
-    Objects, a light and an environment map (render/scene.h).
+    Objects, a light and an environment map (scene/scene.h).
     """
 
     environment: EnvironmentMap
@@ -434,7 +434,7 @@ def compare(
     progress: typing.Any = None,
 ) -> dict:
     """
-    Renders envmap and raytrace modes alike and compares them (render/compare.h); returns a dict of envmap, raytrace (H x W x 3), error (H x W float32), labels (H x W uint8), flags (H x W uint32) and stats (label name -> pixels, fraction, mean_error, max_error). The GIL is released while it runs; progress receives the fraction done of both renders (the envmap render is the first half).
+    Renders envmap and raytrace modes alike and compares them (compare/compare.h); returns a dict of envmap, raytrace (H x W x 3), error (H x W float32), labels (H x W uint8), flags (H x W uint32) and stats (label name -> pixels, fraction, mean_error, max_error). The GIL is released while it runs; progress receives the fraction done of both renders (the envmap render is the first half).
     """
 
 def cube_dir(face: numpy.ndarray, st: numpy.ndarray) -> numpy.ndarray:

@@ -1,5 +1,5 @@
 """Reflection probes: capture a cube map of a scene from a point, and read it back with parallax
-correction (``cpp/envmap/render/capture.h`` and ``probe.h`` hold the exact contracts).
+correction (``cpp/envmap/probe/capture.h`` and ``probe.h`` hold the exact contracts).
 
 * :func:`capture` renders what a probe at ``at`` holds: six 90° views raytraced from there
   (``mode="raytrace"``), by default without the scene's ``role="object"`` geometry — the probe

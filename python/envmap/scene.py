@@ -17,7 +17,7 @@ be ``envmap.IOR["glass"]``), :class:`Phong` ``(color, specular, shininess, textu
 mapping="uv", texenv="modulate", texgen=None, blend_color=(0, 0, 0))`` with ``mapping`` one of
 ``"uv" | "cylindrical" | "spherical" | "cubic"``, ``texenv`` ``"modulate" | "decal" | "blend"``
 and ``texgen`` ``None | "sphere" | "reflection"``, :class:`Diffuse` ``(color)``,
-:class:`Emissive` ``(color)``. The exact semantics are in ``cpp/envmap/render/material.h``.
+:class:`Emissive` ``(color)``. The exact semantics are in ``cpp/envmap/material/material.h``.
 
 :class:`Camera` ``.look_at(eye, target, up, fov_y, width, height)``: ``fov_y`` is the full
 vertical angle in degrees (as ``gluPerspective``); the ray of pixel ``(i, j)`` passes through

@@ -6,9 +6,9 @@
 
 #include "envmap/core/transform.h"
 #include "envmap/material/optics.h"
-#include "envmap/render/lighting.h"
-#include "envmap/render/surface.h"
-#include "envmap/render/texturing.h"
+#include "envmap/material/lighting.h"
+#include "envmap/scene/surface.h"
+#include "envmap/material/texturing.h"
 
 namespace envmap {
 

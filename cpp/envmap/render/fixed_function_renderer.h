@@ -27,9 +27,9 @@
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 #include "envmap/render/shaded_sample.h"
 
 namespace envmap {

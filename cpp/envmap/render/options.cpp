@@ -1,7 +1,7 @@
 #include "envmap/render/options.h"
 
 #include "envmap/core/error.h"
-#include "envmap/render/enum_names.h"
+#include "envmap/core/enum_names.h"
 
 namespace envmap {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "envmap/environment/environment_map.h"
-#include "envmap/render/probe.h"
+#include "envmap/environment/probe.h"
 
 namespace envmap {
 

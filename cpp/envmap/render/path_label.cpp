@@ -1,6 +1,6 @@
 #include "envmap/render/path_label.h"
 
-#include "envmap/render/enum_names.h"
+#include "envmap/core/enum_names.h"
 
 namespace envmap {
 namespace {

@@ -45,10 +45,10 @@
 #include <vector>
 
 #include "envmap/accel/embree_scene.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/render/path_label.h"
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 #include "envmap/render/shaded_sample.h"
 
 namespace envmap {

@@ -9,9 +9,9 @@
 
 #include "envmap/core/progress.h"
 #include "envmap/image/image.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 

@@ -6,7 +6,7 @@
 /// - Glass:    envmap mode: F * L_env(reflect(d, n)) + (1 - F) * tint * L_env(refract(d, n, 1/ior)),
 ///             F the exact unpolarised Fresnel reflectance at the hit (one interface only).
 /// - Phong:    lit by the scene's Light with the OpenGL fixed-function lighting equation
-///             (see render/lighting.h), optionally textured: the texture colour Ct (from the
+///             (see material/lighting.h), optionally textured: the texture colour Ct (from the
 ///             surface `mapping`, or from `texgen`) is combined with the lit colour Cf by `texenv`.
 /// - Diffuse:  Phong with no specular and no texture.
 /// - Emissive: `color`, whatever the light and the environment.

@@ -12,7 +12,7 @@
 #include "envmap/environment/builtin_environments.h"
 #include "envmap/environment/convert.h"
 #include "envmap/environment/mapping.h"
-#include "envmap/render/capture.h"
+#include "envmap/probe/capture.h"
 
 namespace envmap {
 namespace {

@@ -21,10 +21,10 @@
 
 #include "envmap/environment/environment_map.h"
 #include "envmap/image/image.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
-#include "envmap/render/probe_cache.h"
-#include "envmap/render/scene.h"
+#include "envmap/probe/probe_cache.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 

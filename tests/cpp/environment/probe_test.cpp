@@ -12,8 +12,8 @@
 #include "envmap/core/error.h"
 #include "envmap/environment/builtin_environments.h"
 #include "envmap/environment/lat_long_map.h"
-#include "envmap/render/capture.h"
-#include "envmap/render/probe.h"
+#include "envmap/probe/capture.h"
+#include "envmap/environment/probe.h"
 #include "envmap/render/render.h"
 
 namespace envmap {

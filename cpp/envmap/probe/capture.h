@@ -20,7 +20,7 @@
 #include "envmap/core/progress.h"
 #include "envmap/environment/cube_map.h"
 #include "envmap/render/options.h"
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 

@@ -23,11 +23,11 @@
 
 #include "envmap/core/progress.h"
 #include "envmap/image/image.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/render/path_label.h"
 #include "envmap/render/render.h"
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 

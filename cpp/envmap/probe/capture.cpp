@@ -1,4 +1,4 @@
-#include "envmap/render/capture.h"
+#include "envmap/probe/capture.h"
 
 #include <cmath>
 #include <cstddef>
@@ -8,7 +8,7 @@
 #include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
 #include "envmap/environment/mapping.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 #include "envmap/render/raytrace_renderer.h"
 
 namespace envmap {

@@ -1,4 +1,4 @@
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 
 #include <algorithm>
 #include <cmath>

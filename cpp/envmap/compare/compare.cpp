@@ -1,4 +1,4 @@
-#include "envmap/render/compare.h"
+#include "envmap/compare/compare.h"
 
 #include <algorithm>
 #include <cmath>

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "envmap/core/error.h"
-#include "envmap/render/material.h"
+#include "envmap/material/material.h"
 #include "envmap/render/options.h"
 
 namespace envmap {

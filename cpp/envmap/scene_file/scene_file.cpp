@@ -1,6 +1,6 @@
 // Scene files. Reading walks the JSON with a Node that knows its JSON pointer, so every error
 // names the file and the field; writing builds the canonical form field by field.
-#include "envmap/render/scene_file.h"
+#include "envmap/scene_file/scene_file.h"
 
 #include <nlohmann/json.hpp>
 
@@ -27,7 +27,7 @@
 #include "envmap/environment/convert.h"
 #include "envmap/environment/map_io.h"
 #include "envmap/image/image_io.h"
-#include "envmap/render/capture.h"
+#include "envmap/probe/capture.h"
 
 namespace envmap {
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "envmap/core/types.h"
-#include "envmap/render/material.h"
+#include "envmap/material/material.h"
 
 namespace envmap {
 

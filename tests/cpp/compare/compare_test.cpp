@@ -12,7 +12,7 @@
 
 #include "envmap/core/error.h"
 #include "envmap/environment/lat_long_map.h"
-#include "envmap/render/compare.h"
+#include "envmap/compare/compare.h"
 
 namespace envmap {
 namespace {

@@ -3,7 +3,7 @@
 
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
-#include "envmap/render/material.h"
+#include "envmap/material/material.h"
 
 namespace envmap {
 

@@ -6,7 +6,7 @@
 
 #include "envmap/core/error.h"
 #include "envmap/core/transform.h"
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 
 namespace envmap {
 namespace {

@@ -4,8 +4,8 @@
 #include "envmap/core/types.h"
 #include "envmap/geometry/hit.h"
 #include "envmap/geometry/ray.h"
-#include "envmap/render/material.h"
-#include "envmap/render/scene.h"
+#include "envmap/material/material.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 

@@ -1,4 +1,4 @@
-#include "envmap/render/texturing.h"
+#include "envmap/material/texturing.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // Scene files: canonical round trips, the GL-stack transform order, and every error class with
 // its message (file, JSON pointer, what was expected, the nearest valid name).
-#include "envmap/render/scene_file.h"
+#include "envmap/scene_file/scene_file.h"
 
 #include <gtest/gtest.h>
 

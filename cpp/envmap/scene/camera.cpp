@@ -1,4 +1,4 @@
-#include "envmap/render/camera.h"
+#include "envmap/scene/camera.h"
 
 #include <cmath>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "envmap/render/probe_cache.h"
+#include "envmap/probe/probe_cache.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -13,7 +13,7 @@
 #include "envmap/environment/map_io.h"
 #include "envmap/environment/sphere_map.h"
 #include "envmap/image/image_io.h"
-#include "envmap/render/capture.h"
+#include "envmap/probe/capture.h"
 
 namespace envmap {
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-#include "envmap/render/surface.h"
+#include "envmap/scene/surface.h"
 
 #include <algorithm>
 #include <cmath>

@@ -4,7 +4,7 @@
 #include "envmap/accel/embree_scene.h"
 #include "envmap/core/error.h"
 #include "envmap/core/transform.h"
-#include "envmap/render/scene.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 namespace {

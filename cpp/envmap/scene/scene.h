@@ -18,7 +18,7 @@
 #include "envmap/core/types.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/geometry/mesh.h"
-#include "envmap/render/material.h"
+#include "envmap/material/material.h"
 
 namespace envmap {
 

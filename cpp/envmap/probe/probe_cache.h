@@ -19,8 +19,8 @@
 #include <string>
 
 #include "envmap/environment/environment_map.h"
-#include "envmap/render/probe.h"
-#include "envmap/render/scene.h"
+#include "envmap/environment/probe.h"
+#include "envmap/scene/scene.h"
 
 namespace envmap {
 

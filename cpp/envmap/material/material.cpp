@@ -1,9 +1,9 @@
-#include "envmap/render/material.h"
+#include "envmap/material/material.h"
 
 #include <cmath>
 
 #include "envmap/core/error.h"
-#include "envmap/render/enum_names.h"
+#include "envmap/core/enum_names.h"
 
 namespace envmap {
 namespace {

@@ -1,4 +1,4 @@
-#include "envmap/render/probe.h"
+#include "envmap/environment/probe.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <utility>
 
 #include "envmap/core/error.h"
-#include "envmap/render/enum_names.h"
+#include "envmap/core/enum_names.h"
 
 namespace envmap {
 namespace {
