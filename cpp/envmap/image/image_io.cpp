@@ -336,7 +336,8 @@ fs::path temp_path_for(const fs::path& target) {
 
 }  // namespace
 
-void write_image(const std::string& path, const Image& image, const std::vector<std::string>& channel_names) {
+void write_image(const std::string& path, const Image& image, const std::vector<std::string>& channel_names,
+                 const ToneMap& tonemap) {
   const Format f = format_of(path);
   if (image.empty()) throw InvalidArgument(concat(path, ": cannot write an empty image"));
   const int c = image.channels();
@@ -369,9 +370,13 @@ void write_image(const std::string& path, const Image& image, const std::vector<
   spec.attribute("oiio:UnassociatedAlpha", 1);
   if (eight_bit) {
     spec.attribute("oiio:ColorSpace", "sRGB");
+    // The default (exposure 0, clip) is what the 8-bit encoding does anyway: no copy then.
+    const bool identity = !tonemap.auto_exposure && tonemap.exposure == 0.0f && tonemap.curve == ToneCurve::Clip;
+    const Image mapped = identity ? Image() : tone_mapped(image, tonemap);
+    const float* values = identity ? image.data() : mapped.data();
     bytes.resize(image.size());
     for (std::size_t i = 0; i < bytes.size(); ++i) {
-      const float v = image.data()[i];
+      const float v = values[i];
       bytes[i] = int(i % std::size_t(c)) == spec.alpha_channel ? encode_linear_8(v) : encode_srgb_8(v);
     }
     pixels = bytes.data();

@@ -24,11 +24,14 @@
 /// Y | Y,A | R,G,B | R,G,B,A(,channel4, ...). TIFF: float32, linear, any channel count. HDR
 /// (RGBE: 8-bit mantissas sharing an exponent, relative precision about 1/256, no negatives):
 /// 3 channels, or 1 written as grey RGB.
+/// Tone mapping (image/tonemap.h): 8-bit files are written from tone_mapped(image, tonemap);
+/// linear files (EXR, HDR, TIFF) ignore `tonemap` and hold the values as given.
 
 #include <string>
 #include <vector>
 
 #include "envmap/image/image.h"
+#include "envmap/image/tonemap.h"
 
 namespace envmap {
 
@@ -53,7 +56,7 @@ NamedImage read_image_with_names(const std::string& path);
 /// missing or unwritable or the write fails; the destination is then untouched and no
 /// temporary file remains.
 void write_image(const std::string& path, const Image& image,
-                 const std::vector<std::string>& channel_names = {});
+                 const std::vector<std::string>& channel_names = {}, const ToneMap& tonemap = {});
 
 /// True if write_image stores linear floats for the extension of `path` (EXR, HDR, TIFF), false
 /// for the 8-bit sRGB formats (PNG, JPEG, BMP). A TIFF read may still be 8-bit: this is about
