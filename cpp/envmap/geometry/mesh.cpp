@@ -78,6 +78,79 @@ std::vector<Vec3> compute_vertex_normals(const Mesh& mesh) {
   return normals;
 }
 
+Mesh with_crease_normals(const Mesh& mesh, float crease_angle_degrees) {
+  if (!(crease_angle_degrees >= 0.0f) || !std::isfinite(crease_angle_degrees)) {
+    throw InvalidArgument(concat("crease_angle: expected a finite angle >= 0 degrees, got ", crease_angle_degrees));
+  }
+  const std::size_t vertices = mesh.positions.size();
+  // Face normals as unnormalised cross products (length 2 * area, so sums weight by area).
+  std::vector<DVec3> face(mesh.triangles.size()), unit(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const IVec3& tri = mesh.triangles[t];
+    const DVec3 p0(mesh.positions[tri.x]), p1(mesh.positions[tri.y]), p2(mesh.positions[tri.z]);
+    face[t] = glm::cross(p1 - p0, p2 - p0);
+    const double len = glm::length(face[t]);
+    unit[t] = len > 0.0 ? face[t] / len : DVec3(0.0);
+  }
+  // The triangles around each vertex, in triangle order (so a full sum adds in the same order
+  // as compute_vertex_normals and gives the same bits).
+  std::vector<std::size_t> start(vertices + 1, 0);
+  for (const IVec3& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) ++start[std::size_t(tri[k]) + 1];
+  for (std::size_t v = 0; v < vertices; ++v) start[v + 1] += start[v];
+  std::vector<std::size_t> around(start.back()), fill(start.begin(), start.end() - 1);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) around[fill[std::size_t(mesh.triangles[t][k])]++] = t;
+
+  const double cos_crease = crease_angle_degrees >= 180.0f ? -2.0 : std::cos(glm::radians(double(crease_angle_degrees)));
+  auto corner_normal = [&](std::size_t t, std::size_t v) {
+    const bool degenerate = unit[t] == DVec3(0.0);
+    DVec3 sum(0.0);
+    for (std::size_t k = start[v]; k < start[v + 1]; ++k) {
+      const std::size_t other = around[k];
+      if (degenerate || other == t || glm::dot(unit[t], unit[other]) >= cos_crease) sum += face[other];
+    }
+    const double len = glm::length(sum);
+    return len > 0.0 ? Vec3(sum / len) : Vec3(0.0f, 1.0f, 0.0f);
+  };
+
+  Mesh out;
+  out.positions = mesh.positions;
+  out.uvs = mesh.uvs;
+  out.normals.assign(vertices, Vec3(0.0f));
+  out.triangles = mesh.triangles;
+  std::vector<bool> claimed(vertices, false);
+  // Copies of vertex v made so far (new index), for corners whose normal differs from v's.
+  std::vector<std::vector<int>> copies(vertices);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t v = std::size_t(mesh.triangles[t][k]);
+      const Vec3 n = corner_normal(t, v);
+      if (!claimed[v]) {
+        claimed[v] = true;
+        out.normals[v] = n;
+        continue;
+      }
+      if (out.normals[v] == n) continue;
+      int index = -1;
+      for (int c : copies[v])
+        if (out.normals[std::size_t(c)] == n) index = c;
+      if (index < 0) {
+        index = int(out.positions.size());
+        out.positions.push_back(mesh.positions[v]);
+        if (!mesh.uvs.empty()) out.uvs.push_back(mesh.uvs[v]);
+        out.normals.push_back(n);
+        copies[v].push_back(index);
+      }
+      out.triangles[t][k] = index;
+    }
+  }
+  // A vertex no triangle uses keeps compute_vertex_normals's rule.
+  for (std::size_t v = 0; v < vertices; ++v)
+    if (!claimed[v]) out.normals[v] = Vec3(0.0f, 1.0f, 0.0f);
+  return out;
+}
+
 void remove_unused_vertices(Mesh& mesh) {
   std::vector<int> new_index(mesh.positions.size(), -1);
   for (const IVec3& tri : mesh.triangles)

@@ -30,6 +30,19 @@ void validate(const Mesh& mesh, const char* what = "mesh");
 /// triangle (of non-zero area) uses gets +y.
 std::vector<Vec3> compute_vertex_normals(const Mesh& mesh);
 
+/// Default crease angle (degrees) of with_crease_normals: smooth across gentler bends, split at
+/// sharper ones (a cube's edges, a cone's rim).
+constexpr float kDefaultCreaseAngle = 60.0f;
+
+/// The mesh with crease-angle vertex normals, for meshes given without normals: each corner of a
+/// triangle t gets the area-weighted sum of the face normals of the triangles around its vertex
+/// whose face normal is within `crease_angle_degrees` of t's (so t itself always counts); corners
+/// of one vertex with equal normals share a vertex, the others get copies of it (position and
+/// uv). 0 gives flat facets; 180 or more gives compute_vertex_normals's smooth normals on the
+/// same vertices. A zero-area triangle's corners take the vertex's smooth normal. Throws
+/// InvalidArgument for a negative or non-finite angle.
+Mesh with_crease_normals(const Mesh& mesh, float crease_angle_degrees = kDefaultCreaseAngle);
+
 /// Removes vertices that no triangle references (renumbering the triangles; normals and uvs follow).
 void remove_unused_vertices(Mesh& mesh);
 

@@ -114,3 +114,67 @@ TEST(MeshTest, MirroringTransformKeepsWindingOutward) {
 
 }  // namespace
 }  // namespace envmap
+
+namespace envmap {
+namespace {
+
+// The unit cube from 8 shared corners, 12 CCW-from-outside triangles, no normals (as an OBJ
+// without vn lines arrives).
+Mesh eight_vertex_cube() {
+  Mesh m;
+  for (int k = 0; k < 8; ++k) m.positions.emplace_back(float(k & 1), float((k >> 1) & 1), float((k >> 2) & 1));
+  m.triangles = {IVec3(0, 2, 3), IVec3(0, 3, 1), IVec3(4, 5, 7), IVec3(4, 7, 6),   // z = 0, z = 1
+                 IVec3(0, 1, 5), IVec3(0, 5, 4), IVec3(2, 6, 7), IVec3(2, 7, 3),   // y = 0, y = 1
+                 IVec3(0, 4, 6), IVec3(0, 6, 2), IVec3(1, 3, 7), IVec3(1, 7, 5)};  // x = 0, x = 1
+  return m;
+}
+
+TEST(MeshTest, CreaseNormalsOfACubeAreItsSixFaceNormals) {
+  const Mesh cube = eight_vertex_cube();
+  validate(cube);
+  for (float angle : {0.0f, 60.0f, 89.0f}) {
+    const Mesh out = with_crease_normals(cube, angle);
+    validate(out);
+    EXPECT_EQ(out.vertex_count(), 24u) << angle;  // 4 corners per face
+    for (std::size_t t = 0; t < out.triangle_count(); ++t) {
+      const IVec3& tri = out.triangles[t];
+      const Vec3 p0 = out.positions[tri.x], p1 = out.positions[tri.y], p2 = out.positions[tri.z];
+      const Vec3 face = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(out.normals[tri[k]], face) << "angle " << angle << " triangle " << t;  // exactly an axis
+        EXPECT_EQ(out.positions[tri[k]], cube.positions[cube.triangles[t][k]]);
+      }
+    }
+  }
+}
+
+TEST(MeshTest, CreaseAngleAbove90SmoothsTheCubeAnd180IsComputeVertexNormals) {
+  const Mesh cube = eight_vertex_cube();
+  const Mesh smooth = with_crease_normals(cube, 180.0f);
+  EXPECT_EQ(smooth.vertex_count(), 8u);
+  EXPECT_EQ(smooth.triangles, cube.triangles);
+  EXPECT_EQ(smooth.normals, compute_vertex_normals(cube));  // bit for bit
+  // Corner (0,0,0): the area-weighted mean of -x, -y, -z, each face counted with both of its
+  // triangles' areas there (two triangles of -z and -x and -y meet at it, see the list above).
+  const Vec3 n0 = smooth.normals[0];
+  EXPECT_NEAR(n0.x, n0.y, 1e-6f);
+  EXPECT_LT(n0.x, 0.0f);
+  EXPECT_EQ(with_crease_normals(cube, 91.0f).vertex_count(), 8u);
+}
+
+TEST(MeshTest, CreaseNormalsLeaveAFineSphereSmooth) {
+  Mesh sphere = make_uv_sphere(1.0f, 96, 48);
+  const std::vector<Vec3> exact = sphere.normals;
+  sphere.normals.clear();
+  const Mesh out = with_crease_normals(sphere);  // facets 3.75 degrees apart: no crease
+  ASSERT_EQ(out.vertex_count(), sphere.vertex_count());
+  for (std::size_t v = 0; v < out.vertex_count(); ++v) EXPECT_GT(glm::dot(out.normals[v], exact[v]), 0.9994f) << v;
+}
+
+TEST(MeshTest, CreaseAngleMustBeFiniteAndNonNegative) {
+  EXPECT_THROW(with_crease_normals(eight_vertex_cube(), -1.0f), InvalidArgument);
+  EXPECT_THROW(with_crease_normals(eight_vertex_cube(), std::nanf("")), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace envmap
