@@ -43,6 +43,15 @@ std::string quoted_names(const std::vector<std::string>& names) {
   return out;
 }
 
+std::string join(const std::vector<std::string>& names, std::string_view separator) {
+  std::string out;
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    if (k) out += separator;
+    out += names[k];
+  }
+  return out;
+}
+
 std::string unknown_name_message(std::string_view what, std::string_view name,
                                  const std::vector<std::string>& valid) {
   const std::string nearest = nearest_name(name, valid);

@@ -30,6 +30,8 @@ std::string unknown_name_message(std::string_view what, std::string_view name,
 
 /// `"a", "b", "c"`.
 std::string quoted_names(const std::vector<std::string>& names);
+/// The names with `separator` between them: join({"a", "b"}, ", ") is "a, b".
+std::string join(const std::vector<std::string>& names, std::string_view separator);
 
 template <typename E, std::size_t N>
 class NameTable {

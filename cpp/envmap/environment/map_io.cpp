@@ -16,7 +16,6 @@
 namespace envmap {
 namespace {
 
-constexpr const char* kLayouts = "auto, latlong, cross, vcross, strip, faces, sphere";
 constexpr const char* kFacePattern = "{face}";
 
 struct Cell {
@@ -112,32 +111,9 @@ std::shared_ptr<CubeMap> load_faces(const std::string& pattern, bool mirror) {
 
 }  // namespace
 
-FileLayout parse_file_layout(const std::string& name) {
-  if (name == "latlong") return FileLayout::LatLong;
-  if (name == "cross") return FileLayout::Cross;
-  if (name == "vcross") return FileLayout::VCross;
-  if (name == "strip") return FileLayout::Strip;
-  if (name == "faces") return FileLayout::Faces;
-  if (name == "sphere") return FileLayout::Sphere;
-  throw InvalidArgument(concat("unknown environment-map layout '", name, "': expected one of ", kLayouts));
-}
+FileLayout parse_file_layout(const std::string& name) { return kFileLayoutNames.parse(name); }
 
-const char* file_layout_name(FileLayout layout) {
-  switch (layout) {
-    case FileLayout::LatLong:
-      return "latlong";
-    case FileLayout::Cross:
-      return "cross";
-    case FileLayout::VCross:
-      return "vcross";
-    case FileLayout::Strip:
-      return "strip";
-    case FileLayout::Faces:
-      return "faces";
-    default:
-      return "sphere";
-  }
-}
+const char* file_layout_name(FileLayout layout) { return kFileLayoutNames.name(layout); }
 
 FileLayout detect_layout(int width, int height, const std::string& what) {
   if (width >= 2 && height >= 1) {
@@ -211,7 +187,12 @@ std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, 
 
 std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const std::string& layout_arg,
                                                  bool mirror, const Mat3& eye_from_world) {
-  if (layout_arg != "auto") parse_file_layout(layout_arg);  // reject unknown names before touching the disk
+  // Reject unknown names before touching the disk.
+  if (layout_arg != "auto" && !kFileLayoutNames.contains(layout_arg)) {
+    std::vector<std::string> valid = kFileLayoutNames.names();
+    valid.insert(valid.begin(), "auto");
+    throw InvalidArgument(unknown_name_message(kFileLayoutNames.what(), layout_arg, valid));
+  }
   if (layout_arg == "faces" || (layout_arg == "auto" && has_face_pattern(path))) {
     if (!has_face_pattern(path)) {
       throw InvalidArgument(

@@ -22,15 +22,23 @@
 #include <memory>
 #include <string>
 
+#include "envmap/core/name_table.h"
 #include "envmap/environment/cube_map.h"
 #include "envmap/environment/environment_map.h"
 
 namespace envmap {
 
 enum class FileLayout { LatLong, Cross, VCross, Strip, Faces, Sphere };
+inline constexpr NameTable<FileLayout, 6> kFileLayoutNames{
+    "environment-map layout",
+    {{{"latlong", FileLayout::LatLong},
+      {"cross", FileLayout::Cross},
+      {"vcross", FileLayout::VCross},
+      {"strip", FileLayout::Strip},
+      {"faces", FileLayout::Faces},
+      {"sphere", FileLayout::Sphere}}}};
 
-/// "latlong" | "cross" | "vcross" | "strip" | "faces" | "sphere"; throws InvalidArgument
-/// listing them (and "auto" when allow_auto) otherwise.
+/// kFileLayoutNames.parse / .name (InvalidArgument in core/name_table.h's style).
 FileLayout parse_file_layout(const std::string& name);
 const char* file_layout_name(FileLayout layout);
 

@@ -16,6 +16,7 @@
 
 #include "envmap/core/error.h"
 #include "envmap/core/memory_budget.h"
+#include "envmap/core/name_table.h"
 #include "envmap/image/srgb.h"
 
 namespace envmap {
@@ -24,8 +25,24 @@ namespace {
 namespace fs = std::filesystem;
 
 enum class Format { Exr, Hdr, Png, Jpeg, Tiff, Bmp };
-
-constexpr const char* kSupported = ".exr, .hdr, .png, .jpg, .jpeg, .tif, .tiff, .bmp";
+// File extensions (lower case) -> format; several extensions may name one format.
+constexpr NameTable<Format, 8> kExtensions{"image file extension",
+                                           {{{".exr", Format::Exr},
+                                             {".hdr", Format::Hdr},
+                                             {".png", Format::Png},
+                                             {".jpg", Format::Jpeg},
+                                             {".jpeg", Format::Jpeg},
+                                             {".tif", Format::Tiff},
+                                             {".tiff", Format::Tiff},
+                                             {".bmp", Format::Bmp}}}};
+// OpenImageIO's writer for each format.
+constexpr NameTable<Format, 6> kWriters{"image format",
+                                        {{{"openexr", Format::Exr},
+                                          {"hdr", Format::Hdr},
+                                          {"png", Format::Png},
+                                          {"jpeg", Format::Jpeg},
+                                          {"tiff", Format::Tiff},
+                                          {"bmp", Format::Bmp}}}};
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
@@ -40,33 +57,14 @@ Format format_of(const std::string& path) {
     throw InvalidArgument(concat("'", path.substr(0, nul), "\\0...': a file path cannot contain a NUL character"));
   }
   const std::string ext = extension_of(path);
-  if (ext == ".exr") return Format::Exr;
-  if (ext == ".hdr") return Format::Hdr;
-  if (ext == ".png") return Format::Png;
-  if (ext == ".jpg" || ext == ".jpeg") return Format::Jpeg;
-  if (ext == ".tif" || ext == ".tiff") return Format::Tiff;
-  if (ext == ".bmp") return Format::Bmp;
-  throw InvalidArgument(
-      concat(path, ": unsupported image file extension '", ext, "'; supported: ", kSupported));
+  if (!kExtensions.contains(ext)) {
+    throw InvalidArgument(concat(path, ": unsupported image file extension '", ext, "'; supported: ",
+                                 join(kExtensions.names(), ", ")));
+  }
+  return kExtensions.parse(ext);
 }
 
-const char* format_name(Format f) {
-  switch (f) {
-    case Format::Exr:
-      return "openexr";
-    case Format::Hdr:
-      return "hdr";
-    case Format::Png:
-      return "png";
-    case Format::Jpeg:
-      return "jpeg";
-    case Format::Tiff:
-      return "tiff";
-    case Format::Bmp:
-      return "bmp";
-  }
-  return "";
-}
+const char* format_name(Format f) { return kWriters.name(f); }
 
 // OpenImageIO messages can span lines; the CLI promises one line per error.
 std::string one_line(std::string message) {

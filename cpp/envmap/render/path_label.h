@@ -41,6 +41,8 @@
 #include <cstdint>
 #include <string>
 
+#include "envmap/core/name_table.h"
+
 namespace envmap {
 
 /// The codes of docs/compare.md (stable: files and Python use the numbers).
@@ -55,14 +57,23 @@ enum class Label : std::uint8_t {
   Depth = 7,       ///< the true path was cut by max_depth
 };
 constexpr int kLabelCount = 8;
+/// Names in code order (Python's envmap.Label and stats.json use them, upper-cased there).
+inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
+                                                           {{{"background", Label::Background},
+                                                             {"agree", Label::Agree},
+                                                             {"self", Label::Self},
+                                                             {"inter", Label::Inter},
+                                                             {"parallax", Label::Parallax},
+                                                             {"refraction", Label::Refraction},
+                                                             {"tir", Label::Tir},
+                                                             {"depth", Label::Depth}}}};
 
 /// The flag bit of a label: 1 << code.
 constexpr std::uint32_t label_bit(Label label) { return 1u << unsigned(label); }
 
-/// "background" | "agree" | "self" | "inter" | "parallax" | "refraction" | "tir" | "depth".
-const char* label_name(Label label);
-/// The inverse of label_name; throws InvalidArgument listing the names otherwise.
-Label parse_label(const std::string& name);
+/// kLabelNames.name / .parse.
+inline const char* label_name(Label label) { return kLabelNames.name(label); }
+inline Label parse_label(const std::string& name) { return kLabelNames.parse(name); }
 
 /// The classification of one pixel's true path.
 struct PathLabel {

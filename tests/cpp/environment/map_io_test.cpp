@@ -193,7 +193,7 @@ TEST(EnvMapIo, DetectionNamesTheFileTheSizeAndTheAcceptedShapes) {
                  {path, "30x20", "2:1", "4:3", "3:4", "6:1", "{face}", "sphere"});
   expect_invalid([&] { load_environment(path, "cross"); }, {path, "4N x 3N", "30x20"});
   expect_invalid([&] { load_environment(path, "cube"); },
-                 {"unknown environment-map layout 'cube'", "vcross"});
+                 {"unknown environment-map layout \"cube\"", "vcross"});
   expect_invalid([&] { load_environment(path, "faces"); }, {"{face}"});
   EXPECT_THROW(load_environment((temp_dir() / "missing.exr").string()), FileNotFound);
 }
