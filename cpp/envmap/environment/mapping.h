@@ -52,6 +52,30 @@
 ///   The map is view-dependent: a SphereMap holds eye_from_world (a rotation); world direction
 ///   d reads at spheremap_st(eye_from_world * d).
 ///
+/// ANGULAR MAP (Debevec's light-probe angular map; what OpenImageIO's `maketx --lightprobe`
+///   reads): the photograph of a mirror ball taken by a camera looking down -z with y up,
+///   remapped so that the distance from the centre is proportional to the angle. The centre is
+///   +z (behind the camera, reflected straight back), the rim is -z, right is +x, up is +y:
+///       r = acos(d.z) / (pi sqrt(d.x^2 + d.y^2)),   (x, y) = (d.x r, d.y r) in the unit disk,
+///       s = (x + 1)/2, t = (y + 1)/2
+///   Inverse: rho = sqrt(x^2 + y^2) (clamped to 1), phi = pi rho:
+///       d = (sin phi x/rho, sin phi y/rho, cos phi)
+///   Stored like a photograph (t = 1 at the top row), like the sphere map.
+///
+/// FISHEYE (equidistant: the distance from the centre is proportional to the angle from the
+///   lens axis, r = theta / (fov/2), r = 1 at the image circle). A lens looking along +z (the
+///   lat-long centre) with y up, its image seen as the camera took it: right is -x, up is +y.
+///   With (a, b, c) = (-d.x, d.y, d.z): theta = atan2(sqrt(a^2 + b^2), c),
+///       s = (1 + r a/sqrt(a^2 + b^2))/2,  t = (1 + r b/sqrt(a^2 + b^2))/2   (photo rows)
+///   A single fisheye covers what its field of view holds; directions beyond it are completed
+///   by mirroring (Haeberli & Segal 1993): d is read as its reflection in the lens plane,
+///   (a, b, |c|), so a 180-degree photograph gives a full sphere.
+/// DUAL FISHEYE (two equidistant fisheye circles side by side in a 2N x N image, as 360 cameras
+///   record them): the left circle is the lens looking along +z, as above; the right circle the
+///   lens looking along -z, with (a, b, c) = (d.x, d.y, -d.z). Each lens has the same field of
+///   view (often 190-200 degrees, so the circles overlap the other hemisphere); a direction is
+///   read from the lens whose axis is nearer (c >= 0 of the front lens: the left circle).
+///
 /// TEXEL ANGLES (radians; trilinear's lod = log2(cone_angle / texel angle), see sampling.h):
 ///   lat-long 2 pi / W (a texel's height, = its width at the equator; see lat_long_map.h);
 ///   cube: the square root of the texel's solid angle, (2/N) / (1 + sc^2 + tc^2)^(3/4) with
@@ -196,6 +220,57 @@ inline TVec3<T> spheremap_dir(const TVec2<T>& st) {
   if (rho2 >= T(1)) return {T(0), T(0), T(-1)};
   const T nz = std::sqrt(T(1) - rho2);
   return {T(2) * x * nz, T(2) * y * nz, T(1) - T(2) * rho2};
+}
+
+// ---- angular map (light probe) ----
+
+/// (s, t) of direction d in the angular map (photo convention: t = 1 at the top). -z, the rim,
+/// returns (1, 0.5).
+template <typename T>
+inline TVec2<T> angular_st(const TVec3<T>& d_in) {
+  const TVec3<T> d = glm::normalize(d_in);
+  const T rho = std::sqrt(d.x * d.x + d.y * d.y);
+  if (!(rho > T(0))) return d.z >= T(0) ? TVec2<T>(T(0.5), T(0.5)) : TVec2<T>(T(1), T(0.5));
+  // atan2 instead of acos(d.z): accurate near the centre, where acos loses half its digits.
+  const T r = std::atan2(rho, d.z) / (kPiT<T> * rho);
+  return {(d.x * r + T(1)) * T(0.5), (d.y * r + T(1)) * T(0.5)};
+}
+
+/// Unit direction of (s, t) in the angular map; points outside the unit disk read the rim (-z).
+template <typename T>
+inline TVec3<T> angular_dir(const TVec2<T>& st) {
+  const T x = T(2) * st.x - T(1), y = T(2) * st.y - T(1);
+  const T rho = std::sqrt(x * x + y * y);
+  if (rho >= T(1)) return {T(0), T(0), T(-1)};
+  if (!(rho > T(0))) return {T(0), T(0), T(1)};
+  const T phi = kPiT<T> * rho;
+  const T k = std::sin(phi) / rho;
+  return {x * k, y * k, std::cos(phi)};
+}
+
+// ---- equidistant fisheye ----
+
+/// (s, t) in the image of an equidistant fisheye lens of full field of view `fov` (radians)
+/// looking along +z (`front`) or -z, photo convention. Directions outside the field of view
+/// give r > 1 (outside the image circle); the caller decides what that means.
+template <typename T>
+inline TVec2<T> fisheye_st(const TVec3<T>& d, T fov, bool front = true) {
+  const T a = front ? -d.x : d.x, b = d.y, c = front ? d.z : -d.z;
+  const T rho = std::sqrt(a * a + b * b);
+  if (!(rho > T(0))) return c >= T(0) ? TVec2<T>(T(0.5), T(0.5)) : TVec2<T>(T(0.5) + T(kPiT<T> / fov), T(0.5));
+  const T r = std::atan2(rho, c) / (T(0.5) * fov);
+  return {(T(1) + r * a / rho) * T(0.5), (T(1) + r * b / rho) * T(0.5)};
+}
+
+/// Unit direction of (s, t) in the fisheye image (any point: r > 1 gives angles beyond fov/2).
+template <typename T>
+inline TVec3<T> fisheye_dir(const TVec2<T>& st, T fov, bool front = true) {
+  const T x = T(2) * st.x - T(1), y = T(2) * st.y - T(1);
+  const T rho = std::sqrt(x * x + y * y);
+  const T theta = rho * T(0.5) * fov;
+  const T k = rho > T(0) ? std::sin(theta) / rho : T(0.5) * fov;
+  const T a = x * k, b = y * k, c = std::cos(theta);
+  return front ? TVec3<T>(-a, b, c) : TVec3<T>(a, b, -c);
 }
 
 }  // namespace envmap
