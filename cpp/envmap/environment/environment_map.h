@@ -28,6 +28,8 @@ const char* layout_name(Layout layout);
 /// Most channels a map holds (RGBA).
 constexpr int kMaxMapChannels = 4;
 
+class LatLongMap;
+
 class EnvironmentMap {
  public:
   virtual ~EnvironmentMap() = default;
@@ -39,11 +41,12 @@ class EnvironmentMap {
   /// of the cone of directions the lookup stands for (0 = the finest level), as
   /// lod = log2(cone_angle / texel angle at the looked-up texel) (texel angles: mapping.h).
   /// Nearest and Bilinear ignore it and read level 0.
-  virtual Color sample(const Vec3& dir, Filter filter, float cone_angle = 0.0f) const;
+  /// Not virtual: every map answers through sample_cone_into().
+  Color sample(const Vec3& dir, Filter filter, float cone_angle = 0.0f) const;
   /// As sample(), with an explicit mip level (fractional levels blend two levels; clamped to
   /// [0, mip_levels() - 1]). Nearest and Bilinear read the nearest / bilinear texels of
   /// level round-down(lod).
-  virtual Color sample_lod(const Vec3& dir, Filter filter, float lod) const;
+  Color sample_lod(const Vec3& dir, Filter filter, float lod) const;
   /// Number of mip levels (1 + floor(log2(max size))).
   virtual int mip_levels() const = 0;
 
@@ -56,6 +59,10 @@ class EnvironmentMap {
   /// value (lat-long 2 pi/W, cube 2/N at a face centre, sphere 4/S).
   virtual float texel_angle_at(const Vec3& dir) const = 0;
   virtual float texel_angle() const = 0;
+
+  /// This map as a LatLongMap, or null: lets a hot loop reach LatLongMap::sample_level0_rgb()
+  /// (inline, no dispatch) without RTTI. Only LatLongMap overrides it.
+  virtual const LatLongMap* as_lat_long() const { return nullptr; }
 };
 
 /// A uniform environment of radiance `radiance` in every direction and at every mip level

@@ -48,6 +48,7 @@ class LatLongMap final : public EnvironmentMap {
   /// filtering along parallels, which conversions make up by supersampling (convert.h).
   float texel_angle_at(const Vec3&) const override { return texel_angle(); }
   float texel_angle() const override { return 2.0f * kPi / float(m_image.width()); }
+  const LatLongMap* as_lat_long() const override { return this; }
 
  private:
   template <int C>

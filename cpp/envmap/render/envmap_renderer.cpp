@@ -1,14 +1,8 @@
 #include "envmap/render/envmap_renderer.h"
 
-#include <algorithm>
-#include <cmath>
-#include <variant>
-
-#include "envmap/core/transform.h"
-#include "envmap/material/optics.h"
 #include "envmap/material/lighting.h"
+#include "envmap/material/shading.h"
 #include "envmap/scene/surface.h"
-#include "envmap/material/texturing.h"
 
 namespace envmap {
 
@@ -18,7 +12,7 @@ EnvmapRenderer::EnvmapRenderer(const Scene& scene, const Camera& camera, const R
       m_options(options),
       m_accel(scene.embree_scene(false)),
       m_environment(*scene.environment()),
-      m_latlong(dynamic_cast<const LatLongMap*>(&m_environment)),
+      m_latlong(m_environment.as_lat_long()),
       m_eye_from_world(camera.eye_from_world()),
       m_spread(camera.pixel_spread_angle()) {}
 
@@ -43,58 +37,39 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
     return out;
   }
   const SceneObject& object = m_scene.objects()[hit->geometry_id];
-  const auto* phong_material = std::get_if<Phong>(&object.material);
-  const bool object_space = phong_material && phong_material->texture && phong_material->texgen == TexGen::None;
   // Only trilinear lookups read the cone angle (environment_map.h), so only they need curvature.
   const bool need_curvature = m_options.filter == Filter::Trilinear;
-  const SurfacePoint sp = surface_point(object, ray, *hit, true, object_space, need_curvature);
+  const SurfacePoint sp =
+      surface_point(object, ray, *hit, true, uses_surface_mapping(object.material), need_curvature);
   out.depth = hit->t;
   out.position = sp.position;
   out.normal = sp.normal;
   out.object_id = float(object.id);
-  const float width = m_spread * hit->t;  // cone width at the hit
-  const Vec3 n = sp.normal;
 
-  if (const auto* mirror = std::get_if<Mirror>(&object.material)) {
-    out.direction = reflect(d, n);
-    out.color = mirror->tint * lookup(sp.position, out.direction, m_spread + 2.0f * sp.curvature * width);
-  } else if (const auto* glass = std::get_if<Glass>(&object.material)) {
-    // Entering from outside: eta = 1 / ior; a ray that hits a back face is leaving the glass.
-    const float n1 = sp.front_face ? 1.0f : glass->ior, n2 = sp.front_face ? glass->ior : 1.0f;
-    const float cos_i = std::clamp(-glm::dot(n, d), 0.0f, 1.0f);
-    const Vec3 reflected = reflect(d, n);
-    const Refraction<float> refracted = refract(d, n, n1 / n2);
-    const float f = refracted.tir ? 1.0f : fresnel(cos_i, n1, n2);
-    out.color = f * lookup(sp.position, reflected, m_spread + 2.0f * sp.curvature * width);
-    if (!refracted.tir) {
-      const float spread = m_spread + std::abs(1.0f - n1 / n2) * sp.curvature * width;
-      out.color += (1.0f - f) * glass->tint * lookup(sp.position, refracted.direction, spread);
-    }
-    out.direction = refracted.tir ? reflected : refracted.direction;
-  } else if (const auto* phong = std::get_if<Phong>(&object.material)) {
-    const Color lit = fixed_function_lighting({phong->color, phong->specular, phong->shininess}, m_scene.light(),
-                                              m_scene.light().position, sp.position, n, -d);
-    out.color = lit;
-    if (phong->texgen == TexGen::Reflection) {
-      out.direction = reflect(d, n);
-      const Color env = lookup(sp.position, out.direction, m_spread + 2.0f * sp.curvature * width);
-      out.color = apply_tex_env(phong->texenv, lit, Vec4(env, 1.0f), phong->blend_color);
-    } else if (phong->texture) {
-      const bool sphere = phong->texgen == TexGen::Sphere;
-      if (sphere) {
-        const Mat3 rotation(m_eye_from_world);
-        out.uv = sphere_map_texgen(transform_point(m_eye_from_world, sp.position), rotation * n);
-      } else {
-        out.uv = surface_uv(object, phong->mapping, sp.object_position, sp.object_normal, sp.mesh_uv);
-      }
-      const Vec4 texture = sample_texture(*phong->texture, out.uv, !sphere);
-      out.color = apply_tex_env(phong->texenv, lit, texture, phong->blend_color);
-    }
-  } else if (const auto* diffuse = std::get_if<Diffuse>(&object.material)) {
-    out.color = fixed_function_lighting({diffuse->color, Color(0.0f), 0.0f}, m_scene.light(), m_scene.light().position,
-                                        sp.position, n, -d);
-  } else if (const auto* emissive = std::get_if<Emissive>(&object.material)) {
-    out.color = emissive->color;
+  const RayCone cone{m_spread * hit->t, m_spread};  // the primary cone at the hit
+  const Interaction in = interact(object.material, sp.frame(), d, cone, GlassTint::EveryInterface);
+  out.direction = in.direction;
+  // One interface, no occlusion: every lobe reads the map (or probe) from the hit point.
+  out.color = in.emission;
+  for (int k = 0; k < in.lobe_count; ++k) {
+    const Lobe& lobe = in.lobes[k];
+    out.color += lobe.weight() * lookup(sp.position, lobe.direction, lobe.spread);
+  }
+  if (!in.lit) return out;
+  const Light& light = m_scene.light();
+  const Color lit = fixed_function_lighting(in.surface, light, light.position, sp.position, sp.normal, -d);
+  const TextureStage& stage = in.texture;
+  switch (stage.source) {
+    case TextureStage::Source::None:
+      out.color = lit;
+      break;
+    case TextureStage::Source::Environment:
+      out.color = texture_stage(stage, lit, Vec4(lookup(sp.position, stage.direction, stage.spread), 1.0f));
+      break;
+    case TextureStage::Source::Image:
+      out.uv = texture_coordinates(object, stage, sp, m_eye_from_world);
+      out.color = texture_stage(stage, lit, sample_stage(stage, out.uv));
+      break;
   }
   return out;
 }

@@ -4,14 +4,10 @@
 /// inter-reflection and no second interface; Phong, Diffuse and Emissive surfaces are shaded
 /// directly (per pixel) with the scene's light. Misses show the environment (background).
 ///
-/// Ray cones (Akenine-Möller et al. 2019, "Texture level of detail strategies for real-time ray
-/// tracing"): a primary ray stands for a cone of spread angle a = Camera::pixel_spread_angle();
-/// at distance t its width is w = a t. Reflection off a surface of curvature k widens the cone's
-/// spread to a + 2 k w (the normal turns by k w across the footprint, the reflection by twice
-/// that); refraction into a medium with eta = n1/n2 widens it to a + |1 - eta| k w (the
-/// small-angle deviation at normal incidence). That spread is the cone_angle of the Trilinear
-/// lookup (Nearest and Bilinear ignore it), so a curved mirror reads a coarser level instead of
-/// aliasing.
+/// Lookups along reflected / refracted lobes use the ray-cone spread of material/shading.h
+/// (reflected_spread, refracted_spread) as the Trilinear cone angle, so a curved mirror reads a
+/// coarser level instead of aliasing. Glass tints its transmitted lobe at every hit
+/// (GlassTint::EveryInterface: the one interface stands for the whole passage).
 
 #include <optional>
 
@@ -44,7 +40,7 @@ class EnvmapRenderer {
   const RenderOptions& m_options;
   const EmbreeScene& m_accel;
   const EnvironmentMap& m_environment;
-  const LatLongMap* m_latlong;  ///< m_environment when it is a lat-long map (its inline fast path)
+  const LatLongMap* m_latlong;  ///< m_environment.as_lat_long(): the inline lat-long fast path, or null
   Mat4 m_eye_from_world;
   float m_spread;
 };

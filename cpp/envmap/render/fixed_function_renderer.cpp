@@ -1,14 +1,11 @@
 #include "envmap/render/fixed_function_renderer.h"
 
-#include <algorithm>
-#include <cmath>
-#include <variant>
-
 #include "envmap/core/transform.h"
-#include "envmap/material/optics.h"
 #include "envmap/material/lighting.h"
-#include "envmap/scene/surface.h"
+#include "envmap/material/optics.h"
+#include "envmap/material/shading.h"
 #include "envmap/material/texturing.h"
+#include "envmap/scene/surface.h"
 
 namespace envmap {
 namespace {
@@ -68,70 +65,67 @@ ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hi
     vertex[k].eye_normal = rotation * mesh.normals[tri[k]];
     vertex[k].to_point = glm::normalize(vertex[k].eye_position);
   }
-  auto reflection_world = [&](Vec3 r[3]) {
+  // The shading core per vertex, in eye space: one-sided (no flip), entering (eta = 1 / ior),
+  // no curvature (the fixed-function pipeline knows none) and so no cone growth.
+  Interaction in[3];
+  for (int k = 0; k < 3; ++k)
+    in[k] = interact(object.material, ShadingFrame{vertex[k].eye_normal, true, 0.0f}, vertex[k].to_point, RayCone{});
+  const Interaction& first = in[0];  // what does not vary over the triangle
+  // The interpolated world-space direction of lobe `lobe` (zero at a vertex that lacks it).
+  auto lobe_direction = [&](int lobe) {
+    Vec3 v[3];
     for (int k = 0; k < 3; ++k)
-      r[k] = m_world_from_eye_rotation * reflect(vertex[k].to_point, vertex[k].eye_normal);
+      v[k] = lobe < in[k].lobe_count ? m_world_from_eye_rotation * in[k].lobes[lobe].direction : Vec3(0.0f);
+    return interpolate(v, w);
   };
-  auto lighting = [&](const LitSurface& surface) {
-    Color lit[3];
-    for (int k = 0; k < 3; ++k) {
-      lit[k] = clamp01(fixed_function_lighting(surface, m_scene.light(), m_light_eye, vertex[k].eye_position,
-                                               vertex[k].eye_normal, Vec3(0.0f, 0.0f, 1.0f)));
-    }
-    return interpolate(lit, w);
-  };
+  auto sample = [&](const Vec3& direction) { return m_environment.sample(direction, m_options.filter, m_spread); };
+  const Vec3 mirrored = reflect(d, sp.normal);  // where interpolated directions cancel out
 
-  if (const auto* mirror = std::get_if<Mirror>(&object.material)) {
+  if (first.lobe_count > 0) {  // Mirror, Glass: lobes[0] reflects; Glass's lobes[1] transmits
+    const Vec3 reflected = lookup_direction(lobe_direction(0), mirrored);
+    const bool transmits = first.lobe_count == 2 || first.tir;  // glass (TIR may vary per vertex)
+    if (!transmits) {  // a mirror: its tinted reflection
+      out.direction = reflected;
+      out.color = first.lobes[0].weight() * sample(out.direction);
+    } else {  // glass: Fresnel interpolated per vertex, F env(r) + (1 - F) tint env(t)
+      float f[3];
+      for (int k = 0; k < 3; ++k) f[k] = in[k].lobes[0].fresnel;
+      const float fr = interpolate(f, w);
+      out.direction = lookup_direction(lobe_direction(1), reflected);
+      out.color = fr * sample(reflected) + (1.0f - fr) * first.transmission_tint * sample(out.direction);
+    }
+    return out;
+  }
+  if (!first.lit) {
+    out.color = first.emission;
+    return out;
+  }
+  Color lit[3];
+  for (int k = 0; k < 3; ++k) {
+    lit[k] = clamp01(fixed_function_lighting(first.surface, m_scene.light(), m_light_eye, vertex[k].eye_position,
+                                             vertex[k].eye_normal, Vec3(0.0f, 0.0f, 1.0f)));
+  }
+  const Color lit_color = interpolate(lit, w);
+  const TextureStage& stage = first.texture;
+  out.color = lit_color;
+  if (stage.source == TextureStage::Source::Environment) {
     Vec3 r[3];
-    reflection_world(r);
-    out.direction = lookup_direction(interpolate(r, w), reflect(d, sp.normal));
-    out.color = mirror->tint * m_environment.sample(out.direction, m_options.filter, m_spread);
-  } else if (const auto* glass = std::get_if<Glass>(&object.material)) {
-    Vec3 r[3], t[3];
-    float f[3];
-    reflection_world(r);
+    for (int k = 0; k < 3; ++k) r[k] = m_world_from_eye_rotation * in[k].texture.direction;
+    out.direction = lookup_direction(interpolate(r, w), mirrored);
+    out.color = texture_stage(stage, lit_color, Vec4(sample(out.direction), 1.0f));
+  } else if (stage.source == TextureStage::Source::Image) {
+    Vec2 st[3];
     for (int k = 0; k < 3; ++k) {
-      const Vec3& n = vertex[k].eye_normal;
-      const Vec3& u = vertex[k].to_point;
-      const float cos_i = std::clamp(-glm::dot(n, u), 0.0f, 1.0f);
-      const Refraction<float> refracted = refract(u, n, 1.0f / glass->ior);
-      t[k] = m_world_from_eye_rotation * refracted.direction;
-      f[k] = refracted.tir ? 1.0f : fresnel(cos_i, 1.0f, glass->ior);
-    }
-    const float fr = interpolate(f, w);
-    const Vec3 reflected = lookup_direction(interpolate(r, w), reflect(d, sp.normal));
-    out.direction = lookup_direction(interpolate(t, w), reflected);
-    out.color = fr * m_environment.sample(reflected, m_options.filter, m_spread) +
-                (1.0f - fr) * glass->tint * m_environment.sample(out.direction, m_options.filter, m_spread);
-  } else if (const auto* phong = std::get_if<Phong>(&object.material)) {
-    const Color lit = lighting({phong->color, phong->specular, phong->shininess});
-    out.color = lit;
-    if (phong->texgen == TexGen::Reflection) {
-      Vec3 r[3];
-      reflection_world(r);
-      out.direction = lookup_direction(interpolate(r, w), reflect(d, sp.normal));
-      const Color env = m_environment.sample(out.direction, m_options.filter, m_spread);
-      out.color = apply_tex_env(phong->texenv, lit, Vec4(env, 1.0f), phong->blend_color);
-    } else if (phong->texture) {
-      const bool sphere = phong->texgen == TexGen::Sphere;
-      Vec2 st[3];
-      for (int k = 0; k < 3; ++k) {
-        if (sphere) {
-          st[k] = sphere_map_texgen(vertex[k].eye_position, vertex[k].eye_normal);
-        } else {
-          const Vec3 p = transform_point(object.object_from_world, mesh.positions[tri[k]]);
-          const Vec3 n = glm::transpose(Mat3(object.world_from_object)) * mesh.normals[tri[k]];
-          st[k] = surface_uv(object, phong->mapping, p, n, mesh.uvs.empty() ? Vec2(0.0f) : mesh.uvs[tri[k]]);
-        }
+      if (stage.sphere_map) {
+        st[k] = sphere_map_texgen(vertex[k].eye_position, vertex[k].eye_normal);
+      } else {
+        const Vec3 p = transform_point(object.object_from_world, mesh.positions[tri[k]]);
+        const Vec3 n = glm::transpose(Mat3(object.world_from_object)) * mesh.normals[tri[k]];
+        st[k] = surface_uv(object, stage.mapping, p, n, mesh.uvs.empty() ? Vec2(0.0f) : mesh.uvs[tri[k]]);
       }
-      out.uv = interpolate(st, w);
-      const Vec4 texture = sample_texture(*phong->texture, out.uv, !sphere);
-      out.color = apply_tex_env(phong->texenv, lit, texture, phong->blend_color);
     }
-  } else if (const auto* diffuse = std::get_if<Diffuse>(&object.material)) {
-    out.color = lighting({diffuse->color, Color(0.0f), 0.0f});
-  } else if (const auto* emissive = std::get_if<Emissive>(&object.material)) {
-    out.color = emissive->color;
+    out.uv = interpolate(st, w);
+    out.color = texture_stage(stage, lit_color, sample_stage(stage, out.uv));
   }
   return out;
 }

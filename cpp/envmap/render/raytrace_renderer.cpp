@@ -2,15 +2,12 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <limits>
 #include <variant>
 
-#include "envmap/core/transform.h"
-#include "envmap/material/optics.h"
 #include "envmap/material/lighting.h"
+#include "envmap/material/shading.h"
 #include "envmap/scene/surface.h"
-#include "envmap/material/texturing.h"
 
 namespace envmap {
 namespace {
@@ -173,101 +170,74 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
 
     const SurfacePoint sp = surface_point(object, f.ray, *hit, true);
     const Vec3& n = sp.normal;
-    const float width = f.width + f.spread * hit->t;
+    const RayCone cone{f.width + f.spread * hit->t, f.spread};  // the cone at the hit
     const Vec3 facing_ng =
         glm::dot(hit->geometric_normal, d) < 0.0f ? hit->geometric_normal : -hit->geometric_normal;
     const float offset = ray_offset(sp.position, f.ray, hit->t);
+    const Interaction in = interact(object.material, sp.frame(), d, cone, GlassTint::Entering);
     if (f.depth == 0 && primary) {
       primary->depth = hit->t;
       primary->position = sp.position;
       primary->normal = n;
       primary->object_id = float(id);
+      primary->direction = in.direction;
     }
-    auto child = [&](const Vec3& direction, const Color& child_weight, float spread, bool same_side) {
-      Frame c;
-      c.ray.origin = sp.position + (same_side ? offset : -offset) * facing_ng;
-      c.ray.direction = direction;
-      c.weight = child_weight;
-      c.width = width;
-      c.spread = spread;
-      c.inside = f.inside;
-      c.from = id;
-      c.depth = f.depth + 1;
-      c.dominant = f.dominant;
-      return c;
-    };
+    // TIR leaving the glass the ray travels in: the second interface totally reflects.
+    if (event == Label::Refraction && in.tir) event = Label::Tir;
+    if (event != Label::Agree) classifier.event(event, f.dominant);
 
-    if (const auto* mirror = std::get_if<Mirror>(&object.material)) {
-      const Vec3 r = reflect(d, n);
-      if (f.depth == 0 && primary) primary->direction = r;
-      if (event != Label::Agree) classifier.event(event, f.dominant);
-      push(child(r, weight * mirror->tint, f.spread + 2.0f * sp.curvature * width, true));
-    } else if (const auto* glass = std::get_if<Glass>(&object.material)) {
-      const float n1 = sp.front_face ? 1.0f : glass->ior, n2 = sp.front_face ? glass->ior : 1.0f;
-      const float cos_i = std::clamp(-glm::dot(n, d), 0.0f, 1.0f);
-      const Vec3 r = reflect(d, n);
-      const Refraction<float> t = refract(d, n, n1 / n2);
-      if (f.depth == 0 && primary) primary->direction = t.tir ? r : t.direction;
-      // TIR leaving the glass the ray travels in: the second interface totally reflects.
-      if (event == Label::Refraction && t.tir) event = Label::Tir;
-      if (event != Label::Agree) classifier.event(event, f.dominant);
-      const float fr = t.tir ? 1.0f : fresnel(cos_i, n1, n2);
-      Frame reflected = child(r, weight * fr, f.spread + 2.0f * sp.curvature * width, true);
-      if (t.tir) {
-        push(reflected);
-      } else {
-        Frame transmitted =
-            child(t.direction, weight * (1.0f - fr) * (sp.front_face ? glass->tint : Color(1.0f)),
-                  f.spread + std::abs(1.0f - n1 / n2) * sp.curvature * width, false);
-        transmitted.inside = sp.front_face ? id : kOutside;
-        const bool reflected_dominant = max_component(reflected.weight) >= max_component(transmitted.weight);
-        reflected.dominant = f.dominant && reflected_dominant;
-        transmitted.dominant = f.dominant && !reflected_dominant;
-        push(transmitted);
-        push(reflected);
+    if (in.lobe_count > 0) {  // specular: the path goes on along every lobe
+      std::array<Frame, 2> children;
+      int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance
+      for (int k = 0; k < in.lobe_count; ++k) {
+        const Lobe& lobe = in.lobes[k];
+        const bool reflects = lobe.kind == LobeKind::Reflection;
+        Frame& c = children[k];
+        c.ray.origin = sp.position + (reflects ? offset : -offset) * facing_ng;
+        c.ray.direction = lobe.direction;
+        c.weight = weight * lobe.fresnel * lobe.tint;
+        c.width = cone.width;
+        c.spread = lobe.spread;
+        // Transmission through a front face enters this object; through a back face, leaves it.
+        c.inside = reflects ? f.inside : sp.front_face ? id : kOutside;
+        c.from = id;
+        c.depth = f.depth + 1;
+        if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
       }
-    } else {
-      if (event != Label::Agree) classifier.event(event, f.dominant);
-      Color c(0.0f);
-      if (const auto* emissive = std::get_if<Emissive>(&object.material)) {
-        c = emissive->color;
-      } else {
-        const auto* phong = std::get_if<Phong>(&object.material);
-        const auto* diffuse = std::get_if<Diffuse>(&object.material);
-        const LitSurface surface = phong ? LitSurface{phong->color, phong->specular, phong->shininess}
-                                         : LitSurface{diffuse->color, Color(0.0f), 0.0f};
-        const Light& light = m_scene.light();
-        // The shadow ray: only where the light is in front of the surface (else only ambient anyway).
-        const Vec3 to_light = light.position - sp.position;
-        const float distance = glm::length(to_light);
-        bool lit = distance > 0.0f && glm::dot(n, to_light) > 0.0f;
-        if (lit) {
-          Ray shadow;
-          shadow.origin = sp.position + offset * facing_ng;
-          shadow.direction = to_light / distance;
-          shadow.t_max = distance - offset;
-          lit = !m_accel->occluded(shadow);
-        }
-        c = lit ? fixed_function_lighting(surface, light, light.position, sp.position, n, -d)
-                : surface.ambient_diffuse * light.ambient;
-        if (phong && phong->texgen == TexGen::Reflection) {
-          const Vec3 r = reflect(d, n);
-          if (f.depth == 0 && primary) primary->direction = r;
-          const Color env = environment(r, f.spread + 2.0f * sp.curvature * width);
-          c = apply_tex_env(phong->texenv, c, Vec4(env, 1.0f), phong->blend_color);
-        } else if (phong && phong->texture) {
-          const bool sphere = phong->texgen == TexGen::Sphere;
-          const Vec2 uv =
-              sphere ? sphere_map_texgen(transform_point(m_eye_from_world, sp.position),
-                                         Mat3(m_eye_from_world) * n)
-                     : surface_uv(object, phong->mapping, sp.object_position, sp.object_normal, sp.mesh_uv);
-          if (f.depth == 0 && primary) primary->uv = uv;
-          c = apply_tex_env(phong->texenv, c, sample_texture(*phong->texture, uv, !sphere),
-                            phong->blend_color);
-        }
+      // Pushed last first, so lobes[0] (the reflection) is traced first.
+      for (int k = in.lobe_count - 1; k >= 0; --k) {
+        children[k].dominant = f.dominant && k == dominant;
+        push(children[k]);
       }
-      out.color += weight * c;
+      continue;
     }
+    Color c = in.emission;
+    if (in.lit) {
+      const Light& light = m_scene.light();
+      // The shadow ray: only where the light is in front of the surface (else only ambient anyway).
+      const Vec3 to_light = light.position - sp.position;
+      const float distance = glm::length(to_light);
+      bool lit = distance > 0.0f && glm::dot(n, to_light) > 0.0f;
+      if (lit) {
+        Ray shadow;
+        shadow.origin = sp.position + offset * facing_ng;
+        shadow.direction = to_light / distance;
+        shadow.t_max = distance - offset;
+        lit = !m_accel->occluded(shadow);
+      }
+      c = lit ? fixed_function_lighting(in.surface, light, light.position, sp.position, n, -d)
+              : in.surface.ambient_diffuse * light.ambient;
+      const TextureStage& stage = in.texture;
+      if (stage.source == TextureStage::Source::Environment) {
+        // A texture lookup (GL_REFLECTION_MAP), not a ray: the map, unoccluded.
+        c = texture_stage(stage, c, Vec4(environment(stage.direction, stage.spread), 1.0f));
+      } else if (stage.source == TextureStage::Source::Image) {
+        const Vec2 uv = texture_coordinates(object, stage, sp, m_eye_from_world);
+        if (f.depth == 0 && primary) primary->uv = uv;
+        c = texture_stage(stage, c, sample_stage(stage, uv));
+      }
+    }
+    out.color += weight * c;
   }
   out.label = classifier.result;
   if (!classify) out.label.flags = 0;

@@ -27,8 +27,10 @@
 ///
 /// Sampling and filtering are the envmap mode's: the same primary rays (render.cpp's tile loop
 /// with Camera::sample_offset) and every map lookup through options.filter with the ray-cone
-/// spread of envmap_renderer.h, carried along each branch (reflection adds 2 k w, refraction
-/// |1 - eta| k w at each interface), so a comparison measures the approximation, not aliasing.
+/// spread of material/shading.h (reflected_spread, refracted_spread), carried along each branch
+/// (reflection adds 2 k w, refraction |1 - eta| k w at each interface), so a comparison
+/// measures the approximation, not aliasing. The lobes at each hit are material/shading.h's
+/// interact() with GlassTint::Entering.
 ///
 /// Self-intersection: a secondary ray starts at the hit point moved along the geometric normal
 /// (to the side the ray leaves into) by kRayOffset * max(|p|_inf, |o|_inf, t): |p|_inf the hit

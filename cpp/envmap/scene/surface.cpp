@@ -5,6 +5,7 @@
 
 #include "envmap/core/transform.h"
 #include "envmap/material/texture_mapping.h"
+#include "envmap/material/texturing.h"
 
 namespace envmap {
 namespace {
@@ -86,6 +87,13 @@ Vec2 surface_uv(const SceneObject& object, SurfaceMapping mapping, const Vec3& o
       return cubic_uv(object_position, object_normal, CubicMapping{object.object_lower, object.object_upper});
   }
   return mesh_uv;
+}
+
+Vec2 texture_coordinates(const SceneObject& object, const TextureStage& stage, const SurfacePoint& sp,
+                         const Mat4& eye_from_world) {
+  if (stage.sphere_map)
+    return sphere_map_texgen(transform_point(eye_from_world, sp.position), Mat3(eye_from_world) * sp.normal);
+  return surface_uv(object, stage.mapping, sp.object_position, sp.object_normal, sp.mesh_uv);
 }
 
 }  // namespace envmap

@@ -5,6 +5,7 @@
 #include "envmap/geometry/hit.h"
 #include "envmap/geometry/ray.h"
 #include "envmap/material/material.h"
+#include "envmap/material/shading.h"
 #include "envmap/scene/scene.h"
 
 namespace envmap {
@@ -17,6 +18,9 @@ struct SurfacePoint {
   Vec3 object_position{0.0f};  ///< object space
   Vec3 object_normal{0.0f};    ///< object space, unit, outward (not turned)
   Vec2 mesh_uv{0.0f};          ///< interpolated mesh uvs (the uv-sphere parametrisation for spheres)
+
+  /// What the shading core (material/shading.h) needs of the point.
+  ShadingFrame frame() const { return {normal, front_face, curvature}; }
 };
 
 /// The hit's surface point. Spheres (when `exact_sphere`) use the exact normal at the hit point;
@@ -31,5 +35,12 @@ SurfacePoint surface_point(const SceneObject& object, const Ray& ray, const Hit&
 /// `mesh_uv` is used for SurfaceMapping::UV.
 Vec2 surface_uv(const SceneObject& object, SurfaceMapping mapping, const Vec3& object_position,
                 const Vec3& object_normal, const Vec2& mesh_uv);
+
+/// Where a Phong texture stage of Source::Image reads its image at `sp` (the envmap and raytrace
+/// modes, per pixel): for a sphere map, sphere_map_texgen() of the eye-space point and normal
+/// (eye space = `eye_from_world`, a rigid view transform); otherwise surface_uv() of the stage's
+/// mapping (needs `sp`'s object-space fields).
+Vec2 texture_coordinates(const SceneObject& object, const TextureStage& stage, const SurfacePoint& sp,
+                         const Mat4& eye_from_world);
 
 }  // namespace envmap

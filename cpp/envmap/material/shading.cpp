@@ -1,0 +1,96 @@
+#include "envmap/material/shading.h"
+
+#include <algorithm>
+#include <variant>
+
+#include "envmap/material/optics.h"
+#include "envmap/material/texturing.h"
+
+namespace envmap {
+namespace {
+
+Lobe reflection_lobe(const Vec3& direction, float fresnel, const Color& tint, float spread) {
+  return {direction, fresnel, tint, spread, LobeKind::Reflection};
+}
+
+void mirror(const Mirror& m, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
+  out.direction = reflect(d, frame.normal);
+  out.lobes[0] = reflection_lobe(out.direction, 1.0f, m.tint, reflected_spread(cone, frame.curvature));
+  out.lobe_count = 1;
+}
+
+void glass(const Glass& g, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, GlassTint glass_tint,
+           Interaction& out) {
+  // Entering from outside: eta = 1 / ior; a ray that hits a back face is leaving the glass.
+  const float n1 = frame.front_face ? 1.0f : g.ior, n2 = frame.front_face ? g.ior : 1.0f;
+  const float eta = n1 / n2;
+  const Vec3& n = frame.normal;
+  const float cos_i = std::clamp(-glm::dot(n, d), 0.0f, 1.0f);
+  const Vec3 reflected = reflect(d, n);
+  const Refraction<float> refracted = refract(d, n, eta);
+  const float f = refracted.tir ? 1.0f : fresnel(cos_i, n1, n2);
+  out.tir = refracted.tir;
+  out.transmission_tint = glass_tint == GlassTint::Entering && !frame.front_face ? Color(1.0f) : g.tint;
+  out.lobes[0] = reflection_lobe(reflected, f, Color(1.0f), reflected_spread(cone, frame.curvature));
+  out.lobe_count = 1;
+  out.direction = reflected;
+  if (refracted.tir) return;
+  out.lobes[1] = {refracted.direction, 1.0f - f, out.transmission_tint, refracted_spread(cone, eta, frame.curvature),
+                  LobeKind::Transmission};
+  out.lobe_count = 2;
+  out.direction = refracted.direction;
+}
+
+void phong(const Phong& p, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
+  out.lit = true;
+  out.surface = {p.color, p.specular, p.shininess};
+  TextureStage& stage = out.texture;
+  stage.texenv = p.texenv;
+  stage.blend_color = p.blend_color;
+  if (p.texgen == TexGen::Reflection) {  // a texture lookup in the environment, not a ray: no lobe
+    stage.source = TextureStage::Source::Environment;
+    stage.direction = reflect(d, frame.normal);
+    stage.spread = reflected_spread(cone, frame.curvature);
+    out.direction = stage.direction;
+  } else if (p.texture) {
+    stage.source = TextureStage::Source::Image;
+    stage.image = p.texture.get();
+    stage.sphere_map = p.texgen == TexGen::Sphere;
+    stage.mapping = p.mapping;
+    stage.repeat = !stage.sphere_map;
+  }
+}
+
+}  // namespace
+
+Interaction interact(const Material& material, const ShadingFrame& frame, const Vec3& incident, const RayCone& cone,
+                     GlassTint glass_tint) {
+  Interaction out;
+  if (const auto* m = std::get_if<Mirror>(&material)) {
+    mirror(*m, frame, incident, cone, out);
+  } else if (const auto* g = std::get_if<Glass>(&material)) {
+    glass(*g, frame, incident, cone, glass_tint, out);
+  } else if (const auto* p = std::get_if<Phong>(&material)) {
+    phong(*p, frame, incident, cone, out);
+  } else if (const auto* diffuse = std::get_if<Diffuse>(&material)) {
+    out.lit = true;
+    out.surface = {diffuse->color, Color(0.0f), 0.0f};
+  } else if (const auto* emissive = std::get_if<Emissive>(&material)) {
+    out.emission = emissive->color;
+  }
+  return out;
+}
+
+bool uses_surface_mapping(const Material& material) {
+  const auto* p = std::get_if<Phong>(&material);
+  return p && p->texture && p->texgen == TexGen::None;
+}
+
+Color texture_stage(const TextureStage& stage, const Color& lit, const Vec4& texel) {
+  if (stage.source == TextureStage::Source::None) return lit;
+  return apply_tex_env(stage.texenv, lit, texel, stage.blend_color);
+}
+
+Vec4 sample_stage(const TextureStage& stage, const Vec2& st) { return sample_texture(*stage.image, st, stage.repeat); }
+
+}  // namespace envmap

@@ -1,0 +1,137 @@
+#pragma once
+/// The one shading core: what a material does where a ray meets it, shared by the three
+/// renderers (envmap, raytrace, fixed-function). interact() turns (material, surface, incident
+/// direction, ray cone) into an Interaction: the specular lobes light arrives along, the
+/// emission, the fixed-function reflectances and the texture stage. The renderers differ only
+/// in what they do with it: the envmap mode looks every lobe up in the map (or probe), the ray
+/// tracer follows every lobe as a child ray (its path bookkeeping: media, dominance, labels,
+/// stays in render/), the fixed-function mode evaluates this per vertex in eye space and
+/// interpolates.
+///
+/// Adding a rough (GGX microfacet) lobe: give Lobe a roughness (alpha) and the Interaction a
+/// third lobe slot if needed; interact() fills it for the new material with the sampled or
+/// prefiltered direction (e.g. the dominant direction of the GGX lobe about reflect(d, n)), its
+/// weight (split-sum / Fresnel-times-DFG in envmap mode), and a spread widened by the roughness
+/// on top of reflected_spread(). The envmap mode then reads the map at that spread (a
+/// prefiltered lookup), the ray tracer sends a child ray: neither renderer needs a new
+/// per-material branch.
+///
+/// Conventions are optics.h's: `incident` points toward the surface, the frame's normal faces
+/// against it (dot <= 0; the fixed-function mode, one-sided like OpenGL, passes its
+/// unflipped vertex normals and so relies on reflect() not caring about the sign).
+/// Nothing here allocates; everything is safe to call from many threads.
+
+#include <array>
+#include <cmath>
+
+#include "envmap/core/types.h"
+#include "envmap/image/image.h"
+#include "envmap/material/lighting.h"
+#include "envmap/material/material.h"
+
+namespace envmap {
+
+/// The local surface a ray meets, as far as shading cares.
+struct ShadingFrame {
+  Vec3 normal{0.0f, 0.0f, 1.0f};  ///< unit shading normal, facing against the incident ray
+  bool front_face = true;         ///< the ray arrives from outside (decides n1/n2 for Glass)
+  float curvature = 0.0f;         ///< |dn/ds| at the point (0 = flat, or unknown)
+};
+
+/// A ray cone (Akenine-Möller et al. 2019, "Texture level of detail strategies for real-time
+/// ray tracing") at a surface: `width` its width there, `spread` its spread angle (radians).
+/// A primary ray of a camera stands for a cone of spread a = Camera::pixel_spread_angle(),
+/// width w = a t at distance t (plus the width it started with, for secondary rays).
+struct RayCone {
+  float width = 0.0f;
+  float spread = 0.0f;
+};
+
+/// The spread of the cone after a mirror reflection off a surface of curvature k:
+/// a + 2 k w (the normal turns by k w across the footprint, the reflection by twice that).
+/// It is the cone_angle of the Trilinear lookup (Nearest and Bilinear ignore it), so a curved
+/// mirror reads a coarser level instead of aliasing.
+inline float reflected_spread(const RayCone& cone, float curvature) {
+  return cone.spread + 2.0f * curvature * cone.width;
+}
+
+/// The spread after refraction with eta = n1 / n2 through a surface of curvature k:
+/// a + |1 - eta| k w (the small-angle deviation at normal incidence).
+inline float refracted_spread(const RayCone& cone, float eta, float curvature) {
+  return cone.spread + std::abs(1.0f - eta) * curvature * cone.width;
+}
+
+enum class LobeKind { Reflection, Transmission };
+
+/// One direction light arrives along, and what it is multiplied by. The weight is kept as
+/// its two factors so that each renderer multiplies in the order it always has (exact
+/// results): `fresnel` (F, 1 - F, or 1) and `tint` (a colour, 1 where untinted).
+struct Lobe {
+  Vec3 direction{0.0f};  ///< unit, leaving the surface
+  float fresnel = 1.0f;
+  Color tint{1.0f};
+  float spread = 0.0f;   ///< the cone spread of the lookup / child ray along `direction`
+  LobeKind kind = LobeKind::Reflection;
+
+  /// fresnel * tint: what the radiance along `direction` is multiplied by.
+  Color weight() const { return fresnel * tint; }
+};
+
+/// The texture stage of a Phong material (the OpenGL texture unit).
+struct TextureStage {
+  enum class Source {
+    None,         ///< untextured: the lit colour is the result
+    Environment,  ///< texgen Reflection: the environment read along `direction`
+    Image,        ///< `image` read at (s, t) from `texgen` (Sphere or None = `mapping`)
+  };
+  Source source = Source::None;
+  TexEnv texenv = TexEnv::Modulate;
+  Color blend_color{0.0f};
+  Vec3 direction{0.0f};        ///< Environment: the reflection vector
+  float spread = 0.0f;         ///< Environment: its cone spread
+  const Image* image = nullptr;  ///< Image: the material's texture (shared; outlives the scene)
+  bool sphere_map = false;     ///< Image: texgen Sphere (eye-space sphere map, clamped) vs `mapping`
+  SurfaceMapping mapping = SurfaceMapping::UV;  ///< Image, not sphere_map: the surface mapping
+  bool repeat = true;          ///< Image: GL_REPEAT (surface mappings) vs clamp-to-edge (sphere maps)
+};
+
+/// How Glass tints its transmitted lobe. The envmap mode models the whole passage through the
+/// glass at its one interface, so it tints at every hit (front or back face); the ray tracer
+/// follows both interfaces and tints once, when entering (tint = transmittance of a passage).
+enum class GlassTint { EveryInterface, Entering };
+
+/// Everything a renderer needs from a material at one point.
+struct Interaction {
+  std::array<Lobe, 2> lobes;  ///< lobes[0, lobe_count): Mirror 1, Glass 2 (1 under TIR), else 0
+  int lobe_count = 0;
+  bool tir = false;          ///< Glass: total internal reflection (the one lobe reflects, weight 1)
+  Vec3 direction{0.0f};      ///< the AOV direction: reflected (Mirror, Glass under TIR, Phong
+                             ///< texgen Reflection), refracted (Glass), else zero
+  Color transmission_tint{1.0f};  ///< Glass: the transmitted tint, also under TIR (fixed-function
+                                  ///< interpolates Fresnel weights across vertices that may disagree)
+  Color emission{0.0f};      ///< Emissive: its colour
+  bool lit = false;          ///< Phong / Diffuse: lit by the scene's light with `surface`
+  LitSurface surface;        ///< the lighting equation's reflectances (lighting.h)
+  TextureStage texture;      ///< Phong: applied to the lit colour by texture_stage()
+};
+
+/// The interaction of a ray travelling along `incident` (unit) with `material` at `frame`,
+/// its cone `cone` at the point. Glass: n1/n2 = 1/ior on a front face, ior/1 on a back face;
+/// lobes[0] the reflection (weight F, exact Fresnel), lobes[1] the transmission (1 - F, tinted
+/// per `glass_tint`); under TIR only lobes[0], weight 1.
+Interaction interact(const Material& material, const ShadingFrame& frame, const Vec3& incident,
+                     const RayCone& cone, GlassTint glass_tint = GlassTint::EveryInterface);
+
+/// Whether shading `material` reads a surface texture mapping (needs object-space data at the
+/// hit: Phong with a texture and texgen None).
+bool uses_surface_mapping(const Material& material);
+
+/// The texture environment of `stage` applied to the lit colour `lit` with texel `texel`
+/// (the environment radiance with alpha 1 for Source::Environment; sample_stage() for Image).
+/// Source::None returns `lit`.
+Color texture_stage(const TextureStage& stage, const Color& lit, const Vec4& texel);
+
+/// The stage's image (Source::Image) read at (s, t), bilinear, wrapping per `repeat`.
+Vec4 sample_stage(const TextureStage& stage, const Vec2& st);
+
+}  // namespace envmap
