@@ -4,6 +4,7 @@
 
 namespace envmap::bindings {
 void bind_core(pybind11::module_& m);
+void bind_names(pybind11::module_& m);
 void bind_image(pybind11::module_& m);
 void bind_material(pybind11::module_& m);
 void bind_environment(pybind11::module_& m);

@@ -6,6 +6,7 @@
 PYBIND11_MODULE(_core, m) {
   m.doc() = "envmap's C++ core. Use the `envmap` package, which wraps this module.";
   envmap::bindings::bind_core(m);
+  envmap::bindings::bind_names(m);
   envmap::bindings::bind_image(m);
   envmap::bindings::bind_material(m);
   envmap::bindings::bind_environment(m);

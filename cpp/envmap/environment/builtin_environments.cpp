@@ -108,15 +108,14 @@ Image axes_environment(int width) {
   });
 }
 
-const std::vector<std::string>& builtin_environment_names() {
-  static const std::vector<std::string> names{"sky", "axes"};
-  return names;
-}
-
 Image builtin_environment(const std::string& name, int width) {
-  if (name == "sky") return sky_environment(width);
-  if (name == "axes") return axes_environment(width);
-  throw InvalidArgument(concat("unknown built-in environment '", name, "' (expected 'sky' or 'axes')"));
+  switch (kBuiltinEnvironmentNames.parse(name)) {
+    case BuiltinEnvironment::Sky:
+      return sky_environment(width);
+    case BuiltinEnvironment::Axes:
+      return axes_environment(width);
+  }
+  return {};
 }
 
 }  // namespace envmap

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "envmap/core/name_table.h"
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
 
@@ -29,8 +30,9 @@ Image sky_environment(int width = 1024, const DVec3& sun_direction = DVec3(0.45,
 /// ±x and ±z (environments.axes). Throws InvalidArgument for a bad width.
 Image axes_environment(int width = 512);
 
-/// "sky" | "axes".
-const std::vector<std::string>& builtin_environment_names();
+enum class BuiltinEnvironment { Sky, Axes };
+inline constexpr NameTable<BuiltinEnvironment, 2> kBuiltinEnvironmentNames{
+    "built-in environment", {{{"sky", BuiltinEnvironment::Sky}, {"axes", BuiltinEnvironment::Axes}}}};
 /// The built-in called `name` at its default parameters; throws InvalidArgument listing the
 /// names for an unknown one.
 Image builtin_environment(const std::string& name, int width);

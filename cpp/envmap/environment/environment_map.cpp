@@ -7,35 +7,6 @@
 
 namespace envmap {
 
-Filter parse_filter(const std::string& name) {
-  if (name == "nearest") return Filter::Nearest;
-  if (name == "bilinear") return Filter::Bilinear;
-  if (name == "trilinear") return Filter::Trilinear;
-  throw InvalidArgument(concat("unknown filter '", name, "': expected one of nearest, bilinear, trilinear"));
-}
-
-const char* filter_name(Filter filter) {
-  switch (filter) {
-    case Filter::Nearest:
-      return "nearest";
-    case Filter::Bilinear:
-      return "bilinear";
-    default:
-      return "trilinear";
-  }
-}
-
-const char* layout_name(Layout layout) {
-  switch (layout) {
-    case Layout::LatLong:
-      return "latlong";
-    case Layout::Cube:
-      return "cube";
-    default:
-      return "sphere";
-  }
-}
-
 namespace {
 Color to_color(const float* v, int channels) { return channels >= 3 ? Color(v[0], v[1], v[2]) : Color(v[0]); }
 }  // namespace

@@ -11,19 +11,24 @@
 #include <memory>
 #include <string>
 
+#include "envmap/core/name_table.h"
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
 
 namespace envmap {
 
 enum class Filter { Nearest, Bilinear, Trilinear };
+inline constexpr NameTable<Filter, 3> kFilterNames{
+    "filter", {{{"nearest", Filter::Nearest}, {"bilinear", Filter::Bilinear}, {"trilinear", Filter::Trilinear}}}};
+/// The kinds of map (not file layouts: map_io.h's FileLayout).
 enum class Layout { LatLong, Cube, Sphere };
+inline constexpr NameTable<Layout, 3> kLayoutNames{
+    "map layout", {{{"latlong", Layout::LatLong}, {"cube", Layout::Cube}, {"sphere", Layout::Sphere}}}};
 
-/// Parses "nearest" | "bilinear" | "trilinear"; throws InvalidArgument listing them otherwise.
-Filter parse_filter(const std::string& name);
-const char* filter_name(Filter filter);
-/// "latlong" | "cube" | "sphere".
-const char* layout_name(Layout layout);
+/// kFilterNames.parse / .name, kLayoutNames.name (InvalidArgument in core/name_table.h's style).
+inline Filter parse_filter(const std::string& name) { return kFilterNames.parse(name); }
+inline const char* filter_name(Filter filter) { return kFilterNames.name(filter); }
+inline const char* layout_name(Layout layout) { return kLayoutNames.name(layout); }
 
 /// Most channels a map holds (RGBA).
 constexpr int kMaxMapChannels = 4;

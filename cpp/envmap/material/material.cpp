@@ -3,20 +3,9 @@
 #include <cmath>
 
 #include "envmap/core/error.h"
-#include "envmap/core/enum_names.h"
 
 namespace envmap {
 namespace {
-
-constexpr detail::NameTable<Role, 2> kRoles = {{"object", Role::Object}, {"environment", Role::Environment}};
-constexpr detail::NameTable<SurfaceMapping, 4> kMappings = {{"uv", SurfaceMapping::UV},
-                                                            {"cylindrical", SurfaceMapping::Cylindrical},
-                                                            {"spherical", SurfaceMapping::Spherical},
-                                                            {"cubic", SurfaceMapping::Cubic}};
-constexpr detail::NameTable<TexEnv, 3> kTexEnvs = {
-    {"modulate", TexEnv::Modulate}, {"decal", TexEnv::Decal}, {"blend", TexEnv::Blend}};
-constexpr detail::NameTable<TexGen, 3> kTexGens = {
-    {"none", TexGen::None}, {"sphere", TexGen::Sphere}, {"reflection", TexGen::Reflection}};
 
 void check_color(const Color& c, const char* what, const char* field) {
   for (int k = 0; k < 3; ++k) {
@@ -53,19 +42,10 @@ struct Validator {
   void operator()(const Emissive& e) const { check_color(e.color, what, "color"); }
 };
 
-struct Kind {
-  const char* operator()(const Mirror&) const { return "mirror"; }
-  const char* operator()(const Glass&) const { return "glass"; }
-  const char* operator()(const Phong&) const { return "phong"; }
-  const char* operator()(const Diffuse&) const { return "diffuse"; }
-  const char* operator()(const Emissive&) const { return "emissive"; }
-};
-
 }  // namespace
 
 void validate(const Material& material, const char* what) { std::visit(Validator{what}, material); }
 
-const char* material_kind(const Material& material) { return std::visit(Kind{}, material); }
 
 void validate(const Light& light, const char* what) {
   const Vec3& p = light.position;
@@ -76,16 +56,5 @@ void validate(const Light& light, const char* what) {
   check_color(light.diffuse, what, "diffuse");
   check_color(light.specular, what, "specular");
 }
-
-Role parse_role(const std::string& name) { return detail::parse_name(kRoles, name, "role"); }
-const char* role_name(Role role) { return detail::name_of(kRoles, role); }
-SurfaceMapping parse_surface_mapping(const std::string& name) {
-  return detail::parse_name(kMappings, name, "texture mapping");
-}
-const char* surface_mapping_name(SurfaceMapping mapping) { return detail::name_of(kMappings, mapping); }
-TexEnv parse_tex_env(const std::string& name) { return detail::parse_name(kTexEnvs, name, "texenv"); }
-const char* tex_env_name(TexEnv texenv) { return detail::name_of(kTexEnvs, texenv); }
-TexGen parse_tex_gen(const std::string& name) { return detail::parse_name(kTexGens, name, "texgen"); }
-const char* tex_gen_name(TexGen texgen) { return detail::name_of(kTexGens, texgen); }
 
 }  // namespace envmap

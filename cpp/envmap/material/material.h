@@ -11,10 +11,12 @@
 /// - Diffuse:  Phong with no specular and no texture.
 /// - Emissive: `color`, whatever the light and the environment.
 
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <variant>
 
+#include "envmap/core/name_table.h"
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
 
@@ -42,11 +44,18 @@ struct Glass {
 /// Cylindrical with v over the object's bounding-box z range, Spherical the full sphere about
 /// the origin, Cubic over the object's bounding box with the object-space normal.
 enum class SurfaceMapping { UV, Cylindrical, Spherical, Cubic };
+inline constexpr NameTable<SurfaceMapping, 4> kSurfaceMappingNames{"texture mapping",
+                                                                   {{{"uv", SurfaceMapping::UV},
+                                                                     {"cylindrical", SurfaceMapping::Cylindrical},
+                                                                     {"spherical", SurfaceMapping::Spherical},
+                                                                     {"cubic", SurfaceMapping::Cubic}}}};
 
 /// OpenGL's texture environment modes (GL_TEXTURE_ENV_MODE), Ct texture, Cf lit fragment colour,
 /// At texture alpha (1 for RGB textures), Cc the blend colour (GL_TEXTURE_ENV_COLOR):
 /// Modulate: Ct * Cf.  Decal: Cf * (1 - At) + Ct * At.  Blend: Cf * (1 - Ct) + Cc * Ct.
 enum class TexEnv { Modulate, Decal, Blend };
+inline constexpr NameTable<TexEnv, 3> kTexEnvNames{
+    "texenv", {{{"modulate", TexEnv::Modulate}, {"decal", TexEnv::Decal}, {"blend", TexEnv::Blend}}}};
 
 /// OpenGL texture-coordinate generation: None (use `mapping`), Sphere (GL_SPHERE_MAP: the
 /// material's texture is read as a sphere map at the (s, t) of docs/conventions.md from the eye-space
@@ -54,6 +63,8 @@ enum class TexEnv { Modulate, Decal, Blend };
 /// back to world space as by a texture matrix holding the inverse view rotation, looks up the
 /// scene's environment map; `texture` is then unused).
 enum class TexGen { None, Sphere, Reflection };
+inline constexpr NameTable<TexGen, 3> kTexGenNames{
+    "texgen", {{{"none", TexGen::None}, {"sphere", TexGen::Sphere}, {"reflection", TexGen::Reflection}}}};
 
 /// Fixed-function (OpenGL 1.x) material: `color` is both ambient and diffuse reflectance
 /// (GL_AMBIENT_AND_DIFFUSE), `specular` and `shininess` (exponent, in [0, 128] as OpenGL) the
@@ -82,14 +93,18 @@ struct Emissive {
 };
 
 using Material = std::variant<Mirror, Glass, Phong, Diffuse, Emissive>;
+/// Material kinds by variant index (scene files' "type", Python's class names lower-cased).
+inline constexpr NameTable<std::size_t, 5> kMaterialKindNames{
+    "material type", {{{"mirror", 0}, {"glass", 1}, {"phong", 2}, {"diffuse", 3}, {"emissive", 4}}}};
+static_assert(kMaterialKindNames.size() == std::variant_size_v<Material>);
 
 /// Throws InvalidArgument naming `what` and the field unless every colour is finite and >= 0,
 /// Glass::ior is finite and > 0, Phong::shininess is finite and in [0, 128], and a Phong texture,
 /// if present, is non-empty with 1..4 channels.
 void validate(const Material& material, const char* what = "material");
 
-/// "mirror" | "glass" | "phong" | "diffuse" | "emissive".
-const char* material_kind(const Material& material);
+/// kMaterialKindNames' name of the material's kind: "mirror" | "glass" | "phong" | "diffuse" | "emissive".
+inline const char* material_kind(const Material& material) { return kMaterialKindNames.name(material.index()); }
 
 /// One positional light like GL_LIGHT0 (w = 1), in world space, no attenuation; its three
 /// colours multiply the material's ambient, diffuse and specular reflectances.
@@ -107,17 +122,16 @@ void validate(const Light& light, const char* what = "light");
 /// envmap and fixed-function modes it is seen and shaded like any object but never occludes
 /// environment lookups (those modes trace no secondary rays).
 enum class Role { Object, Environment };
+inline constexpr NameTable<Role, 2> kRoleNames{"role", {{{"object", Role::Object}, {"environment", Role::Environment}}}};
 
-/// Name <-> enum. Each parse_* throws InvalidArgument quoting the bad name and listing the valid
-/// ones. Names: role "object" | "environment"; mapping "uv" | "cylindrical" | "spherical" |
-/// "cubic"; texenv "modulate" | "decal" | "blend"; texgen "none" | "sphere" | "reflection".
-Role parse_role(const std::string& name);
-const char* role_name(Role role);
-SurfaceMapping parse_surface_mapping(const std::string& name);
-const char* surface_mapping_name(SurfaceMapping mapping);
-TexEnv parse_tex_env(const std::string& name);
-const char* tex_env_name(TexEnv texenv);
-TexGen parse_tex_gen(const std::string& name);
-const char* tex_gen_name(TexGen texgen);
+/// The tables' parse / name (InvalidArgument in core/name_table.h's style).
+inline Role parse_role(const std::string& name) { return kRoleNames.parse(name); }
+inline const char* role_name(Role role) { return kRoleNames.name(role); }
+inline SurfaceMapping parse_surface_mapping(const std::string& name) { return kSurfaceMappingNames.parse(name); }
+inline const char* surface_mapping_name(SurfaceMapping mapping) { return kSurfaceMappingNames.name(mapping); }
+inline TexEnv parse_tex_env(const std::string& name) { return kTexEnvNames.parse(name); }
+inline const char* tex_env_name(TexEnv texenv) { return kTexEnvNames.name(texenv); }
+inline TexGen parse_tex_gen(const std::string& name) { return kTexGenNames.parse(name); }
+inline const char* tex_gen_name(TexGen texgen) { return kTexGenNames.name(texgen); }
 
 }  // namespace envmap

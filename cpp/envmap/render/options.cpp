@@ -1,26 +1,8 @@
 #include "envmap/render/options.h"
 
 #include "envmap/core/error.h"
-#include "envmap/core/enum_names.h"
 
 namespace envmap {
-namespace {
-
-constexpr detail::NameTable<Mode, 4> kModes = {{"envmap", Mode::EnvMap},
-                                               {"fixed-function", Mode::FixedFunction},
-                                               {"raytrace", Mode::Raytrace},
-                                               {"compare", Mode::Compare}};
-constexpr detail::NameTable<Aov, kAovCount> kAovs = {{"depth", Aov::Depth},         {"normal", Aov::Normal},
-                                                     {"position", Aov::Position},   {"object_id", Aov::ObjectId},
-                                                     {"direction", Aov::Direction}, {"uv", Aov::Uv},
-                                                     {"label", Aov::Label},         {"flags", Aov::Flags}};
-
-}  // namespace
-
-Mode parse_mode(const std::string& name) { return detail::parse_name(kModes, name, "render mode"); }
-const char* mode_name(Mode mode) { return detail::name_of(kModes, mode); }
-Aov parse_aov(const std::string& name) { return detail::parse_name(kAovs, name, "AOV"); }
-const char* aov_name(Aov aov) { return detail::name_of(kAovs, aov); }
 
 int aov_channels(Aov aov) {
   switch (aov) {

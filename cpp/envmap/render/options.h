@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 
+#include "envmap/core/name_table.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/probe.h"
 
@@ -19,10 +20,15 @@ constexpr int kMaxRaytraceDepth = 64;
 /// Raytrace: true multi-bounce (Whitted) ray tracing (raytrace_renderer.h).
 /// Compare: reserved for the comparison (compare.h); render() rejects it.
 enum class Mode { EnvMap, FixedFunction, Raytrace, Compare };
+inline constexpr NameTable<Mode, 4> kModeNames{"render mode",
+                                               {{{"envmap", Mode::EnvMap},
+                                                 {"fixed-function", Mode::FixedFunction},
+                                                 {"raytrace", Mode::Raytrace},
+                                                 {"compare", Mode::Compare}}}};
 
-/// "envmap" | "fixed-function" | "raytrace" | "compare"; throws InvalidArgument listing them otherwise.
-Mode parse_mode(const std::string& name);
-const char* mode_name(Mode mode);
+/// kModeNames.parse / .name (InvalidArgument in core/name_table.h's style).
+inline Mode parse_mode(const std::string& name) { return kModeNames.parse(name); }
+inline const char* mode_name(Mode mode) { return kModeNames.name(mode); }
 
 /// AOVs, all of the pixel-centre primary ray (whatever spp), in world space:
 /// - Depth (1 channel): distance along the unit primary ray to the hit; +infinity on a miss.
@@ -39,11 +45,19 @@ const char* mode_name(Mode mode);
 /// - Flags (1): raytrace mode only: the path flag bits (path_label.h) as float (exact: < 2^24).
 enum class Aov : std::uint32_t { Depth, Normal, Position, ObjectId, Direction, Uv, Label, Flags };
 constexpr int kAovCount = 8;
+inline constexpr NameTable<Aov, kAovCount> kAovNames{"AOV",
+                                                     {{{"depth", Aov::Depth},
+                                                       {"normal", Aov::Normal},
+                                                       {"position", Aov::Position},
+                                                       {"object_id", Aov::ObjectId},
+                                                       {"direction", Aov::Direction},
+                                                       {"uv", Aov::Uv},
+                                                       {"label", Aov::Label},
+                                                       {"flags", Aov::Flags}}}};
 
-/// "depth" | "normal" | "position" | "object_id" | "direction" | "uv" | "label" | "flags"; throws InvalidArgument
-/// listing them otherwise.
-Aov parse_aov(const std::string& name);
-const char* aov_name(Aov aov);
+/// kAovNames.parse / .name.
+inline Aov parse_aov(const std::string& name) { return kAovNames.parse(name); }
+inline const char* aov_name(Aov aov) { return kAovNames.name(aov); }
 /// Channels of the AOV's image (1, 2 or 3).
 int aov_channels(Aov aov);
 

@@ -66,16 +66,6 @@ void check_positive(float value, const char* what) {
     throw InvalidArgument(concat(what, " must be finite and > 0, got ", value));
 }
 
-struct SourceKind {
-  const char* operator()(const SphereSource&) const { return "sphere"; }
-  const char* operator()(const MeshSource&) const { return "mesh"; }
-  const char* operator()(const MeshFileSource&) const { return "mesh_file"; }
-  const char* operator()(const TorusSource&) const { return "torus"; }
-  const char* operator()(const BoxSource&) const { return "box"; }
-  const char* operator()(const PlaneSource&) const { return "plane"; }
-  const char* operator()(const TeapotSource&) const { return "teapot"; }
-};
-
 // The object-space triangle mesh of a source (a sphere's is its fixed-function tessellation).
 struct SourceMesh {
   Mesh operator()(const SphereSource& s) const {
@@ -122,8 +112,6 @@ struct SourceMesh {
 };
 
 }  // namespace
-
-const char* source_kind(const ObjectSource& source) { return std::visit(SourceKind{}, source); }
 
 Scene::Scene(std::shared_ptr<const EnvironmentMap> environment) : m_cache(std::make_unique<Cache>()) {
   set_environment(std::move(environment));

@@ -9,12 +9,14 @@
 /// must be a similarity (rotation, uniform scale, translation) so it stays a sphere.
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <variant>
 #include <vector>
 
+#include "envmap/core/name_table.h"
 #include "envmap/core/types.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/geometry/mesh.h"
@@ -61,8 +63,14 @@ struct TeapotSource {
 using ObjectSource =
     std::variant<SphereSource, MeshSource, MeshFileSource, TorusSource, BoxSource, PlaneSource, TeapotSource>;
 
-/// "sphere" | "mesh" | "mesh_file" | "torus" | "box" | "plane" | "teapot".
-const char* source_kind(const ObjectSource& source);
+/// Object types by variant index (scene files' "type").
+inline constexpr NameTable<std::size_t, 7> kObjectTypeNames{
+    "object type",
+    {{{"sphere", 0}, {"mesh", 1}, {"mesh_file", 2}, {"torus", 3}, {"box", 4}, {"plane", 5}, {"teapot", 6}}}};
+static_assert(kObjectTypeNames.size() == std::variant_size_v<ObjectSource>);
+
+/// kObjectTypeNames' name of the source's type: "sphere" | "mesh" | "mesh_file" | ...
+inline const char* source_kind(const ObjectSource& source) { return kObjectTypeNames.name(source.index()); }
 
 /// Sphere resolution in the fixed-function mode, which needs vertices: a UV sphere of this many
 /// slices (around y) and stacks (pole to pole), with exact sphere normals at the vertices.

@@ -39,16 +39,17 @@ TEST(RenderMaterial, NamesRoundTrip) {
 }
 
 TEST(RenderMaterial, UnknownNamesListTheValidOnes) {
-  const std::string texenv = error_of([] { parse_tex_env("replace"); });
-  EXPECT_NE(texenv.find("'replace'"), std::string::npos) << texenv;
-  EXPECT_NE(texenv.find("'modulate', 'decal' or 'blend'"), std::string::npos) << texenv;
-  const std::string mode = error_of([] { parse_mode("raytrace!"); });
-  EXPECT_NE(mode.find("'raytrace!'"), std::string::npos) << mode;
-  EXPECT_NE(mode.find("'envmap', 'fixed-function'"), std::string::npos) << mode;
-  EXPECT_NE(error_of([] { parse_role("wall"); }).find("'environment'"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_aov("albedo"); }).find("'uv'"), std::string::npos);
-  EXPECT_NE(error_of([] { parse_tex_gen("Sphere"); }).find("'sphere'"), std::string::npos);  // case matters
-  EXPECT_NE(error_of([] { parse_surface_mapping(""); }).find("'cubic'"), std::string::npos);
+  // One style for every enum (core/name_table.h): the name, a suggestion if one is near, the list.
+  EXPECT_EQ(error_of([] { parse_tex_env("replace"); }),
+            "unknown texenv \"replace\"; expected one of \"modulate\", \"decal\", \"blend\"");
+  EXPECT_EQ(error_of([] { parse_mode("raytrace!"); }),
+            "unknown render mode \"raytrace!\" (did you mean \"raytrace\"?); expected one of \"envmap\", "
+            "\"fixed-function\", \"raytrace\", \"compare\"");
+  EXPECT_NE(error_of([] { parse_role("wall"); }).find("\"environment\""), std::string::npos);
+  EXPECT_NE(error_of([] { parse_aov("albedo"); }).find("\"uv\""), std::string::npos);
+  // Case matters, and the suggestion says what was meant.
+  EXPECT_NE(error_of([] { parse_tex_gen("Sphere"); }).find("(did you mean \"sphere\"?)"), std::string::npos);
+  EXPECT_NE(error_of([] { parse_surface_mapping(""); }).find("\"cubic\""), std::string::npos);
 }
 
 TEST(RenderMaterial, ValidationNamesTheField) {
