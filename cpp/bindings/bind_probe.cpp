@@ -15,6 +15,7 @@
 #include "envmap/probe/capture.h"
 #include "envmap/render/path_label.h"
 #include "envmap/environment/probe.h"
+#include "envmap/scene_file/scene_file.h"
 #include "job.h"
 #include "numpy_convert.h"
 
@@ -109,6 +110,13 @@ void bind_probe(py::module_& m) {
                                    return py::none();
                                }
                              })
+      .def_property_readonly(
+          "declaration",
+          [](const Probe& p) -> py::object {
+            if (!p.declaration()) return py::none();
+            return py::str(probe_declaration_json(*p.declaration()));
+          },
+          "The scene-file \"probe\" declaration it was captured from (canonical JSON text), or None.")
       .def("lookup_direction", &lookup_directions, py::arg("points"), py::arg("dirs"),
            "(..., 3) points and directions -> (..., 3) float32 (unnormalised) lookup directions.");
 }

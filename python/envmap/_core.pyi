@@ -172,6 +172,11 @@ class Probe:
     @property
     def at(self) -> tuple: ...
     @property
+    def declaration(self) -> typing.Any:
+        """
+        The scene-file "probe" declaration it was captured from (canonical JSON text), or None.
+        """
+    @property
     def map(self) -> EnvironmentMap: ...
     @property
     def parallax(self) -> str: ...

@@ -277,10 +277,12 @@ def _run_render(args: argparse.Namespace) -> int:
 
     from envmap import _core
     from envmap.render import render
-    from envmap.scene_io import load_scene_file
+    from envmap.scene_io import load_scene
 
     _check_output(args.output)
-    scene, camera, options, declared = load_scene_file(args.scene)
+    loaded = load_scene(args.scene)
+    scene, camera, options = loaded
+    declared = loaded.probe
     options.update(_trace_options(options, args))
     if args.mode is not None:
         options["mode"] = args.mode
@@ -371,13 +373,15 @@ def _run_compare(args: argparse.Namespace) -> int:
     from envmap.compare import compare
     from envmap.errors import InvalidInputError
     from envmap.probe import Probe, capture
-    from envmap.scene_io import load_scene_file
+    from envmap.scene_io import load_scene
 
     if args.probe_at is None and (args.parallax != "none" or args.proxy is not None):
         raise InvalidInputError("--parallax and --proxy need --probe-at (the capture point)")
     if (args.parallax == "none") != (args.proxy is None):
         raise InvalidInputError("--proxy goes with --parallax box or sphere, and only with them")
-    scene, camera, settings, declared = load_scene_file(args.scene)
+    loaded = load_scene(args.scene)
+    scene, camera, settings = loaded
+    declared = loaded.probe
     options = _trace_options(settings, args)
     camera = _resized(camera, args)
     probe = None if declared is None else declared.probe  # --probe-at replaces the declared one

@@ -18,7 +18,6 @@ the ``envmap`` mode reads:
 from __future__ import annotations
 
 import copy
-import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -28,7 +27,7 @@ from envmap.compare import Comparison, compare
 from envmap.errors import InvalidInputError
 from envmap.probe import Probe, capture
 from envmap.scene import Camera, Scene
-from envmap.scene_io import parse_scene
+from envmap.scene_io import load_scene
 
 __all__ = [
     "NAMES",
@@ -126,7 +125,7 @@ def build(
     probe is captured (``probe_size`` texels a face) at the centre of :data:`ROOM_MIN` /
     :data:`ROOM_MAX`; the others have none."""
     description = copy.deepcopy(scene_description(name, width, height, env_width))
-    scene, camera, settings = parse_scene(json.dumps(description), name=f"<comparison {name}>")
+    scene, camera, settings = load_scene(description, name=f"<comparison {name}>")
     options = {k: settings[k] for k in ("filter", "spp", "max_depth")}
     probe = None
     if name.startswith("room_probe"):

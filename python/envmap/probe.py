@@ -15,6 +15,7 @@ correction (``cpp/envmap/probe/capture.h`` and ``probe.h`` hold the exact contra
 
 from __future__ import annotations
 
+import json
 from collections.abc import Callable
 from typing import Any
 
@@ -133,6 +134,13 @@ class Probe:
     def proxy(self) -> Any:
         """The proxy as given (box: (min, max); sphere: (center, radius)), or None."""
         return self._probe.proxy
+
+    @property
+    def declaration(self) -> dict[str, Any] | None:
+        """The scene-file ``probe`` declaration this probe was captured from (every field, as
+        :func:`envmap.save_scene` writes it back), or None for a probe made otherwise."""
+        text = self._probe.declaration
+        return None if text is None else dict(json.loads(text))
 
     def lookup_direction(self, points: ArrayLike, dirs: ArrayLike) -> np.ndarray:
         """The (unnormalised, float32) directions the map is read in for rays leaving ``points``

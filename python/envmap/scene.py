@@ -23,6 +23,9 @@ and ``texgen`` ``None | "sphere" | "reflection"``, :class:`Diffuse` ``(color)``,
 vertical angle in degrees (as ``gluPerspective``); the ray of pixel ``(i, j)`` passes through
 its centre: ``x = (2(i + 0.5)/W − 1)·tan(fov_y/2)·W/H``, ``y = (1 − 2(j + 0.5)/H)·tan(fov_y/2)``,
 direction ∝ ``x·right + y·true_up − back``.
+
+Scene files (docs/scene-format.md) are read by :func:`envmap.load_scene` and written by
+:func:`envmap.save_scene` (:mod:`envmap.scene_io`).
 """
 
 from __future__ import annotations
@@ -102,21 +105,6 @@ class Scene:
         scene._scene = core_scene
         scene._environment = environment
         return scene
-
-    @classmethod
-    def load(cls, path: str | os.PathLike[str]) -> tuple[Scene, _core.Camera, dict[str, Any]]:
-        """Reads a scene file (docs/scene-format.md): ``(scene, camera, options)``, where
-        ``envmap.render(scene, camera, **options)`` renders it as written (envmap.load_scene)."""
-        from envmap.scene_io import load_scene
-
-        return load_scene(path)
-
-    def save(self, path: str | os.PathLike[str], camera: _core.Camera, **options: Any) -> None:
-        """Writes this scene, ``camera`` and render ``options`` (``mode``, ``filter``, ``spp``,
-        ``threads``, ``aovs``, ``max_depth``) as a canonical scene file (envmap.save_scene)."""
-        from envmap.scene_io import save_scene
-
-        save_scene(path, self, camera, **options)
 
     @property
     def environment(self) -> Any:

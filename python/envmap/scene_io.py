@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import json
 import os
-import weakref
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -26,16 +25,10 @@ __all__ = [
     "DeclaredProbe",
     "SceneFile",
     "load_scene",
-    "load_scene_file",
     "make_environment",
-    "parse_scene",
-    "parse_scene_file",
     "probe_cache_dir",
     "save_scene",
 ]
-
-# Probes made from a declaration -> the declaration (JSON text), so save_scene can write it back.
-_DECLARATIONS: weakref.WeakKeyDictionary[Probe, str] = weakref.WeakKeyDictionary()
 
 
 @dataclass(frozen=True)
@@ -57,21 +50,48 @@ class DeclaredProbe:
     from_cache: bool
 
 
-class SceneFile(NamedTuple):
-    """What a scene file holds: ``options`` as :func:`load_scene` returns them, and the declared
-    probe (whatever the mode; ``options`` holds it as ``probe`` only in ``envmap`` mode)."""
-
+class _SceneFileFields(NamedTuple):
     scene: Scene
     camera: Camera
     options: dict[str, Any]
-    probe: DeclaredProbe | None
+
+
+class SceneFile(_SceneFileFields):
+    """What :func:`load_scene` returns: the named tuple ``(scene, camera, options)`` — so
+    ``scene, camera, options = load_scene(path)`` unpacks it and
+    ``envmap.render(scene, camera, **options)`` renders the file as written — and, as an
+    attribute outside the tuple, ``probe``: the file's declared probe, whatever the mode
+    (``options`` holds it as ``"probe"`` only in ``envmap`` mode), or None.
+
+    ``options`` holds ``mode``, ``filter``, ``spp``, ``threads``, ``aovs``, ``max_depth`` and, in
+    ``envmap`` mode with a declared probe, ``probe``: the keyword arguments of
+    :func:`envmap.render`.
+    """
+
+    probe: DeclaredProbe | None = None  # an instance attribute; None after _replace / _make
+
+    def __new__(
+        cls,
+        scene: Scene,
+        camera: Camera,
+        options: dict[str, Any],
+        probe: DeclaredProbe | None = None,
+    ) -> SceneFile:
+        self = super().__new__(cls, scene, camera, options)
+        self.probe = probe
+        return self
+
+    def __repr__(self) -> str:
+        return (
+            f"SceneFile(scene={self.scene!r}, camera={self.camera!r}, options={self.options!r}, "
+            f"probe={self.probe!r})"
+        )
 
 
 def _scene_file(core_scene: Any, camera: Camera, options: dict[str, Any], info: Any) -> SceneFile:
     declared = None
     if info is not None:
         probe = Probe._from_core(info["probe"])
-        _DECLARATIONS[probe] = info["declaration"]
         declared = DeclaredProbe(
             probe,
             json.loads(info["declaration"]),
@@ -84,38 +104,43 @@ def _scene_file(core_scene: Any, camera: Camera, options: dict[str, Any], info: 
     return SceneFile(Scene._wrap(core_scene, core_scene.environment), camera, options, declared)
 
 
-def load_scene_file(path: str | os.PathLike[str]) -> SceneFile:
-    """Reads a scene file, capturing its ``probe`` if it declares one (through the cache in
-    :func:`probe_cache_dir`)."""
-    return _scene_file(*_core.load_scene(os.fspath(path)))
-
-
-def parse_scene_file(
-    text: str, name: str = "<string>", base_dir: str | os.PathLike[str] = "."
+def load_scene(
+    source: str | os.PathLike[str] | Mapping[str, Any],
+    *,
+    base_dir: str | os.PathLike[str] | None = None,
+    name: str = "<dict>",
 ) -> SceneFile:
-    """As :func:`load_scene_file`, from JSON text; ``name`` labels error messages and
-    ``base_dir`` resolves relative paths."""
-    return _scene_file(*_core.parse_scene(text, name, os.fspath(base_dir)))
+    """Reads a scene (docs/scene-format.md), capturing its ``probe`` if it declares one (through
+    the cache in :func:`probe_cache_dir`).
 
-
-def load_scene(path: str | os.PathLike[str]) -> tuple[Scene, Camera, dict[str, Any]]:
-    """Reads a scene file.
+    Args:
+        source: a scene file's path, or the scene itself as a dict (the JSON document as Python
+            objects, e.g. from ``json.load``).
+        base_dir: for a dict, the folder its relative paths resolve against (default: the
+            working directory). A file's paths resolve against the file's folder.
+        name: for a dict, what error messages call it (a file's are labelled with its path).
 
     Returns:
-        ``(scene, camera, options)``; ``options`` holds ``mode``, ``filter``, ``spp``,
-        ``threads``, ``aovs``, ``max_depth`` and, in ``envmap`` mode with a declared probe,
-        ``probe``: the keyword arguments of :func:`envmap.render`, so
-        ``envmap.render(scene, camera, **options)`` renders the file as written.
+        A :class:`SceneFile`: ``scene, camera, options = load_scene(source)``, and
+        ``load_scene(source).probe``.
+
+    Raises:
+        InvalidInputError: an unknown field, a wrong type or value, a missing required field
+            (named by JSON pointer), or ``base_dir`` / ``name`` given with a path.
+        EnvmapFileNotFoundError: a missing scene, environment, texture or mesh file.
+        EnvmapIOError: a file that is not valid JSON (or a dict holding NaN or infinity).
     """
-    return load_scene_file(path)[:3]
-
-
-def parse_scene(
-    text: str, name: str = "<string>", base_dir: str | os.PathLike[str] = "."
-) -> tuple[Scene, Camera, dict[str, Any]]:
-    """As :func:`load_scene`, from JSON text; ``name`` labels error messages and ``base_dir``
-    resolves relative paths."""
-    return parse_scene_file(text, name, base_dir)[:3]
+    if isinstance(source, (str, os.PathLike)):
+        if base_dir is not None or name != "<dict>":
+            raise InvalidInputError(
+                "load_scene: base_dir= and name= go with a dict; a scene file's paths resolve "
+                "against its folder and its errors name it"
+            )
+        return _scene_file(*_core.load_scene(os.fspath(source)))
+    # Anything else goes to the core as JSON, which reports a non-object as it reports a file's.
+    text = json.dumps(source)
+    folder = "." if base_dir is None else os.fspath(base_dir)
+    return _scene_file(*_core.parse_scene(text, name, folder))
 
 
 def probe_cache_dir() -> str:
@@ -129,13 +154,13 @@ def _declaration(probe: Probe | DeclaredProbe | None) -> str:
         return ""
     if isinstance(probe, DeclaredProbe):
         return json.dumps(probe.declaration)
-    text = _DECLARATIONS.get(probe) if isinstance(probe, Probe) else None
-    if text is None:
+    declaration = probe.declaration if isinstance(probe, Probe) else None
+    if declaration is None:
         raise InvalidInputError(
             "probe: only a probe declared by a scene file can be saved (as its declaration), "
             f"got {probe!r}"
         )
-    return text
+    return json.dumps(declaration)
 
 
 def save_scene(

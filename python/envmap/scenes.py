@@ -17,12 +17,11 @@ keeps them equal). All use the built-in ``sky`` environment:
 from __future__ import annotations
 
 import copy
-import json
 from typing import Any
 
 from envmap.errors import InvalidInputError
 from envmap.scene import Camera, Scene
-from envmap.scene_io import parse_scene
+from envmap.scene_io import load_scene
 
 __all__ = [
     "NAMES",
@@ -115,7 +114,7 @@ def build(
     """The built-in scene ``name`` as ``(scene, camera, options)``, made by the scene-file reader
     from :func:`scene_description`; ``envmap.render(scene, camera, **options)`` renders it."""
     description = copy.deepcopy(scene_description(name, width, height, env_width))
-    return parse_scene(json.dumps(description), name=f"<built-in scene {name}>")
+    return load_scene(description, name=f"<built-in scene {name}>")
 
 
 def teapot_spheremap(

@@ -30,7 +30,7 @@ from envmap.errors import (
     InvalidInputError,
 )
 from envmap.render import AOVS
-from envmap.scene_io import load_scene, parse_scene, save_scene
+from envmap.scene_io import load_scene, save_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 FORMATS = ("exr", "hdr", "png", "jpg", "tif", "bmp")
@@ -106,6 +106,7 @@ def _make_files(folder: Path) -> None:
     (folder / "ok.json").write_text(json.dumps(BASE_SCENE))
     (folder / "not_json.json").write_text('{"camera": {')
     (folder / "not_utf8.json").write_bytes(b'{"camera": "\xff\xfe\xc3"}')
+    (folder / "empty.json").write_text("")
 
 
 def _scene_json(mutate: Callable[[dict], None]) -> str:
@@ -395,9 +396,9 @@ CASES += [
          EnvmapIOError, r"not_json\.json: not valid JSON: parse error at line 1"),
     Case("scene-not-utf8", lambda f: load_scene(f / "not_utf8.json"),
          EnvmapIOError, r"not_utf8\.json: not valid JSON: .*ill-formed UTF-8"),
-    Case("scene-text-not-object", lambda f: parse_scene("[]", "list.json"),
+    Case("scene-dict-not-object", lambda f: load_scene([], name="list.json"),  # not a dict: the core says so
          InvalidInputError, r"list\.json: /: expected an object, got \[\]"),
-    Case("scene-text-empty", lambda f: parse_scene("", "empty.json"),
+    Case("scene-empty-file", lambda f: load_scene(f / "empty.json"),
          EnvmapIOError, r"empty\.json: not valid JSON"),
     # -- output paths --
     Case("imwrite-missing-folder", lambda f: envmap.imwrite(f / "nowhere" / "x.exr", _image()),

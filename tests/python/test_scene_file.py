@@ -19,14 +19,7 @@ import numpy as np
 import pytest
 from envmap import _core, compare_scenes, environments, scenes
 from envmap.render import AOVS, MODES
-from envmap.scene_io import (
-    load_scene,
-    load_scene_file,
-    make_environment,
-    parse_scene,
-    parse_scene_file,
-    save_scene,
-)
+from envmap.scene_io import SceneFile, load_scene, make_environment, save_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
@@ -43,7 +36,7 @@ def small(description: dict[str, Any], size: int = 24) -> dict[str, Any]:
 
 
 def render_text(text: str, base_dir: Path | str = ".") -> np.ndarray:
-    scene, camera, options = parse_scene(text, "test.json", base_dir)
+    scene, camera, options = load_scene(json.loads(text), name="test.json", base_dir=base_dir)
     options["aovs"] = []
     return np.asarray(envmap.render(scene, camera, **options))
 
@@ -240,7 +233,7 @@ def test_schema_and_parser_both_refuse(case: str) -> None:
     document = mutated(*REFUSED[case])
     assert not VALIDATOR.is_valid(document), f"the schema accepts {case}"
     with pytest.raises(envmap.InvalidInputError, match=r"^test\.json: /"):
-        parse_scene(json.dumps(document), "test.json")
+        load_scene(document, name="test.json")
 
 
 @pytest.mark.parametrize("case", ACCEPTED, ids=list(ACCEPTED))
@@ -248,7 +241,7 @@ def test_schema_and_parser_both_accept(case: str) -> None:
     document = mutated(*ACCEPTED[case])
     errors = [e.message for e in VALIDATOR.iter_errors(document)]
     assert not errors, errors
-    parse_scene(json.dumps(document), "test.json")
+    load_scene(document, name="test.json")
 
 
 def test_schema_lists_every_mode_and_aov_of_the_core() -> None:
@@ -256,7 +249,7 @@ def test_schema_lists_every_mode_and_aov_of_the_core() -> None:
     assert tuple(render["aovs"]["items"]["enum"]) == AOVS
     assert set(render["mode"]["enum"]) >= set(MODES)
     for mode in render["mode"]["enum"]:
-        parse_scene(json.dumps(mutated("render", {"mode": mode})), "test.json")
+        load_scene(mutated("render", {"mode": mode}), name="test.json")
 
 
 # ---- messages ----
@@ -297,7 +290,7 @@ def test_invalid_json_is_an_io_error(tmp_path: Path) -> None:
 @pytest.mark.parametrize("name", scenes.NAMES)
 def test_round_trip_is_canonical_and_renders_identically(name: str, tmp_path: Path) -> None:
     original = json.dumps(small(scenes.scene_description(name)))
-    scene, camera, options = parse_scene(original, "original.json")
+    scene, camera, options = load_scene(json.loads(original), name="original.json")
     first, second = tmp_path / "first.json", tmp_path / "second.json"
     save_scene(first, scene, camera, **options)
     save_scene(second, *load_scene(first)[:2], **load_scene(first)[2])
@@ -349,26 +342,38 @@ def test_make_environment_is_written_by_reference(tmp_path: Path) -> None:
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.json"]
 
 
-def test_scene_load_and_save_methods(tmp_path: Path) -> None:
-    scene, camera, options = envmap.Scene.load(ROOT / "examples" / "glass_sphere.json")
+def test_load_scene_returns_a_three_tuple_with_the_probe_beside() -> None:
+    loaded = load_scene(ROOT / "examples" / "glass_sphere.json")
+    scene, camera, options = loaded
+    assert isinstance(loaded, SceneFile) and len(loaded) == 3
+    assert (loaded.scene, loaded.camera, loaded.options) == (scene, camera, options)
     assert isinstance(scene, envmap.Scene) and options["mode"] == "envmap"
-    path = tmp_path / "copy.json"
-    scene.save(path, camera, **options)
-    again = envmap.Scene.load(path)
-    assert again[2] == options
-    assert json.loads(path.read_text())["objects"][0]["material"] == {
-        "type": "glass",
-        "ior": 1.5,
-        "tint": [1.0, 1.0, 1.0],
-        "absorption": [0.0, 0.0, 0.0],
-    }
+    assert loaded.probe is None and loaded._replace(options={}).probe is None
+    declared = load_scene(probe_document(), name="t.json")
+    assert declared.probe is not None and len(declared) == 3
+    assert declared.probe.probe.declaration == declared.probe.declaration
+
+
+def test_load_scene_of_a_dict_resolves_paths_against_base_dir(tmp_path: Path) -> None:
+    envmap.imwrite(tmp_path / "sky.exr", environments.sky(32))
+    document = mutated("environment", {"file": "sky.exr"})
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(document))
+    from_dict = load_scene(document, base_dir=tmp_path)
+    from_file = load_scene(path)
+    expected = envmap.render(from_file.scene, from_file.camera, **from_file.options)
+    assert np.array_equal(envmap.render(*from_dict[:2], **from_dict.options), expected)
+    with pytest.raises(envmap.EnvmapFileNotFoundError, match=r"^<dict>: /environment/file"):
+        load_scene(document)  # relative to the working directory
+    with pytest.raises(envmap.InvalidInputError, match="base_dir= and name= go with a dict"):
+        load_scene(path, base_dir=tmp_path)
 
 
 def test_the_documented_example_validates_and_loads() -> None:
     text = (ROOT / "docs" / "scene-format.md").read_text()
     example = json.loads(text.split("```json\n", 1)[1].split("```", 1)[0])
     assert VALIDATOR.is_valid(example)
-    scene, _, options = parse_scene(json.dumps(example), "scene-format.md")
+    scene, _, options = load_scene(example, name="scene-format.md")
     assert len(scene) == 2 and options["spp"] == 4
 
 
@@ -376,8 +381,8 @@ def test_the_documented_example_validates_and_loads() -> None:
 
 
 def test_glass_absorption_is_read_and_written_back(tmp_path: Path) -> None:
-    scene, camera, options = parse_scene(
-        json.dumps(mutated("objects/0/material/absorption", [0.25, 0.5, 2.0])), "test.json"
+    scene, camera, options = load_scene(
+        mutated("objects/0/material/absorption", [0.25, 0.5, 2.0]), name="test.json"
     )
     assert tuple(scene.material(0).absorption) == (0.25, 0.5, 2.0)
     path = tmp_path / "saved.json"
@@ -420,8 +425,8 @@ def probe_document(**changes: Any) -> dict[str, Any]:
 
 
 def test_a_declared_probe_equals_a_direct_capture_and_is_cached(probe_cache: Path) -> None:
-    text = json.dumps(probe_document())
-    first = parse_scene_file(text, "test.json")
+    document = probe_document()
+    first = load_scene(document, name="test.json")
     assert first.probe is not None and not first.probe.from_cache
     assert first.probe.cache_file == str(probe_cache / f"{first.probe.hash}.exr")
     direct = envmap.capture(first.scene, PROBE["at"], PROBE["size"])
@@ -435,17 +440,17 @@ def test_a_declared_probe_equals_a_direct_capture_and_is_cached(probe_cache: Pat
     strip = oiio.ImageBuf(first.probe.cache_file).get_pixels(oiio.FLOAT)
     assert np.array_equal(strip, np.concatenate(list(direct.data), axis=1))
 
-    second = parse_scene_file(text, "test.json")
+    second = load_scene(document, name="test.json")
     assert second.probe is not None and second.probe.from_cache
     assert second.probe.hash == first.probe.hash
     assert np.array_equal(second.probe.probe.map.data, direct.data)
 
 
 def test_the_cache_file_is_what_a_second_load_reads(probe_cache: Path) -> None:
-    text = json.dumps(probe_document())
-    cache_file = Path(parse_scene_file(text, "test.json").probe.cache_file)
+    document = probe_document()
+    cache_file = Path(load_scene(document, name="test.json").probe.cache_file)
     envmap.imwrite(cache_file, np.full((8, 48, 3), 0.5, np.float32))
-    planted = parse_scene_file(text, "test.json").probe
+    planted = load_scene(document, name="test.json").probe
     assert planted.from_cache and np.all(planted.probe.map.data == 0.5)
 
 
@@ -455,25 +460,25 @@ def test_the_cache_file_is_what_a_second_load_reads(probe_cache: Path) -> None:
     ids=["garbage", "empty"],
 )
 def test_a_corrupt_cache_file_is_recaptured(corrupt: bytes) -> None:
-    text = json.dumps(probe_document())
-    first = parse_scene_file(text, "test.json").probe
+    document = probe_document()
+    first = load_scene(document, name="test.json").probe
     Path(first.cache_file).write_bytes(corrupt)
-    again = parse_scene_file(text, "test.json").probe
+    again = load_scene(document, name="test.json").probe
     assert not again.from_cache
     assert np.array_equal(again.probe.map.data, first.probe.map.data)
-    assert parse_scene_file(text, "test.json").probe.from_cache  # rewritten whole
+    assert load_scene(document, name="test.json").probe.from_cache  # rewritten whole
 
 
 def test_a_cache_file_of_the_wrong_size_is_recaptured() -> None:
-    text = json.dumps(probe_document())
-    first = parse_scene_file(text, "test.json").probe
+    document = probe_document()
+    first = load_scene(document, name="test.json").probe
     envmap.imwrite(first.cache_file, np.zeros((4, 24, 3), np.float32))
-    again = parse_scene_file(text, "test.json").probe
+    again = load_scene(document, name="test.json").probe
     assert not again.from_cache and np.array_equal(again.probe.map.data, first.probe.map.data)
 
 
 def _hash(**changes: Any) -> str:
-    return parse_scene_file(json.dumps(probe_document(**changes)), "test.json").probe.hash
+    return load_scene(probe_document(**changes), name="test.json").probe.hash
 
 
 def test_the_hash_follows_what_the_capture_sees() -> None:
@@ -498,7 +503,7 @@ def test_the_hash_follows_what_the_capture_sees() -> None:
     }
     assert all(h != base for h in changed.values()), changed
     assert len(set(changed.values())) == len(changed)
-    h = lambda d: parse_scene_file(json.dumps(d), "test.json").probe.hash  # noqa: E731
+    h = lambda d: load_scene(d, name="test.json").probe.hash  # noqa: E731
     # Not seen by the capture: the studied objects (exclude_objects), the camera, the parallax.
     assert h(moved_sphere) == base
     assert _hash(camera={"eye": [0, 1, 1.8], "target": [0, 0, 0], "width": 8}) == base
@@ -510,18 +515,18 @@ def test_the_hash_follows_what_the_capture_sees() -> None:
 
 def test_the_probe_is_in_the_options_in_envmap_mode_only() -> None:
     for mode in ("envmap", "raytrace", "fixed-function"):
-        loaded = parse_scene_file(json.dumps(probe_document(render={"mode": mode})), "t.json")
+        loaded = load_scene(probe_document(render={"mode": mode}), name="t.json")
         assert loaded.probe is not None
         assert ("probe" in loaded.options) == (mode == "envmap")
         assert envmap.render(loaded.scene, loaded.camera, **loaded.options).shape == (16, 16, 3)
-    scene, camera, options = parse_scene(json.dumps(probe_document()), "t.json")
+    scene, camera, options = load_scene(probe_document(), name="t.json")
     with_probe = envmap.render(scene, camera, **options)
     assert np.array_equal(with_probe, envmap.render(scene, camera, probe=options["probe"]))
     assert not np.array_equal(with_probe, envmap.render(scene, camera))
 
 
 def test_saving_writes_the_declaration_back(tmp_path: Path) -> None:
-    loaded = parse_scene_file(json.dumps(probe_document()), "t.json")
+    loaded = load_scene(probe_document(), name="t.json")
     first, second = tmp_path / "first.json", tmp_path / "second.json"
     save_scene(first, loaded.scene, loaded.camera, **loaded.options)
     written = json.loads(first.read_text())["probe"]
@@ -538,7 +543,7 @@ def test_saving_writes_the_declaration_back(tmp_path: Path) -> None:
             "spp": 1,
         }
     )
-    again = load_scene_file(first)
+    again = load_scene(first)
     assert again.probe.from_cache and again.probe.declaration == written
     save_scene(second, again.scene, again.camera, **again.options)
     assert first.read_text() == second.read_text()
@@ -576,7 +581,7 @@ def test_saving_writes_the_declaration_back(tmp_path: Path) -> None:
 )
 def test_bad_probe_fields_name_their_path(probe: dict[str, Any], message: str) -> None:
     with pytest.raises(envmap.InvalidInputError, match=r"^test\.json: " + message):
-        parse_scene(json.dumps({**BASE, "probe": probe}), "test.json")
+        load_scene({**BASE, "probe": probe}, name="test.json")
 
 
 # ---- the comparison scenes as examples ----
@@ -610,14 +615,14 @@ def test_compare_example_is_the_comparison_scene(name: str) -> None:
 
 
 def test_the_room_example_probe_is_the_demo_capture() -> None:
-    loaded = load_scene_file(COMPARE_EXAMPLES["room_probe_box"])
+    loaded = load_scene(COMPARE_EXAMPLES["room_probe_box"])
     *_, demo_probe = compare_scenes.build("room_probe_box")
     assert np.array_equal(loaded.probe.probe.map.data, demo_probe.map.data)
     assert (loaded.probe.probe.parallax, loaded.probe.probe.proxy) == ("box", demo_probe.proxy)
 
 
 def _room_comparison(probe: envmap.Probe | None, size: int = 96) -> Any:
-    loaded = load_scene_file(COMPARE_EXAMPLES["room_probe_box"])
+    loaded = load_scene(COMPARE_EXAMPLES["room_probe_box"])
     c = loaded.camera
     camera = envmap.Camera.look_at(c.eye, c.target, c.up, c.fov_y, size, size)
     options = {k: loaded.options[k] for k in ("filter", "spp", "max_depth")}
@@ -625,7 +630,7 @@ def _room_comparison(probe: envmap.Probe | None, size: int = 96) -> Any:
 
 
 def test_box_parallax_of_the_room_example_cuts_parallax_error_tenfold() -> None:
-    declared = load_scene_file(COMPARE_EXAMPLES["room_probe_box"]).probe.probe
+    declared = load_scene(COMPARE_EXAMPLES["room_probe_box"]).probe.probe
     box = _room_comparison(declared).stats["PARALLAX"]
     plain = _room_comparison(envmap.Probe(declared.map, declared.at)).stats["PARALLAX"]
     assert box["fraction"] >= 0.5 and plain["fraction"] >= 0.5, (box, plain)
@@ -664,7 +669,7 @@ def test_front_ends_overriding_the_mode_to_envmap_read_the_declared_probe(tmp_pa
     assert binary, f"envmap-render not found at {binaries} or on PATH"
 
     example = str(COMPARE_EXAMPLES["room_probe_box"])  # mode raytrace in the file
-    loaded = load_scene_file(example)
+    loaded = load_scene(example)
     c = loaded.camera
     camera = envmap.Camera.look_at(c.eye, c.target, c.up, c.fov_y, 40, 32)
     expected = envmap.render(loaded.scene, camera, probe=loaded.probe.probe)

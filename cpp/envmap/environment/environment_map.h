@@ -9,10 +9,13 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
+#include "envmap/image/image_source.h"
 
 namespace envmap {
 
@@ -56,6 +59,14 @@ class EnvironmentMap {
   /// value (lat-long 2 pi/W, cube 2/N at a face centre, sphere 4/S).
   virtual float texel_angle_at(const Vec3& dir) const = 0;
   virtual float texel_angle() const = 0;
+
+  /// The file or built-in the map was made from, if its maker recorded it (set before the map is
+  /// shared; scene_file/sources.h does), so the scene writer writes the map back by reference.
+  const std::optional<ImageSource>& source() const { return m_source; }
+  void set_source(std::optional<ImageSource> source) { m_source = std::move(source); }
+
+ private:
+  std::optional<ImageSource> m_source;
 };
 
 /// A uniform environment of radiance `radiance` in every direction and at every mip level

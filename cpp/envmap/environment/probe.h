@@ -17,7 +17,9 @@
 /// Directions returned are not normalised (the maps normalise).
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "envmap/core/types.h"
 #include "envmap/environment/environment_map.h"
@@ -41,6 +43,21 @@ struct SphereProxy {
   float radius = 1.0f;
 };
 
+/// What a scene file's "probe" declares (docs/scene-format.md): the probe's point, parallax and
+/// proxy, and how its map is captured (probe/capture.h; probe/probe_cache.h captures it).
+struct ProbeDeclaration {
+  Vec3 at{0.0f};
+  /// Cube face size in texels, [1, kMaxCaptureSize] (probe/capture.h).
+  int size = 128;
+  Parallax parallax = Parallax::None;
+  BoxProxy box;        ///< parallax Box
+  SphereProxy sphere;  ///< parallax Sphere
+  bool exclude_objects = true;
+  int max_depth = 8;
+  Filter filter = Filter::Bilinear;
+  int spp = 1;
+};
+
 class Probe {
  public:
   /// No parallax correction. Throws InvalidArgument naming the field unless `map` is non-null
@@ -58,6 +75,13 @@ class Probe {
   const BoxProxy& box() const { return m_box; }
   const SphereProxy& sphere() const { return m_sphere; }
 
+  /// The declaration the probe was captured from, if a scene file declared it (set before the
+  /// probe is shared, by probe_cache.h), so the scene writer can write it back; else nullopt.
+  const std::optional<ProbeDeclaration>& declaration() const { return m_declaration; }
+  void set_declaration(std::optional<ProbeDeclaration> declaration) {
+    m_declaration = std::move(declaration);
+  }
+
   /// See the top of the file. `dir` non-zero, finite.
   Vec3 lookup_direction(const Vec3& point, const Vec3& dir) const;
   /// map().sample(lookup_direction(point, dir), filter, cone_angle). Thread-safe.
@@ -71,6 +95,7 @@ class Probe {
   Parallax m_parallax = Parallax::None;
   BoxProxy m_box;
   SphereProxy m_sphere;
+  std::optional<ProbeDeclaration> m_declaration;
 };
 
 }  // namespace envmap

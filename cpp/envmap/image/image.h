@@ -5,9 +5,12 @@
 /// Values are linear (never sRGB-encoded) in memory.
 
 #include <cstddef>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "envmap/core/types.h"
+#include "envmap/image/image_source.h"
 
 namespace envmap {
 
@@ -38,6 +41,12 @@ class Image {
     const float* p = pixel(x, y);
     return m_channels >= 3 ? Color(p[0], p[1], p[2]) : Color(p[0]);
   }
+  /// The file or built-in the pixels were made from, if their maker recorded it (a scene file's
+  /// texture, scene_file/sources.h); the scene writer then writes the image by reference. A copy
+  /// keeps it, so whoever changes a copy's pixels must clear it (set_source(std::nullopt)).
+  const std::optional<ImageSource>& source() const { return m_source; }
+  void set_source(std::optional<ImageSource> source) { m_source = std::move(source); }
+
   /// Writes the first min(3, channels) channels of pixel (x, y).
   void set_rgb(int x, int y, const Color& c) {
     float* p = pixel(x, y);
@@ -57,6 +66,7 @@ class Image {
   int m_height = 0;
   int m_channels = 0;
   std::vector<float> m_pixels;
+  std::optional<ImageSource> m_source;
 };
 
 }  // namespace envmap

@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <system_error>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -150,17 +152,20 @@ DeclaredProbe load_declared_probe(const Scene& scene, const ProbeDeclaration& de
       }
     }
   }
+  std::shared_ptr<Probe> probe;
   switch (declaration.parallax) {
     case Parallax::None:
-      out.probe = std::make_shared<const Probe>(map, declaration.at);
+      probe = std::make_shared<Probe>(map, declaration.at);
       break;
     case Parallax::Box:
-      out.probe = std::make_shared<const Probe>(map, declaration.at, declaration.box);
+      probe = std::make_shared<Probe>(map, declaration.at, declaration.box);
       break;
     case Parallax::Sphere:
-      out.probe = std::make_shared<const Probe>(map, declaration.at, declaration.sphere);
+      probe = std::make_shared<Probe>(map, declaration.at, declaration.sphere);
       break;
   }
+  probe->set_declaration(declaration);
+  out.probe = std::move(probe);
   return out;
 }
 

@@ -5,9 +5,9 @@
 /// The cache key is FNV-1a 64 over (see probe_cache.cpp and docs/scene-format.md):
 ///   kProbeCacheVersion and ENVMAP_VERSION; the capture parameters (at, size, exclude_objects,
 ///   max_depth, filter, spp); `scene_text`, the caller's canonical JSON of everything else the
-///   capture sees (the light and the objects it can hit, scene_file.cpp); the environment map's
-///   layout, sizes, view (sphere maps) and level-0 float bytes; for every object the capture can
-///   hit, its world-space mesh bytes and its texture's float bytes.
+///   capture sees (the light and the objects it can hit, scene_file/probe_declaration.cpp); the
+///   environment map's layout, sizes, view (sphere maps) and level-0 float bytes; for every
+///   object the capture can hit, its world-space mesh bytes and its texture's float bytes.
 /// Parallax and proxy are not hashed: they change how the map is read, not what it holds.
 /// A cache file is "<folder>/<16 hex digits>.exr", a 6N x N strip (map_io.h) written with
 /// write_image (atomic). A file that cannot be read or has the wrong shape is ignored and
@@ -26,20 +26,6 @@ namespace envmap {
 
 /// Bumped whenever a capture's pixels change for the same inputs (a raytracer change).
 constexpr int kProbeCacheVersion = 1;
-
-/// What a scene file's "probe" declares.
-struct ProbeDeclaration {
-  Vec3 at{0.0f};
-  /// Cube face size in texels, [1, kMaxCaptureSize].
-  int size = 128;
-  Parallax parallax = Parallax::None;
-  BoxProxy box;        ///< parallax Box
-  SphereProxy sphere;  ///< parallax Sphere
-  bool exclude_objects = true;
-  int max_depth = 8;
-  Filter filter = Filter::Bilinear;
-  int spp = 1;
-};
 
 /// A declared probe as loaded.
 struct DeclaredProbe {
@@ -61,7 +47,8 @@ std::string probe_content_hash(const Scene& scene, const ProbeDeclaration& decla
                                const std::string& scene_text);
 
 /// Reads the capture from the cache or captures it (threads: as RenderOptions::threads) and
-/// caches it; wraps it in a Probe with the declared parallax. Throws what capture() and Probe
+/// caches it; wraps it in a Probe with the declared parallax, which keeps `declaration`
+/// (Probe::declaration()). ProbeDeclaration is in environment/probe.h. Throws what capture() and Probe
 /// throw (InvalidArgument).
 DeclaredProbe load_declared_probe(const Scene& scene, const ProbeDeclaration& declaration,
                                   const std::string& scene_text, int threads = 0);

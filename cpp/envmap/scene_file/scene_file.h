@@ -14,6 +14,22 @@
 /// Writing is canonical: every field is written, with its value (defaults included), object
 /// transforms as one row-major {"matrix": [16 numbers]}, paths relative to the written file's
 /// folder. So save(load(f)) loads back to the same scene and saves to identical JSON.
+///
+/// What the writer writes back by reference, the objects keep themselves (no registry): an
+/// environment map or texture made by make_environment / make_texture (so by the reader) keeps
+/// its ImageSource (EnvironmentMap::source(), Image::source()); a probe the reader captured keeps
+/// its declaration (Probe::declaration()).
+///
+/// The implementation, one file per part (nlohmann-json only in scene_file/'s .cpp files and
+/// its internal headers json_node.h, parts.h, sources.h):
+///   json_node.h/.cpp      JSON pointers, typed getters, "unknown field ... did you mean" errors
+///   sources.h/.cpp        environments and textures from files and built-ins, and back
+///   settings.cpp          camera, light, render options     (parse and write side by side)
+///   materials.cpp         materials
+///   objects.cpp           objects and transforms
+///   probe_declaration.cpp "probe"
+///   reader.cpp            load_scene, parse_scene
+///   writer.cpp            scene_to_json, save_scene
 
 #include <memory>
 #include <optional>
@@ -21,6 +37,7 @@
 
 #include "envmap/environment/environment_map.h"
 #include "envmap/image/image.h"
+#include "envmap/image/image_source.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/probe/probe_cache.h"
@@ -28,28 +45,12 @@
 
 namespace envmap {
 
-/// Where an environment map or a texture image comes from: a built-in procedural environment
-/// (environment/builtin_environments.h) or an image file.
-struct ImageSource {
-  /// "sky" | "axes"; empty for a file.
-  std::string builtin;
-  /// Built-ins: the lat-long width in pixels (even, in [8, 16384]; height = width / 2).
-  int width = 1024;
-  /// Files: the path (absolute, or relative to the process's working directory).
-  std::string file;
-  /// Environments: for a file, how it is stored: "auto" | "latlong" | "cross" | "vcross" |
-  /// "strip" | "faces" | "sphere"; for a built-in, the map it is converted to: "latlong" |
-  /// "cube" (faces of width / 4) | "sphere" (seen from +z, width / 2 square).
-  /// Textures: "latlong" (the image as is) or "sphere" (a built-in as a sphere map).
-  std::string layout = "auto";
-  /// Files: the cube faces are authored mirrored (as cmgen's and py360convert's); see map_io.h.
-  bool mirror = false;
-};
-
-/// Makes the environment map `source` describes; throws InvalidArgument / FileNotFound / IoError.
-/// The map remembers `source`, so save_scene() writes it back by reference.
+/// Makes the environment map `source` (image/image_source.h) describes; throws InvalidArgument /
+/// FileNotFound / IoError. The map keeps `source` (EnvironmentMap::source()), so save_scene()
+/// writes it back by reference.
 std::shared_ptr<const EnvironmentMap> make_environment(const ImageSource& source);
-/// Makes a Phong texture image (linear, as read by image_io.h); remembered like make_environment.
+/// Makes a Phong texture image (linear, as read by image_io.h); it keeps `source` (Image::source())
+/// like make_environment.
 std::shared_ptr<const Image> make_texture(const ImageSource& source);
 
 /// What a scene file holds.
@@ -74,11 +75,13 @@ ProbeDeclaration parse_probe_declaration(const std::string& text, const std::str
 std::string probe_declaration_json(const ProbeDeclaration& declaration);
 
 /// The canonical JSON text of a scene (2-space indent, trailing newline). Relative paths are
-/// written relative to `base_dir`. An environment map or texture not made by make_environment /
-/// make_texture (e.g. built from a numpy array) cannot be written by reference: throws
+/// written relative to `base_dir`. An environment map or texture without a source (one not made
+/// by make_environment / make_texture, e.g. built from a numpy array) cannot be written by
+/// reference: throws
 /// InvalidArgument naming it, unless `side_file_stem` is given: then it is written beside, as
 /// "<side_file_stem>.environment.exr" / "<side_file_stem>.texture<id>.exr" (lat-long / as is).
-/// `probe`, if given, is written as the file's "probe" declaration (not its pixels).
+/// `probe`, if given, is written as the file's "probe" declaration (not its pixels); a probe the
+/// reader captured has it as Probe::declaration().
 std::string scene_to_json(const Scene& scene, const Camera& camera, const RenderOptions& options,
                           const std::string& base_dir, const std::string& side_file_stem = "",
                           const std::optional<ProbeDeclaration>& probe = std::nullopt);

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 
 #include "envmap/core/error.h"
@@ -230,6 +231,35 @@ TEST(SceneFileErrors, BadProbeFieldsNameTheirPointer) {
             R"(scene.json: /probe: missing required field "proxy")");
   EXPECT_EQ(message(R"({"at": [0, 0, 0], "size": 0})"),
             "scene.json: /probe/size: expected an integer in [1, 8192], got 0");
+}
+
+}  // namespace
+}  // namespace envmap
+
+namespace envmap {
+namespace {
+
+// The writer writes back by reference what keeps its source, and only that: no registry.
+TEST(SceneFile, MadeMapsAndTexturesKeepTheirSource) {
+  ImageSource source;
+  source.builtin = "sky";
+  source.width = 16;
+  source.layout = "cube";
+  const std::shared_ptr<const EnvironmentMap> map = make_environment(source);
+  ASSERT_TRUE(map->source().has_value());
+  EXPECT_EQ(map->source()->layout, "cube");
+  source.layout = "sphere";
+  const std::shared_ptr<const Image> texture = make_texture(source);
+  ASSERT_TRUE(texture->source().has_value());
+  EXPECT_EQ(texture->source()->layout, "sphere");
+
+  Scene scene(make_constant_environment(Color(1.0f)));
+  EXPECT_FALSE(scene.environment()->source().has_value());
+  const Camera camera = Camera::look_at(Vec3(0.0f, 0.0f, 3.0f), Vec3(0.0f), Vec3(0.0f, 1.0f, 0.0f), 45.0f, 8, 8);
+  EXPECT_THROW(scene_to_json(scene, camera, RenderOptions{}, "."), InvalidArgument);
+  scene.set_environment(map);
+  const std::string text = scene_to_json(scene, camera, RenderOptions{}, ".");
+  EXPECT_NE(text.find(R"("builtin": "sky")"), std::string::npos) << text;
 }
 
 }  // namespace

@@ -1,0 +1,151 @@
+// Environments and textures from built-ins and files, and back (sources.h). A made map or image
+// keeps its ImageSource, as Mitsuba's envmap keeps its filename, so no registry is needed to write
+// it back by reference.
+#include "envmap/scene_file/sources.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <utility>
+
+#include "envmap/core/error.h"
+#include "envmap/environment/builtin_environments.h"
+#include "envmap/environment/convert.h"
+#include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/map_io.h"
+#include "envmap/image/image_io.h"
+#include "envmap/scene_file/scene_file.h"
+
+namespace envmap {
+namespace scene_file {
+namespace fs = std::filesystem;
+
+namespace {
+
+const Names kBuiltins{"sky", "axes"};
+const Names kFileLayouts{"auto", "latlong", "cross", "vcross", "strip", "faces", "sphere"};
+const Names kBuiltinLayouts{"latlong", "cube", "sphere"};
+const Names kTextureLayouts{"latlong", "sphere"};
+
+// A built-in as the layout asked for (cube faces width / 4 and sphere maps width / 2 keep
+// about the lat-long map's texel angle).
+std::shared_ptr<EnvironmentMap> builtin_environment_map(const ImageSource& source) {
+  auto latlong = std::make_shared<LatLongMap>(builtin_environment(source.builtin, source.width));
+  if (source.layout == "cube") return to_cube(*latlong, std::max(1, source.width / 4));
+  if (source.layout == "sphere") return to_sphere(*latlong, std::max(1, source.width / 2));
+  return latlong;
+}
+
+// A built-in as a texture image: lat-long as is, or its sphere map (for texgen sphere).
+Image builtin_texture(const ImageSource& source) {
+  Image latlong = builtin_environment(source.builtin, source.width);
+  if (source.layout != "sphere") return latlong;
+  return to_sphere(LatLongMap(std::move(latlong)), std::max(1, source.width / 2))->image();
+}
+
+// Writes a map that has no description beside the scene file: lat-long and cube maps as they
+// are (latlong, cross); a sphere map, whose view a file cannot record, as a lat-long map.
+ImageSource write_side_environment(const EnvironmentMap& map, const std::string& path) {
+  ImageSource source;
+  source.file = path;
+  source.layout = map.layout() == Layout::Cube ? "cross" : "latlong";
+  if (map.layout() == Layout::Sphere) {
+    const int size = int(std::lround(4.0f / map.texel_angle()));  // texel_angle() = 4 / S
+    save_environment(*to_latlong(map, 2 * std::max(1, size)), path, "latlong");
+  } else {
+    save_environment(map, path, source.layout);
+  }
+  return source;
+}
+
+// For callers other than the parser (which checks each field with its pointer).
+void check_source(const ImageSource& source, bool texture) {
+  const bool builtin = !source.builtin.empty();
+  const Names& layouts =
+      builtin ? (texture ? kTextureLayouts : kBuiltinLayouts) : (texture ? kTextureLayouts : kFileLayouts);
+  if (builtin == !source.file.empty())
+    throw InvalidArgument("an image source names exactly one of builtin and file");
+  if (builtin && !contains(kBuiltins, source.builtin)) {
+    throw InvalidArgument(concat("unknown built-in environment \"", source.builtin, "\"; expected one of ",
+                                 quoted_list(kBuiltins)));
+  }
+  if (!contains(layouts, source.layout)) {
+    throw InvalidArgument(concat("layout \"", source.layout, "\"; expected one of ", quoted_list(layouts)));
+  }
+}
+
+}  // namespace
+
+ImageSource parse_image_source(const Node& node, bool texture) {
+  ImageSource source;
+  if (!node.json().is_object()) node.expected("an object with \"builtin\" or \"file\"");
+  if (node.has("builtin")) {
+    node.object({"builtin", "width", "layout"}, {"builtin"});
+    source.builtin = node["builtin"].name(kBuiltins);
+    if (node.has("width")) {
+      source.width = node["width"].integer(8, 16384);
+      if (source.width % 2) node["width"].expected("an even width (the height is width / 2)");
+    }
+    source.layout =
+        node.has("layout") ? node["layout"].name(texture ? kTextureLayouts : kBuiltinLayouts) : "latlong";
+  } else if (node.has("file")) {
+    if (texture) {
+      node.object({"file"}, {"file"});
+      source.layout = "latlong";
+    } else {
+      node.object({"file", "layout", "mirror"}, {"file"});
+      source.layout = node.has("layout") ? node["layout"].name(kFileLayouts) : "auto";
+      source.mirror = node.has("mirror") && node["mirror"].boolean();
+    }
+    // A "{face}" pattern names six files, which the loader checks itself.
+    source.file =
+        node["file"].string().find("{face}") != std::string::npos
+            ? (node.context().base_dir / fs::path(node["file"].string())).lexically_normal().string()
+            : node["file"].existing_file();
+  } else {
+    node.object({"builtin", "file"}, {"file"});
+  }
+  return source;
+}
+
+OutJson image_source_json(const ImageSource& s, bool texture, const WriteContext& context) {
+  if (!s.builtin.empty()) return OutJson{{"builtin", s.builtin}, {"width", s.width}, {"layout", s.layout}};
+  if (texture) return OutJson{{"file", context.relative(s.file)}};
+  return OutJson{{"file", context.relative(s.file)}, {"layout", s.layout}, {"mirror", s.mirror}};
+}
+
+OutJson environment_json(const EnvironmentMap& map, const WriteContext& context) {
+  if (map.source()) return image_source_json(*map.source(), false, context);
+  const std::string path = context.side_file("environment", "the environment map");
+  return image_source_json(write_side_environment(map, path), false, context);
+}
+
+OutJson texture_json(const Image& image, std::uint32_t id, const WriteContext& context) {
+  if (image.source()) return image_source_json(*image.source(), true, context);
+  ImageSource s;
+  s.file = context.side_file(concat("texture", id), concat("the texture of object ", id));
+  write_image(s.file, image);
+  return image_source_json(s, true, context);
+}
+
+}  // namespace scene_file
+
+std::shared_ptr<const EnvironmentMap> make_environment(const ImageSource& source) {
+  scene_file::check_source(source, false);
+  std::shared_ptr<EnvironmentMap> map = source.builtin.empty()
+                                            ? load_environment(source.file, source.layout, source.mirror)
+                                            : scene_file::builtin_environment_map(source);
+  map->set_source(source);
+  return map;
+}
+
+std::shared_ptr<const Image> make_texture(const ImageSource& source) {
+  scene_file::check_source(source, true);
+  auto image = std::make_shared<Image>(source.builtin.empty() ? read_image(source.file)
+                                                              : scene_file::builtin_texture(source));
+  image->set_source(source);
+  return image;
+}
+
+}  // namespace envmap
