@@ -30,7 +30,7 @@ from envmap.errors import (
     InvalidInputError,
 )
 from envmap.render import AOVS
-from envmap.scene_io import load_scene, parse_scene, save_scene
+from envmap.scene_io import load_scene, save_scene
 
 ROOT = Path(__file__).resolve().parents[2]
 FORMATS = ("exr", "hdr", "png", "jpg", "tif", "bmp")
@@ -106,6 +106,7 @@ def _make_files(folder: Path) -> None:
     (folder / "ok.json").write_text(json.dumps(BASE_SCENE))
     (folder / "not_json.json").write_text('{"camera": {')
     (folder / "not_utf8.json").write_bytes(b'{"camera": "\xff\xfe\xc3"}')
+    (folder / "empty.json").write_text("")
 
 
 def _scene_json(mutate: Callable[[dict], None]) -> str:
@@ -362,11 +363,11 @@ CASES += [
 ]  # fmt: skip
 
 _SCENE_EXPECTED: dict[str, tuple[type[BaseException], str]] = {
-    "misspelt_field": (InvalidInputError, r'/objects/0/raduis: unknown field "raduis" \(did you mean \'radius\'\?\)'),
-    "unknown_top": (InvalidInputError, r'/camra: unknown field "camra" \(did you mean \'camera\'\?\)'),
+    "misspelt_field": (InvalidInputError, r'/objects/0/raduis: unknown field "raduis" \(did you mean "radius"\?\)'),
+    "unknown_top": (InvalidInputError, r'/camra: unknown field "camra" \(did you mean "camera"\?\)'),
     "wrong_type": (InvalidInputError, r'/objects/0/radius: expected a number > 0, got "1"'),
     "bool_for_number": (InvalidInputError, r"/objects/0/radius: expected a number > 0, got true"),
-    "misspelt_enum": (InvalidInputError, r'/objects/0/material/type: expected one of .* got "mirorr" \(did you mean \'mirror\'\?\)'),
+    "misspelt_enum": (InvalidInputError, r'/objects/0/material/type: unknown material type "mirorr" \(did you mean "mirror"\?\); expected one of "mirror", "glass"'),
     "missing_required": (InvalidInputError, r'/objects/0: missing required field "radius"'),
     "ior_zero": (InvalidInputError, r"/objects/0/material/ior: expected a number > 0, got 0"),
     "ior_negative": (InvalidInputError, r"/objects/0/material/ior: expected a number > 0, got -1\.5"),
@@ -380,7 +381,7 @@ _SCENE_EXPECTED: dict[str, tuple[type[BaseException], str]] = {
     "missing_texture": (EnvmapFileNotFoundError, r"/objects/0/material/texture/file: file not found: .*nowhere\.png"),
     "degenerate_mesh": (InvalidInputError, r"/objects/1.*all 1 triangles have zero area"),
     "index_out_of_range": (InvalidInputError, r"/objects/1/indices.*3"),
-    "misspelt_transform": (InvalidInputError, r'/objects/0/transform/0/rotat: unknown field "rotat" \(did you mean \'rotate\'\?\)'),
+    "misspelt_transform": (InvalidInputError, r'/objects/0/transform/0/rotat: unknown field "rotat" \(did you mean "rotate"\?\)'),
 }  # fmt: skip
 assert set(_SCENE_EXPECTED) == set(SCENE_FILES)
 
@@ -395,9 +396,9 @@ CASES += [
          EnvmapIOError, r"not_json\.json: not valid JSON: parse error at line 1"),
     Case("scene-not-utf8", lambda f: load_scene(f / "not_utf8.json"),
          EnvmapIOError, r"not_utf8\.json: not valid JSON: .*ill-formed UTF-8"),
-    Case("scene-text-not-object", lambda f: parse_scene("[]", "list.json"),
+    Case("scene-dict-not-object", lambda f: load_scene([], name="list.json"),  # not a dict: the core says so
          InvalidInputError, r"list\.json: /: expected an object, got \[\]"),
-    Case("scene-text-empty", lambda f: parse_scene("", "empty.json"),
+    Case("scene-empty-file", lambda f: load_scene(f / "empty.json"),
          EnvmapIOError, r"empty\.json: not valid JSON"),
     # -- output paths --
     Case("imwrite-missing-folder", lambda f: envmap.imwrite(f / "nowhere" / "x.exr", _image()),
@@ -503,7 +504,7 @@ CLI_CASES: list[tuple[str, list[str], str]] = [
     ("cli-convert-over-budget", ["convert", "{f}/ok.exr", "{o}/o.exr", "--to", "latlong", "--size", "2048"],
      r"would need 24\.0 MiB, over the budget of 1\.0 MiB"),
     ("cli-render-misspelt-field", ["render", "{f}/misspelt_field.json", "-o", "{o}/o.exr"],
-     r"did you mean 'radius'"),
+     r'did you mean "radius"'),
     ("cli-render-missing-env", ["render", "{f}/missing_env_file.json", "-o", "{o}/o.exr"],
      r"/environment/file: file not found"),
     ("cli-render-missing-folder", ["render", "{f}/ok.json", "-o", "{o}/nowhere/o.exr"],

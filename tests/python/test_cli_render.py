@@ -121,7 +121,7 @@ BAD_INPUTS = {
                 "rendr": {},
             }
         ),
-        "/rendr: unknown field \"rendr\" (did you mean 'render'?)",
+        '/rendr: unknown field "rendr" (did you mean "render"?)',
     ),
 }
 

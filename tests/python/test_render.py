@@ -154,9 +154,9 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
         envmap.Glass(ior=0.0)
     with pytest.raises(err, match="ior"):
         envmap.Glass(ior=float("nan"))
-    with pytest.raises(err, match="texenv 'add'"):
+    with pytest.raises(err, match='texenv "add"'):
         envmap.Phong(texenv="add")
-    with pytest.raises(err, match="'reflection'"):
+    with pytest.raises(err, match='"reflection"'):
         envmap.Phong(texgen="cube")
     with pytest.raises(err, match="shape"):
         envmap.Phong(texture=np.zeros(5, np.float32))
@@ -165,7 +165,7 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
         envmap.render(scene, _camera())
     with pytest.raises(err, match="radius"):
         scene.add_sphere((0, 0, 0), -1.0, envmap.Mirror())
-    with pytest.raises(err, match="role 'wall'"):
+    with pytest.raises(err, match='role "wall"'):
         scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror(), role="wall")
     with pytest.raises(err, match="4x4"):
         scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror(), transform=np.eye(3))
@@ -179,11 +179,11 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
         envmap.Scene(np.zeros((4, 8, 3)))
     assert len(scene) == 0
     scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
-    with pytest.raises(err, match=r"render mode 'ray-trace'.*'envmap', 'fixed-function'"):
+    with pytest.raises(err, match=r'render mode "ray-trace".*"envmap", "fixed-function"'):
         envmap.render(scene, _camera(), mode="ray-trace")
     with pytest.raises(err, match="trilinear"):
         envmap.render(scene, _camera(), filter="box")
-    with pytest.raises(err, match="AOV 'albedo'"):
+    with pytest.raises(err, match='AOV "albedo"'):
         envmap.render(scene, _camera(), aovs=["albedo"])
     with pytest.raises(err, match="spp"):
         envmap.render(scene, _camera(), spp=0)

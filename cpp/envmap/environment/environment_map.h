@@ -9,11 +9,14 @@
 
 #include <array>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
 #include "envmap/core/name_table.h"
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
+#include "envmap/image/image_source.h"
 
 namespace envmap {
 
@@ -68,6 +71,14 @@ class EnvironmentMap {
   /// This map as a LatLongMap, or null: lets a hot loop reach LatLongMap::sample_level0_rgb()
   /// (inline, no dispatch) without RTTI. Only LatLongMap overrides it.
   virtual const LatLongMap* as_lat_long() const { return nullptr; }
+
+  /// The file or built-in the map was made from, if its maker recorded it (set before the map is
+  /// shared; scene_file/sources.h does), so the scene writer writes the map back by reference.
+  const std::optional<ImageSource>& source() const { return m_source; }
+  void set_source(std::optional<ImageSource> source) { m_source = std::move(source); }
+
+ private:
+  std::optional<ImageSource> m_source;
 };
 
 /// A uniform environment of radiance `radiance` in every direction and at every mip level

@@ -6,22 +6,15 @@
 #include <utility>
 
 #include "envmap/core/error.h"
-#include "envmap/core/enum_names.h"
 
 namespace envmap {
 namespace {
-
-constexpr detail::NameTable<Parallax, 3> kParallax = {
-    {"none", Parallax::None}, {"box", Parallax::Box}, {"sphere", Parallax::Sphere}};
 
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 std::string str(const Vec3& v) { return concat("(", v.x, ", ", v.y, ", ", v.z, ")"); }
 
 }  // namespace
-
-Parallax parse_parallax(const std::string& name) { return detail::parse_name(kParallax, name, "parallax"); }
-const char* parallax_name(Parallax parallax) { return detail::name_of(kParallax, parallax); }
 
 Probe::Probe(std::shared_ptr<const EnvironmentMap> map, const Vec3& at) : m_map(std::move(map)), m_at(at) {
   if (!m_map) throw InvalidArgument("probe map must not be None/null");

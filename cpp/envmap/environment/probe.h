@@ -17,18 +17,23 @@
 /// Directions returned are not normalised (the maps normalise).
 
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 
+#include "envmap/core/name_table.h"
 #include "envmap/core/types.h"
 #include "envmap/environment/environment_map.h"
 
 namespace envmap {
 
 enum class Parallax { None, Box, Sphere };
+inline constexpr NameTable<Parallax, 3> kParallaxNames{
+    "parallax", {{{"none", Parallax::None}, {"box", Parallax::Box}, {"sphere", Parallax::Sphere}}}};
 
-/// "none" | "box" | "sphere"; throws InvalidArgument ("unknown parallax 'x' (expected ...)").
-Parallax parse_parallax(const std::string& name);
-const char* parallax_name(Parallax parallax);
+/// kParallaxNames.parse / .name.
+inline Parallax parse_parallax(const std::string& name) { return kParallaxNames.parse(name); }
+inline const char* parallax_name(Parallax parallax) { return kParallaxNames.name(parallax); }
 
 /// An axis-aligned box proxy: min < max on every axis, finite.
 struct BoxProxy {
@@ -39,6 +44,21 @@ struct BoxProxy {
 struct SphereProxy {
   Vec3 center{0.0f};
   float radius = 1.0f;
+};
+
+/// What a scene file's "probe" declares (docs/scene-format.md): the probe's point, parallax and
+/// proxy, and how its map is captured (probe/capture.h; probe/probe_cache.h captures it).
+struct ProbeDeclaration {
+  Vec3 at{0.0f};
+  /// Cube face size in texels, [1, kMaxCaptureSize] (probe/capture.h).
+  int size = 128;
+  Parallax parallax = Parallax::None;
+  BoxProxy box;        ///< parallax Box
+  SphereProxy sphere;  ///< parallax Sphere
+  bool exclude_objects = true;
+  int max_depth = 8;
+  Filter filter = Filter::Bilinear;
+  int spp = 1;
 };
 
 class Probe {
@@ -58,6 +78,13 @@ class Probe {
   const BoxProxy& box() const { return m_box; }
   const SphereProxy& sphere() const { return m_sphere; }
 
+  /// The declaration the probe was captured from, if a scene file declared it (set before the
+  /// probe is shared, by probe_cache.h), so the scene writer can write it back; else nullopt.
+  const std::optional<ProbeDeclaration>& declaration() const { return m_declaration; }
+  void set_declaration(std::optional<ProbeDeclaration> declaration) {
+    m_declaration = std::move(declaration);
+  }
+
   /// See the top of the file. `dir` non-zero, finite.
   Vec3 lookup_direction(const Vec3& point, const Vec3& dir) const;
   /// map().sample(lookup_direction(point, dir), filter, cone_angle). Thread-safe.
@@ -71,6 +98,7 @@ class Probe {
   Parallax m_parallax = Parallax::None;
   BoxProxy m_box;
   SphereProxy m_sphere;
+  std::optional<ProbeDeclaration> m_declaration;
 };
 
 }  // namespace envmap
