@@ -16,6 +16,7 @@
 
 #include "envmap/core/error.h"
 #include "envmap/image/image_io.h"
+#include "envmap/render/overrides.h"
 #include "envmap/render/render.h"
 #include "envmap/render/render_output.h"
 #include "envmap/scene_file/scene_file.h"
@@ -54,6 +55,24 @@ envmap::RenderResult render_with_progress(const envmap::SceneFile& file, const e
   return std::move(*result);
 }
 
+// The flags given, as overrides of the scene file's settings; throws InvalidArgument for an
+// unknown mode, filter or AOV name.
+envmap::RenderOverrides overrides(const Flags& flags) {
+  envmap::RenderOverrides o;
+  if (!flags.mode.empty()) o.mode = envmap::parse_mode(flags.mode);
+  if (!flags.filter.empty()) o.filter = envmap::parse_filter(flags.filter);
+  o.spp = flags.spp;
+  o.threads = flags.threads;
+  o.max_depth = flags.max_depth;
+  if (!flags.aovs.empty()) {
+    o.aovs = envmap::AovSet();
+    for (const std::string& name : flags.aovs) o.aovs->add(envmap::parse_aov(name));
+  }
+  o.width = flags.width;
+  o.height = flags.height;
+  return o;
+}
+
 int run(const Flags& flags) {
   // Fail before a long render if the image could not be written anyway.
   const std::filesystem::path folder = std::filesystem::absolute(flags.output).parent_path();
@@ -64,22 +83,8 @@ int run(const Flags& flags) {
   envmap::is_linear_format(flags.output);  // throws InvalidArgument for an unknown extension
   envmap::SceneFile file = envmap::load_scene(flags.scene);
   envmap::RenderOptions options = file.options;
-  if (!flags.mode.empty()) options.mode = envmap::parse_mode(flags.mode);
-  if (!flags.filter.empty()) options.filter = envmap::parse_filter(flags.filter);
-  if (flags.spp) options.spp = *flags.spp;
-  if (flags.threads) options.threads = *flags.threads;
-  if (flags.max_depth) options.max_depth = *flags.max_depth;
-  if (!flags.aovs.empty()) {
-    options.aovs = envmap::AovSet();
-    for (const std::string& name : flags.aovs) options.aovs.add(envmap::parse_aov(name));
-  }
-  // The file's declared probe is read by the envmap mode only (whichever mode the file names).
-  options.probe = options.mode == envmap::Mode::EnvMap && file.probe ? file.probe->probe : nullptr;
-  envmap::validate(options);
-  const envmap::Camera& c = file.camera;
-  const envmap::Camera camera =
-      envmap::Camera::look_at(c.eye(), c.target(), c.up(), c.fov_y_degrees(), flags.width.value_or(c.width()),
-                              flags.height.value_or(c.height()));
+  envmap::Camera camera = file.camera;
+  envmap::apply(overrides(flags), camera, options, file.probe ? file.probe->probe : nullptr);
   const envmap::RenderResult result = render_with_progress(file, camera, options, flags.quiet);
   for (const std::string& path : envmap::write_render(flags.output, result)) {
     if (!flags.quiet) std::cerr << "envmap-render: wrote " << path << "\n";
