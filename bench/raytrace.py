@@ -1,6 +1,6 @@
 """Benchmark: envmap's raytrace mode against Mitsuba 3 on the same scenes, in the same run.
 
-Scenes (envmap.compare_scenes): ``glass_teapot`` (ior 1.5, Newell's teapot at level 10, smooth
+Scenes (envmap.builtin_comparisons): ``glass_teapot`` (ior 1.5, Newell's teapot at level 10, smooth
 normals) and ``two_mirror_spheres``, and, as a control for the glass, ``glass_sphere_true``, in
 the built-in sky (a 1024 x 512 lat-long map). Speed: 512 x 512, 1 sample per pixel, depth 8.
 
@@ -47,7 +47,7 @@ from typing import Any
 
 import envmap
 import numpy as np
-from envmap import compare_scenes
+from envmap import builtin_comparisons
 from machine import describe
 
 SPEED_SIZE, CHECK_SIZE, DEPTH, CHECK_DEPTH, ENV_WIDTH = 512, 128, 8, 32, 1024
@@ -84,8 +84,8 @@ def _write_ply(path: Path, vertices: np.ndarray, normals: np.ndarray, faces: np.
 
 def _mitsuba_scene(mi: Any, name: str, size: int, folder: Path, depth: int) -> dict[str, Any]:
     """The Mitsuba scene dict of comparison scene `name` (see the module docstring)."""
-    description = compare_scenes.scene_description(name, size, size, ENV_WIDTH)
-    scene = compare_scenes.build(name, size, size, ENV_WIDTH)[0]
+    description = builtin_comparisons.scene_description(name, size, size, ENV_WIDTH)
+    scene = builtin_comparisons.build(name, size, size, ENV_WIDTH)[0]
     env_path = folder / f"{name}_env.exr"
     envmap.imwrite(env_path, np.asarray(scene.environment.data))
     t = mi.ScalarTransform4f
@@ -135,8 +135,8 @@ class _Geometry:
     geometric normal, object id); t = inf on a miss."""
 
     def __init__(self, name: str) -> None:
-        description = compare_scenes.scene_description(name, 8, 8, 64)
-        scene = compare_scenes.build(name, 8, 8, 64)[0]
+        description = builtin_comparisons.scene_description(name, 8, 8, 64)
+        scene = builtin_comparisons.build(name, 8, 8, 64)[0]
         self.glass = [o["material"]["type"] == "glass" for o in description["objects"]]
         self.ior = [o["material"].get("ior", 1.0) for o in description["objects"]]
         self.spheres = [(k, np.array(o["center"]), o["radius"])
@@ -191,7 +191,7 @@ class _Geometry:
 
 def _pixel_rays(name: str, size: int) -> tuple[np.ndarray, np.ndarray]:
     """(eye, unit directions (size * size, 3)) of the pixel-centre camera rays (camera.h)."""
-    c = compare_scenes.scene_description(name, size, size, 64)["camera"]
+    c = builtin_comparisons.scene_description(name, size, size, 64)["camera"]
     eye, target = np.array(c["eye"]), np.array(c["target"])
     back = (eye - target) / np.linalg.norm(eye - target)
     right = np.cross(c["up"], back)
@@ -257,11 +257,11 @@ def _mitsuba_render(mi: Any, scene: Any, spp: int, seed: int = 0) -> np.ndarray:
 
 
 def _ours(name: str, size: int, spp: int, depth: int) -> tuple[Callable[[], np.ndarray], int]:
-    scene, camera, options, _ = compare_scenes.build(name, size, size, ENV_WIDTH)
+    scene, camera, options, _ = builtin_comparisons.build(name, size, size, ENV_WIDTH)
     options = {**options, "spp": spp, "max_depth": depth, "filter": "bilinear"}
 
     def run() -> np.ndarray:
-        return envmap.render(scene, camera, mode="raytrace", **options)
+        return envmap.render(scene, camera, mode="raytrace", **options).image
 
     return run, size * size * spp
 

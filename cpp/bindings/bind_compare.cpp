@@ -40,10 +40,12 @@ std::string upper(std::string name) {
 void bind_compare(py::module_& m) {
   m.def(
       "compare",
-      [](const Scene& scene, const Camera& camera, const std::string& filter, int spp, int threads,
-         int max_depth, const py::object& probe, const py::object& progress) {
-        RenderOptions options = render_options("envmap", filter, spp, threads, max_depth);
-        if (!probe.is_none()) options.probe = probe.cast<std::shared_ptr<Probe>>();
+      [](const Scene& scene, const Camera& camera, const py::object& filter, const py::object& spp,
+         const py::object& threads, const py::object& max_depth, const py::object& probe,
+         const py::object& progress) {
+        const py::dict given(py::arg("filter") = filter, py::arg("spp") = spp, py::arg("threads") = threads,
+                             py::arg("max_depth") = max_depth, py::arg("probe") = probe);
+        const RenderOptions options = render_options(RenderOptions{}, given, "compare");
         const auto [envmap_options, raytrace_options] = comparison_options(options);
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to compare");
         // Two jobs, so that progress runs once from 0 to 1: the envmap render is the first half.

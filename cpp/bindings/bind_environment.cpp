@@ -1,5 +1,5 @@
 // Bindings of cpp/envmap/environment/: conventions (vectorised), maps, conversions, files.
-// python/envmap/maps.py wraps them with typed signatures.
+// python/envmap/environment_maps.py wraps them with typed signatures.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -24,9 +24,6 @@ namespace py = pybind11;
 
 namespace envmap::bindings {
 namespace {
-
-template <typename T>
-using CArray = py::array_t<T, py::array::c_style | py::array::forcecast>;
 
 // True for float32 input (kept float32), false for other floats (computed in float64);
 // anything else is rejected naming the argument.
@@ -152,22 +149,9 @@ py::array cube_dir_impl(const py::array& face_in, const py::array& st_in) {
 // A 3 x 3 rotation from Python (None = identity); rows of the array are rows of the matrix.
 Mat3 view_from(const py::object& view) {
   if (view.is_none()) return Mat3(1.0f);
-  auto a = CArray<double>::ensure(view);
-  if (!a || a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
-    throw InvalidArgument("view: expected a 3 x 3 rotation matrix (eye_from_world) or None");
-  }
-  Mat3 m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m[c][r] = float(a.at(r, c));  // GLM is column-major
+  const Mat3 m = matrix_from_array<Mat3>(view, "view", "a 3 x 3 rotation matrix (eye_from_world) or None");
   check_rotation(m, "view");
   return m;
-}
-
-py::array view_to_array(const Mat3& m) {
-  py::array_t<double> a({3, 3});
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) a.mutable_at(r, c) = m[c][r];
-  return a;
 }
 
 py::array read_only(py::array a) {
@@ -371,7 +355,7 @@ void bind_environment(py::module_& m) {
                              [](py::object self) {
                                return read_only(view_of_image(self.cast<const SphereMap&>().image(), self));
                              })
-      .def_property_readonly("view", [](const SphereMap& e) { return view_to_array(e.eye_from_world()); })
+      .def_property_readonly("view", [](const SphereMap& e) { return array_from_matrix(e.eye_from_world()); })
       .def_property_readonly("size", &SphereMap::size)
       .def_property_readonly(
           "shape", [](const SphereMap& e) { return py::make_tuple(e.size(), e.size(), e.channels()); })

@@ -20,33 +20,12 @@
 #include "envmap/geometry/mesh_io.h"
 #include "envmap/geometry/shapes.h"
 #include "envmap/geometry/teapot.h"
-#include "mesh_arrays.h"
 #include "numpy_convert.h"
 
 namespace py = pybind11;
 
 namespace envmap::bindings {
 namespace {
-
-// numpy's M[row, column] from GLM's m[column][row]: numpy `M @ p` applies M to column vectors.
-py::array_t<double> numpy_matrix(const glm::dmat4& m) {
-  py::array_t<double> out({4, 4});
-  auto view = out.mutable_unchecked<2>();
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) view(r, c) = m[c][r];
-  return out;
-}
-
-DVec3 dvec3(const py::handle& value, const char* what) {
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!a || a.size() != 3)
-    throw InvalidArgument(concat(what, ": expected 3 numbers, got ", std::string(py::repr(value))));
-  const DVec3 v(a.data()[0], a.data()[1], a.data()[2]);
-  if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) {
-    throw InvalidArgument(concat(what, ": expected finite numbers, got ", std::string(py::repr(value))));
-  }
-  return v;
-}
 
 // Closest hits of rays against one mesh and/or spheres, through EmbreeScene::intersect_many on
 // parallel chunks of 256 rays (deterministic). Misses: t = inf, ids = -1.
@@ -57,7 +36,7 @@ py::tuple intersect(const py::handle& vertices, const py::handle& indices, const
   if (!vertices.is_none())
     scene.add_mesh(mesh_from_arrays(vertices, indices, py::none(), py::none(), "intersect: mesh"));
   if (!spheres.is_none()) {
-    auto s = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(spheres);
+    auto s = CArray<double>::ensure(spheres);
     if (!s || s.ndim() != 2 || s.shape(1) != 4)
       throw InvalidArgument("intersect: spheres must have shape (n, 4): center x, y, z, radius");
     for (py::ssize_t i = 0; i < s.shape(0); ++i)
@@ -74,8 +53,7 @@ py::tuple intersect(const py::handle& vertices, const py::handle& indices, const
   const std::size_t n = std::size_t(o.size() / 3);
   std::vector<Ray> rays(n);
   for (std::size_t k = 0; k < n; ++k) {
-    rays[k] = Ray{Vec3(o.data()[3 * k], o.data()[3 * k + 1], o.data()[3 * k + 2]),
-                  Vec3(d.data()[3 * k], d.data()[3 * k + 1], d.data()[3 * k + 2]), t_min, t_max};
+    rays[k] = Ray{vec3_at(o.data(), k), vec3_at(d.data(), k), t_min, t_max};
   }
   std::vector<std::optional<Hit>> hits(n);
   double seconds = 0.0;
@@ -103,16 +81,16 @@ py::tuple intersect(const py::handle& vertices, const py::handle& indices, const
 
 void bind_geometry(py::module_& m) {
   m.def(
-      "translate", [](const py::handle& v) { return numpy_matrix(translate(dvec3(v, "translate: v"))); },
+      "translate", [](const py::handle& v) { return array_from_matrix(translate(dvec3(v, "translate: v"))); },
       py::arg("v"), "glTranslate(v) as a 4x4 float64 matrix acting on column vectors.");
   m.def(
       "rotate",
       [](double angle, const py::handle& axis) {
-        return numpy_matrix(rotate(angle, dvec3(axis, "rotate: axis")));
+        return array_from_matrix(rotate(angle, dvec3(axis, "rotate: axis")));
       },
       py::arg("angle_degrees"), py::arg("axis"), "glRotate(angle_degrees, axis) as a 4x4 float64 matrix.");
   m.def(
-      "scale", [](const py::handle& v) { return numpy_matrix(scale(dvec3(v, "scale: v"))); }, py::arg("v"),
+      "scale", [](const py::handle& v) { return array_from_matrix(scale(dvec3(v, "scale: v"))); }, py::arg("v"),
       "glScale(v) as a 4x4 float64 matrix.");
 
   m.def(
@@ -150,14 +128,14 @@ void bind_geometry(py::module_& m) {
   m.def(
       "box",
       [](const py::handle& lo, const py::handle& hi) {
-        return arrays_from_mesh(make_box(Vec3(dvec3(lo, "box: min")), Vec3(dvec3(hi, "box: max"))));
+        return arrays_from_mesh(make_box(vec3(lo, "box: min"), vec3(hi, "box: max")));
       },
       py::arg("min"), py::arg("max"));
   m.def(
       "plane",
       [](const py::handle& c, const py::handle& n, double w, double h, int div) {
         return arrays_from_mesh(
-            make_plane(Vec3(dvec3(c, "plane: center")), Vec3(dvec3(n, "plane: normal")), Vec2(w, h), div));
+            make_plane(vec3(c, "plane: center"), vec3(n, "plane: normal"), Vec2(w, h), div));
       },
       py::arg("center"), py::arg("normal"), py::arg("width"), py::arg("height"), py::arg("divisions") = 1);
   m.def(

@@ -23,22 +23,6 @@ namespace py = pybind11;
 namespace envmap::bindings {
 namespace {
 
-// Three numbers (any sequence or array); finiteness is the C++ constructors' to check, so that
-// their messages name the field.
-Vec3 three(const py::handle& value, const char* what) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a;
-  try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  } catch (const py::error_already_set&) {
-  }
-  if (!a || a.ndim() != 1 || a.size() != 3) {
-    throw InvalidArgument(concat(what, ": expected 3 numbers, got ", std::string(py::repr(value))));
-  }
-  return Vec3(float(a.at(0)), float(a.at(1)), float(a.at(2)));
-}
-
-py::tuple tuple3(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
-
 py::array lookup_directions(const Probe& probe, const py::array& points, const py::array& dirs) {
   auto p = vec3_array<float>(points, "points");
   auto d = vec3_array<float>(dirs, "dirs");
@@ -53,8 +37,7 @@ py::array lookup_directions(const Probe& probe, const py::array& points, const p
   {
     py::gil_scoped_release release;
     for (py::ssize_t k = 0; k < n; ++k) {
-      const Vec3 r = probe.lookup_direction(Vec3(pp[3 * k], pp[3 * k + 1], pp[3 * k + 2]),
-                                            Vec3(pd[3 * k], pd[3 * k + 1], pd[3 * k + 2]));
+      const Vec3 r = probe.lookup_direction(vec3_at(pp, k), vec3_at(pd, k));
       po[3 * k] = r.x;
       po[3 * k + 1] = r.y;
       po[3 * k + 2] = r.z;
@@ -75,23 +58,23 @@ void bind_probe(py::module_& m) {
       .def_static(
           "none",
           [](std::shared_ptr<EnvironmentMap> map, const py::object& at) {
-            return std::make_shared<Probe>(std::move(map), three(at, "at"));
+            return std::make_shared<Probe>(std::move(map), vec3(at, "at", Finite::Unchecked));
           },
           py::arg("map"), py::arg("at"))
       .def_static(
           "box",
           [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& lo,
              const py::object& hi) {
-            return std::make_shared<Probe>(std::move(map), three(at, "at"),
-                                           BoxProxy{three(lo, "proxy min"), three(hi, "proxy max")});
+            return std::make_shared<Probe>(std::move(map), vec3(at, "at", Finite::Unchecked),
+                                           BoxProxy{vec3(lo, "proxy min", Finite::Unchecked), vec3(hi, "proxy max", Finite::Unchecked)});
           },
           py::arg("map"), py::arg("at"), py::arg("min"), py::arg("max"))
       .def_static(
           "sphere",
           [](std::shared_ptr<EnvironmentMap> map, const py::object& at, const py::object& center,
              double radius) {
-            return std::make_shared<Probe>(std::move(map), three(at, "at"),
-                                           SphereProxy{three(center, "proxy center"), float(radius)});
+            return std::make_shared<Probe>(std::move(map), vec3(at, "at", Finite::Unchecked),
+                                           SphereProxy{vec3(center, "proxy center", Finite::Unchecked), float(radius)});
           },
           py::arg("map"), py::arg("at"), py::arg("center"), py::arg("radius"))
       .def_property_readonly("map",
@@ -116,10 +99,13 @@ void bind_probe(py::module_& m) {
 void bind_capture(py::module_& m) {
   m.def(
       "capture",
-      [](const Scene& scene, const py::object& at, int size, bool exclude_objects, const std::string& filter,
-         int max_depth, int spp, int threads, const py::object& progress) {
-        RenderOptions options = render_options("raytrace", filter, spp, threads, max_depth);
-        const Vec3 point = three(at, "at");
+      [](const Scene& scene, const py::object& at, int size, bool exclude_objects, const py::object& filter,
+         const py::object& max_depth, const py::object& spp, const py::object& threads,
+         const py::object& progress) {
+        const py::dict given(py::arg("mode") = "raytrace", py::arg("filter") = filter,
+                             py::arg("max_depth") = max_depth, py::arg("spp") = spp, py::arg("threads") = threads);
+        const RenderOptions options = render_options(RenderOptions{}, given, "capture");
+        const Vec3 point = vec3(at, "at", Finite::Unchecked);
         validate(options);
         return run_job([&](Progress& p) { return capture(scene, point, size, exclude_objects, options, &p); },
                        progress);

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,6 +16,7 @@
 #include "bindings.h"
 #include "render_options_args.h"
 #include "envmap/core/error.h"
+#include "envmap/render/overrides.h"
 #include "envmap/render/render.h"
 #include "job.h"
 #include "numpy_convert.h"
@@ -24,37 +26,9 @@ namespace py = pybind11;
 namespace envmap::bindings {
 namespace {
 
-// Exactly n finite numbers from any sequence or array; InvalidArgument naming `what` otherwise.
-std::vector<double> numbers(const py::handle& value, std::size_t n, const char* what) {
-  py::array_t<double, py::array::c_style | py::array::forcecast> a;
-  try {
-    a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  } catch (const py::error_already_set&) {
-  }
-  if (!a || std::size_t(a.size()) != n || a.ndim() != 1) {
-    throw InvalidArgument(concat(what, ": expected ", n, " numbers, got ", std::string(py::repr(value))));
-  }
-  std::vector<double> out(a.data(), a.data() + n);
-  for (double v : out) {
-    if (!std::isfinite(v))
-      throw InvalidArgument(concat(what, ": expected finite numbers, got ", std::string(py::repr(value))));
-  }
-  return out;
-}
-
-Vec3 vec3(const py::handle& value, const char* what) {
-  const auto v = numbers(value, 3, what);
-  return Vec3(float(v[0]), float(v[1]), float(v[2]));
-}
-Vec2 vec2(const py::handle& value, const char* what) {
-  const auto v = numbers(value, 2, what);
-  return Vec2(float(v[0]), float(v[1]));
-}
-py::tuple tuple3(const Vec3& v) { return py::make_tuple(v.x, v.y, v.z); }
-
 // A colour: three numbers, or one number for grey.
 Color color(const py::handle& value, const char* what) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  const auto a = CArray<double>::ensure(value);
   if (a && a.ndim() == 0) return Color(float(*a.data()));  // any scalar (validate() rejects NaN)
   return vec3(value, what);
 }
@@ -62,75 +36,12 @@ Color color(const py::handle& value, const char* what) {
 // None -> identity; a 4x4 array (row-major like numpy, acting on column vectors) -> Mat4.
 Mat4 transform(const py::object& value) {
   if (value.is_none()) return Mat4(1.0f);
-  auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
-  if (!a || a.ndim() != 2 || a.shape(0) != 4 || a.shape(1) != 4) {
-    throw InvalidArgument(
-        concat("transform: expected a 4x4 matrix or None, got ", std::string(py::repr(value))));
-  }
-  Mat4 m;
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) m[c][r] = float(a.at(r, c));
-  }
-  return m;
-}
-
-py::array matrix_array(const Mat4& m) {
-  py::array_t<double> a({4, 4});
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) a.mutable_at(r, c) = m[c][r];
-  }
-  return a;
+  return matrix_from_array<Mat4>(value, "transform", "a 4x4 matrix or None");
 }
 
 std::shared_ptr<const Image> texture(const py::object& value) {
   if (value.is_none()) return nullptr;
   return std::make_shared<const Image>(image_from_array(value.cast<py::array>(), "Phong texture"));
-}
-
-Mesh mesh_from_arrays(const py::array& vertices, const py::array& indices, const py::object& normals,
-                      const py::object& uvs) {
-  Mesh mesh;
-  auto v = vec3_array<float>(vertices, "vertices");
-  if (v.ndim() != 2) throw InvalidArgument("vertices: expected an array of shape (N, 3)");
-  const float* pv = v.data();
-  for (py::ssize_t k = 0; k < v.shape(0); ++k)
-    mesh.positions.emplace_back(pv[3 * k], pv[3 * k + 1], pv[3 * k + 2]);
-  if (indices.ndim() != 2 || indices.shape(1) != 3 || indices.dtype().kind() == 'f') {
-    throw InvalidArgument("indices: expected an integer array of shape (M, 3)");
-  }
-  auto t = py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(indices);
-  const long long* pt = t.data();
-  for (py::ssize_t k = 0; k < 3 * t.shape(0); ++k) {
-    if (pt[k] < 0 || pt[k] >= (long long)mesh.positions.size()) {
-      throw InvalidArgument(concat("indices: index ", pt[k], " at position ", k, " is out of range [0, ",
-                                   mesh.positions.size(), ")"));
-    }
-  }
-  for (py::ssize_t k = 0; k < t.shape(0); ++k)
-    mesh.triangles.emplace_back(pt[3 * k], pt[3 * k + 1], pt[3 * k + 2]);
-  if (!normals.is_none()) {
-    auto n = vec3_array<float>(normals.cast<py::array>(), "normals");
-    if (n.ndim() != 2 || n.shape(0) != v.shape(0))
-      throw InvalidArgument("normals: expected one (x, y, z) per vertex");
-    const float* pn = n.data();
-    for (py::ssize_t k = 0; k < n.shape(0); ++k) {
-      const Vec3 normal(pn[3 * k], pn[3 * k + 1], pn[3 * k + 2]);
-      const float length = glm::length(normal);
-      if (!(length > 0.0f) || !std::isfinite(length)) {
-        throw InvalidArgument(concat("normals: normal ", k, " must be finite and non-zero"));
-      }
-      mesh.normals.push_back(normal / length);
-    }
-  }
-  if (!uvs.is_none()) {
-    auto u = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(uvs);
-    if (!u || u.ndim() != 2 || u.shape(1) != 2 || u.shape(0) != v.shape(0)) {
-      throw InvalidArgument("uvs: expected an array of shape (N, 2), one (u, v) per vertex");
-    }
-    for (py::ssize_t k = 0; k < u.shape(0); ++k) mesh.uvs.emplace_back(u.at(k, 0), u.at(k, 1));
-  }
-  validate(mesh, "mesh");
-  return mesh;
 }
 
 void bind_materials(py::module_& m) {
@@ -270,7 +181,7 @@ void bind_camera(py::module_& m) {
       .def_property_readonly("true_up", [](const Camera& c) { return tuple3(c.true_up()); })
       .def_property_readonly("back", [](const Camera& c) { return tuple3(c.back()); })
       .def_property_readonly("eye_from_world",
-                             [](const Camera& c) { return matrix_array(c.eye_from_world()); })
+                             [](const Camera& c) { return array_from_matrix(c.eye_from_world()); })
       .def_property_readonly("pixel_spread_angle", &Camera::pixel_spread_angle)
       .def("__repr__", [](const Camera& c) {
         return concat("Camera(eye=(", c.eye().x, ", ", c.eye().y, ", ", c.eye().z, "), target=(",
@@ -351,7 +262,7 @@ void bind_scene(py::module_& m) {
           py::arg("id"))
       .def(
           "transform",
-          [](const Scene& s, std::uint32_t id) { return matrix_array(s.object(id).world_from_object); },
+          [](const Scene& s, std::uint32_t id) { return array_from_matrix(s.object(id).world_from_object); },
           py::arg("id"))
       .def_property("light", &Scene::light, &Scene::set_light)
       .def_property(
@@ -362,15 +273,93 @@ void bind_scene(py::module_& m) {
           });
 }
 
+py::object probe_object(const std::shared_ptr<const Probe>& probe) {
+  if (!probe) return py::none();
+  return py::module_::import("envmap.probe").attr("Probe").attr("_from_core")(std::const_pointer_cast<Probe>(probe));
+}
+
+std::string options_repr(const RenderOptions& o) {
+  std::string aovs;
+  for (const std::string& name : aov_names(o.aovs)) aovs += concat(aovs.empty() ? "" : ", ", "'", name, "'");
+  return concat("RenderOptions(mode='", mode_name(o.mode), "', filter='", filter_name(o.filter), "', spp=", o.spp,
+                ", threads=", o.threads, ", aovs=[", aovs, "], max_depth=", o.max_depth,
+                ", probe=", o.probe ? "<Probe>" : "None", ")");
+}
+
+void bind_render_options(py::module_& m) {
+  py::class_<RenderOptions> options(
+      m, "RenderOptions",
+      "How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe. The "
+      "constructor validates the whole; the attributes check types and names, render() the rest.");
+  options
+      .def(py::init([](const py::object& mode, const py::object& filter, const py::object& spp,
+                       const py::object& threads, const py::object& aovs, const py::object& max_depth,
+                       const py::object& probe) {
+             RenderOptions o;
+             const py::object values[] = {mode, filter, spp, threads, aovs, max_depth, probe};
+             for (std::size_t k = 0; k < render_option_names().size(); ++k)
+               set_render_option(o, render_option_names()[k], values[k]);
+             validate(o);
+             return o;
+           }),
+           py::arg("mode") = "envmap", py::arg("filter") = "bilinear", py::arg("spp") = 1,
+           py::arg("threads") = 0, py::arg("aovs") = py::tuple(), py::arg("max_depth") = 8,
+           py::arg("probe") = py::none())
+      .def_property(
+          "mode", [](const RenderOptions& o) { return std::string(mode_name(o.mode)); },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "mode", v); },
+          "\"envmap\", \"fixed-function\" or \"raytrace\".")
+      .def_property(
+          "filter", [](const RenderOptions& o) { return std::string(filter_name(o.filter)); },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "filter", v); },
+          "Environment-map filter: \"nearest\", \"bilinear\" or \"trilinear\".")
+      .def_property(
+          "spp", [](const RenderOptions& o) { return o.spp; },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "spp", v); },
+          "Samples per pixel, 1..4096.")
+      .def_property(
+          "threads", [](const RenderOptions& o) { return o.threads; },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "threads", v); },
+          "Worker threads, 0 = all hardware threads.")
+      .def_property(
+          "aovs", [](const RenderOptions& o) { return aov_names(o.aovs); },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "aovs", v); },
+          "Names of the auxiliary outputs (envmap.render.AOVS), in their fixed order.")
+      .def_property(
+          "max_depth", [](const RenderOptions& o) { return o.max_depth; },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "max_depth", v); },
+          "Raytrace mode: most surface interactions of a path, 1..64.")
+      .def_property(
+          "probe", [](const RenderOptions& o) { return probe_object(o.probe); },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "probe", v); },
+          "Envmap mode: an envmap.Probe read instead of the scene's environment, or None.")
+      .def("copy", [](const RenderOptions& o) { return o; }, "A copy.")
+      .def("__copy__", [](const RenderOptions& o) { return o; })
+      .def("__deepcopy__", [](const RenderOptions& o, const py::object&) { return o; }, py::arg("memo"))
+      .def("__repr__", &options_repr);
+}
+
+// `options` (None = the defaults) with the keyword arguments set, validated.
+RenderOptions options_with(const py::object& options, const py::kwargs& kwargs, const char* function) {
+  RenderOptions base;
+  if (!options.is_none()) {
+    if (!py::isinstance<RenderOptions>(options)) {
+      throw InvalidArgument(concat("options: expected an envmap.RenderOptions or None, got ",
+                                   std::string(py::str(py::type::of(options).attr("__name__")))));
+    }
+    base = options.cast<const RenderOptions&>();
+  }
+  RenderOptions result = render_options(std::move(base), kwargs, function);
+  validate(result);
+  return result;
+}
+
 void bind_render_function(py::module_& m) {
   m.def(
       "render",
-      [](const Scene& scene, const Camera& camera, const std::string& mode, const std::string& filter,
-         int spp, int threads, const std::vector<std::string>& aovs, const py::object& progress,
-         int max_depth, std::shared_ptr<Probe> probe) {
-        RenderOptions options = render_options(mode, filter, spp, threads, max_depth, aovs);
-        options.probe = std::move(probe);
-        validate(options);
+      [](const Scene& scene, const Camera& camera, const py::object& options_arg, const py::object& progress,
+         const py::kwargs& kwargs) {
+        const RenderOptions options = options_with(options_arg, kwargs, "render");
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to render");
         // Taken with the GIL held, so no Python thread can change the scene once the job runs.
         const Scene::InUse in_use(scene);
@@ -385,10 +374,42 @@ void bind_render_function(py::module_& m) {
         }
         return py::make_tuple(array_from_image(std::move(result.image)), arrays);
       },
-      py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap", py::arg("filter") = "bilinear",
-      py::arg("spp") = 1, py::arg("threads") = 0, py::arg("aovs") = std::vector<std::string>{},
-      py::arg("progress") = py::none(), py::arg("max_depth") = 8, py::arg("probe") = py::none(),
-      "Renders; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while it runs.");
+      py::arg("scene"), py::arg("camera"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
+      "Renders with `options` (a RenderOptions, None = the defaults) and the keyword arguments (its "
+      "fields) over them; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while "
+      "it runs.");
+}
+
+void bind_overrides(py::module_& m) {
+  m.def(
+      "apply_overrides",
+      [](Camera camera, RenderOptions options, const py::object& declared_probe,
+         const std::optional<std::string>& mode, const std::optional<std::string>& filter,
+         std::optional<int> spp, std::optional<int> threads, std::optional<int> max_depth,
+         const std::optional<std::vector<std::string>>& aovs, std::optional<int> width,
+         std::optional<int> height) {
+        RenderOverrides o;
+        if (mode) o.mode = parse_mode(*mode);
+        if (filter) o.filter = parse_filter(*filter);
+        o.spp = spp;
+        o.threads = threads;
+        o.max_depth = max_depth;
+        if (aovs) {
+          o.aovs = AovSet();
+          for (const std::string& name : *aovs) o.aovs->add(parse_aov(name));
+        }
+        o.width = width;
+        o.height = height;
+        apply(o, camera, options, option_probe(declared_probe));
+        return py::make_tuple(camera, options);
+      },
+      py::arg("camera"), py::arg("options"), py::arg("declared_probe") = py::none(), py::kw_only(),
+      py::arg("mode") = py::none(), py::arg("filter") = py::none(), py::arg("spp") = py::none(),
+      py::arg("threads") = py::none(), py::arg("max_depth") = py::none(), py::arg("aovs") = py::none(),
+      py::arg("width") = py::none(), py::arg("height") = py::none(),
+      "A scene file's (camera, options) with the command-line overrides given (not None) applied, as "
+      "envmap-render applies its flags (render/overrides.h): the declared probe is used in envmap mode "
+      "only; the options are validated.");
 }
 
 }  // namespace
@@ -397,7 +418,9 @@ void bind_render(py::module_& m) {
   bind_materials(m);
   bind_camera(m);
   bind_scene(m);
+  bind_render_options(m);
   bind_render_function(m);
+  bind_overrides(m);
 }
 
 }  // namespace envmap::bindings

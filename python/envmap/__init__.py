@@ -23,10 +23,9 @@ from envmap import _core
 
 __version__: str = _core.__version__
 
-from envmap import environments, geometry, mapping, maps, transform
+from envmap import environment_maps, environments, geometry, mapping, transform
 from envmap.compare import Comparison, Label, compare
-from envmap.imageio import imread, imwrite
-from envmap.maps import (
+from envmap.environment_maps import (
     CubeMap,
     EnvironmentMap,
     LatLongMap,
@@ -39,11 +38,15 @@ from envmap.maps import (
     spheremap_dir,
     spheremap_uv,
 )
+from envmap.imageio import imread, imwrite
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
-from envmap.render import RenderResult, render
+from envmap.render import RenderOptions, RenderResult, render
 from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
 from envmap.scene_io import load_scene, save_scene
+
+maps = environment_maps
+"""The former name of :mod:`envmap.environment_maps` (kept so that ``envmap.maps`` works)."""
 
 __all__ = [
     "IOR",
@@ -64,6 +67,7 @@ __all__ = [
     "Mirror",
     "Phong",
     "Probe",
+    "RenderOptions",
     "RenderResult",
     "Scene",
     "SphereMap",
@@ -72,6 +76,7 @@ __all__ = [
     "compare",
     "cube_dir",
     "cube_face_uv",
+    "environment_maps",
     "environments",
     "fresnel",
     "geometry",

@@ -24,8 +24,10 @@ __all__: list[str] = [
     "Mirror",
     "Phong",
     "Probe",
+    "RenderOptions",
     "Scene",
     "SphereMap",
+    "apply_overrides",
     "box",
     "builtin_environment",
     "builtin_texture",
@@ -148,7 +150,7 @@ class SphereMap(EnvironmentMap):
     @property
     def size(self) -> int: ...
     @property
-    def view(self) -> numpy.ndarray: ...
+    def view(self) -> numpy.typing.NDArray[numpy.float64]: ...
 
 class Probe:
     """
@@ -298,7 +300,7 @@ class Camera:
     @property
     def eye(self) -> tuple: ...
     @property
-    def eye_from_world(self) -> numpy.ndarray: ...
+    def eye_from_world(self) -> numpy.typing.NDArray[numpy.float64]: ...
     @property
     def fov_y(self) -> float: ...
     @property
@@ -391,7 +393,98 @@ class Scene:
         id: typing.SupportsInt | typing.SupportsIndex,
         material: Mirror | Glass | Phong | Diffuse | Emissive,
     ) -> None: ...
-    def transform(self, id: typing.SupportsInt | typing.SupportsIndex) -> numpy.ndarray: ...
+    def transform(
+        self, id: typing.SupportsInt | typing.SupportsIndex
+    ) -> numpy.typing.NDArray[numpy.float64]: ...
+
+class RenderOptions:
+    """
+    How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe. The constructor validates the whole; the attributes check types and names, render() the rest.
+    """
+    def __copy__(self) -> RenderOptions: ...
+    def __deepcopy__(self, memo: typing.Any) -> RenderOptions: ...
+    def __init__(
+        self,
+        mode: typing.Any = "envmap",
+        filter: typing.Any = "bilinear",
+        spp: typing.Any = 1,
+        threads: typing.Any = 0,
+        aovs: typing.Any = (),
+        max_depth: typing.Any = 8,
+        probe: typing.Any = None,
+    ) -> None: ...
+    def __repr__(self) -> str: ...
+    def copy(self) -> RenderOptions:
+        """
+        A copy.
+        """
+    @property
+    def aovs(self) -> list[str]:
+        """
+        Names of the auxiliary outputs (envmap.render.AOVS), in their fixed order.
+        """
+    @aovs.setter
+    def aovs(self, arg1: typing.Any) -> None: ...
+    @property
+    def filter(self) -> str:
+        """
+        Environment-map filter: "nearest", "bilinear" or "trilinear".
+        """
+    @filter.setter
+    def filter(self, arg1: typing.Any) -> None: ...
+    @property
+    def max_depth(self) -> int:
+        """
+        Raytrace mode: most surface interactions of a path, 1..64.
+        """
+    @max_depth.setter
+    def max_depth(self, arg1: typing.Any) -> None: ...
+    @property
+    def mode(self) -> str:
+        """
+        "envmap", "fixed-function" or "raytrace".
+        """
+    @mode.setter
+    def mode(self, arg1: typing.Any) -> None: ...
+    @property
+    def probe(self) -> typing.Any:
+        """
+        Envmap mode: an envmap.Probe read instead of the scene's environment, or None.
+        """
+    @probe.setter
+    def probe(self, arg1: typing.Any) -> None: ...
+    @property
+    def spp(self) -> int:
+        """
+        Samples per pixel, 1..4096.
+        """
+    @spp.setter
+    def spp(self, arg1: typing.Any) -> None: ...
+    @property
+    def threads(self) -> int:
+        """
+        Worker threads, 0 = all hardware threads.
+        """
+    @threads.setter
+    def threads(self, arg1: typing.Any) -> None: ...
+
+def apply_overrides(
+    camera: Camera,
+    options: RenderOptions,
+    declared_probe: typing.Any = None,
+    *,
+    mode: str | None = None,
+    filter: str | None = None,
+    spp: typing.SupportsInt | typing.SupportsIndex | None = None,
+    threads: typing.SupportsInt | typing.SupportsIndex | None = None,
+    max_depth: typing.SupportsInt | typing.SupportsIndex | None = None,
+    aovs: collections.abc.Sequence[str] | None = None,
+    width: typing.SupportsInt | typing.SupportsIndex | None = None,
+    height: typing.SupportsInt | typing.SupportsIndex | None = None,
+) -> tuple[Camera, RenderOptions]:
+    """
+    A scene file's (camera, options) with the command-line overrides given (not None) applied, as envmap-render applies its flags (render/overrides.h): the declared probe is used in envmap mode only; the options are validated.
+    """
 
 def box(min: typing.Any, max: typing.Any) -> tuple: ...
 def builtin_environment(
@@ -413,10 +506,10 @@ def capture(
     at: typing.Any,
     size: typing.SupportsInt | typing.SupportsIndex,
     exclude_objects: bool = True,
-    filter: str = "bilinear",
-    max_depth: typing.SupportsInt | typing.SupportsIndex = 8,
-    spp: typing.SupportsInt | typing.SupportsIndex = 1,
-    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+    filter: typing.Any = "bilinear",
+    max_depth: typing.Any = 8,
+    spp: typing.Any = 1,
+    threads: typing.Any = 0,
     progress: typing.Any = None,
 ) -> CubeMap:
     """
@@ -426,10 +519,10 @@ def capture(
 def compare(
     scene: Scene,
     camera: Camera,
-    filter: str = "bilinear",
-    spp: typing.SupportsInt | typing.SupportsIndex = 1,
-    threads: typing.SupportsInt | typing.SupportsIndex = 0,
-    max_depth: typing.SupportsInt | typing.SupportsIndex = 8,
+    filter: typing.Any = "bilinear",
+    spp: typing.Any = 1,
+    threads: typing.Any = 0,
+    max_depth: typing.Any = 8,
     probe: typing.Any = None,
     progress: typing.Any = None,
 ) -> dict:
@@ -588,19 +681,10 @@ def refract(
     eta: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
 ) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.bool]]: ...
 def render(
-    scene: Scene,
-    camera: Camera,
-    mode: str = "envmap",
-    filter: str = "bilinear",
-    spp: typing.SupportsInt | typing.SupportsIndex = 1,
-    threads: typing.SupportsInt | typing.SupportsIndex = 0,
-    aovs: collections.abc.Sequence[str] = [],
-    progress: typing.Any = None,
-    max_depth: typing.SupportsInt | typing.SupportsIndex = 8,
-    probe: Probe = None,
+    scene: Scene, camera: Camera, options: typing.Any = None, progress: typing.Any = None, **kwargs
 ) -> tuple[numpy.ndarray, dict]:
     """
-    Renders; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while it runs.
+    Renders with `options` (a RenderOptions, None = the defaults) and the keyword arguments (its fields) over them; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while it runs.
     """
 
 def rotate(

@@ -10,11 +10,12 @@ import argparse
 import contextlib
 import sys
 from collections.abc import Callable, Iterator, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from envmap.errors import EnvmapError
 
 if TYPE_CHECKING:
+    from envmap.render import RenderOptions
     from envmap.scene import Camera
 
 __all__ = ["main"]
@@ -178,8 +179,8 @@ def _add_info_command(sub: argparse._SubParsersAction) -> None:
 def _run_info(args: argparse.Namespace) -> int:
     import numpy as np
 
+    from envmap.environment_maps import detect_layout
     from envmap.imageio import imread_channels
-    from envmap.maps import detect_layout
 
     image, names = imread_channels(args.file)
     height, width, channels = image.shape
@@ -221,27 +222,30 @@ def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -
     p.add_argument("--threads", type=int, help="worker threads (0 = all)")
 
 
-def _trace_options(settings: dict, args: argparse.Namespace) -> dict:
-    """The scene file's filter/spp/threads/max_depth settings, overridden by the flags given."""
-    options = {k: settings[k] for k in _TRACE_KEYS if k in settings}
-    options.update({k: getattr(args, k) for k in _TRACE_KEYS if getattr(args, k) is not None})
-    return options
+def _overridden(
+    settings: dict, camera: Camera, args: argparse.Namespace, declared: Any = None
+) -> tuple[Camera, RenderOptions]:
+    """The scene file's camera and settings with the flags given applied, as envmap-render
+    applies its own (``cpp/envmap/render/overrides.h``): ``declared`` (the file's probe) is kept
+    in envmap mode only."""
+    from envmap import _core
+    from envmap.render import RenderOptions
 
-
-def _resized(camera: Camera, args: argparse.Namespace) -> Camera:
-    """The camera with --width/--height applied (the same view)."""
-    if not (args.width or args.height):
-        return camera
-    from envmap.scene import Camera
-
-    return Camera.look_at(
-        camera.eye,
-        camera.target,
-        camera.up,
-        camera.fov_y,
-        args.width or camera.width,
-        args.height or camera.height,
+    flags = {k: getattr(args, k, None) for k in ("mode", "filter", "spp", "threads", "max_depth")}
+    return _core.apply_overrides(
+        camera,
+        RenderOptions(**settings),
+        None if declared is None else declared.probe,
+        aovs=getattr(args, "aov", None),
+        width=getattr(args, "width", None),
+        height=getattr(args, "height", None),
+        **flags,
     )
+
+
+def _trace_options(options: RenderOptions) -> dict[str, Any]:
+    """The filter/spp/threads/max_depth keyword arguments of compare and capture."""
+    return {k: getattr(options, k) for k in _TRACE_KEYS}
 
 
 # ---- render and demo (scenes) ----
@@ -273,27 +277,16 @@ def _add_render_command(sub: argparse._SubParsersAction) -> None:
 
 
 def _run_render(args: argparse.Namespace) -> int:
-    import numpy as np
-
     from envmap import _core
     from envmap.render import render
     from envmap.scene_io import load_scene_file
 
     _check_output(args.output)
-    scene, camera, options, declared = load_scene_file(args.scene)
-    options.update(_trace_options(options, args))
-    if args.mode is not None:
-        options["mode"] = args.mode
-    options.pop("probe", None)  # the declared probe applies to the envmap mode only
-    if declared is not None and options["mode"] == "envmap":
-        options["probe"] = declared.probe
-    if args.aov:
-        options["aovs"] = args.aov
-    camera = _resized(camera, args)
+    scene, camera, settings, declared = load_scene_file(args.scene)
+    camera, options = _overridden(settings, camera, args, declared)
     with _progress_bar(f"render {args.scene}") as progress:
-        result = render(scene, camera, progress=progress, **options)
-    image, aovs = (result, {}) if isinstance(result, np.ndarray) else (result.image, result.aovs)
-    for path in _core.write_render(args.output, image, aovs):
+        result = render(scene, camera, options, progress=progress)
+    for path in _core.write_render(args.output, result.image, result.aovs):
         print(path)
     return 0
 
@@ -302,7 +295,7 @@ def _add_demo_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "demo",
         help="render the built-in scenes, a contact sheet and environment previews",
-        description="Render the report's pictures (envmap.scenes) as PNG + EXR, a contact sheet "
+        description="Render the report's pictures (envmap.builtin_scenes) as PNG + EXR, a contact sheet "
         "and cube-cross / sphere-map previews of the built-in environments.",
     )
     p.add_argument("--output", default="demo-output", metavar="DIR", help="(default: demo-output)")
@@ -378,8 +371,8 @@ def _run_compare(args: argparse.Namespace) -> int:
     if (args.parallax == "none") != (args.proxy is None):
         raise InvalidInputError("--proxy goes with --parallax box or sphere, and only with them")
     scene, camera, settings, declared = load_scene_file(args.scene)
-    options = _trace_options(settings, args)
-    camera = _resized(camera, args)
+    camera, overridden = _overridden(settings, camera, args)
+    options = _trace_options(overridden)
     probe = None if declared is None else declared.probe  # --probe-at replaces the declared one
     if args.probe_at is not None:
         at = _numbers(args.probe_at, 3, "--probe-at")
@@ -445,8 +438,8 @@ def _run_capture(args: argparse.Namespace) -> int:
         )
     at = _numbers(args.at, 3, "--at")
     _check_output(args.output)
-    scene, _, settings = load_scene(args.scene)
-    options = _trace_options(settings, args)
+    scene, camera, settings = load_scene(args.scene)
+    options = _trace_options(_overridden(settings, camera, args)[1])
     with _progress_bar(f"capture {args.scene} at {args.at}") as progress:
         cube = capture(
             scene,

@@ -184,12 +184,6 @@ def _write_atomic(path: Path, content: Any, dpi: int = 100) -> Path:
     return path
 
 
-def _int(value: object, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise InvalidInputError(f"{name}: expected an integer, got {value!r}")
-    return int(value)
-
-
 def compare(
     scene: Scene,
     camera: Camera,
@@ -229,9 +223,9 @@ def compare(
         scene._scene,
         camera,
         filter=filter,
-        spp=_int(spp, "spp"),
-        threads=_int(threads, "threads"),
-        max_depth=_int(max_depth, "max_depth"),
+        spp=spp,
+        threads=threads,
+        max_depth=max_depth,
         probe=None if probe is None else probe._probe,
         progress=progress,
     )

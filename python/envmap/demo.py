@@ -2,12 +2,12 @@
 
 Writes into one folder, printing each file and how long it took:
 
-- ``<scene>.png`` (sRGB) and ``<scene>.exr`` (linear) for every scene of :mod:`envmap.scenes`;
+- ``<scene>.png`` (sRGB) and ``<scene>.exr`` (linear) for every scene of :mod:`envmap.builtin_scenes`;
 - ``contact_sheet.png``: the scene PNGs tiled unscaled (each tile holds exactly the pixels of
   its PNG), three to a row, each under a caption strip;
 - ``env_<name>_cross.png`` and ``env_<name>_sphere.png`` for the built-in environments ``sky``
   and ``axes``: a horizontal cube cross (docs/conventions.md) and a sphere map seen from +z.
-- ``compare_<name>/`` for every scene of :mod:`envmap.compare_scenes`: both renders, the
+- ``compare_<name>/`` for every scene of :mod:`envmap.builtin_comparisons`: both renders, the
   error heat map, the label map, ``stats.json`` and the ``report.png`` figure.
 """
 
@@ -19,9 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from envmap import environments, scenes
+from envmap import builtin_scenes, environments
+from envmap.environment_maps import LatLongMap
 from envmap.imageio import imwrite
-from envmap.maps import LatLongMap
 from envmap.render import render
 
 __all__ = ["CAPTION_HEIGHT", "SHEET_COLUMNS", "contact_sheet", "run_demo"]
@@ -89,10 +89,10 @@ def run_demo(
     size, env_width = (128, 256) if quick else (512, 1024)
     written: list[Path] = []
     tiles: list[tuple[str, np.ndarray]] = []
-    for name in scenes.NAMES:
+    for name in builtin_scenes.NAMES:
         start = time.perf_counter()
-        scene, camera, options = scenes.build(name, size, size, env_width)
-        image = render(scene, camera, **options)
+        scene, camera, options = builtin_scenes.build(name, size, size, env_width)
+        image = render(scene, camera, **options).image
         echo(
             f"rendered {name} ({options['mode']}, {size}x{size}) in {time.perf_counter() - start:.2f} s"
         )
@@ -101,7 +101,7 @@ def run_demo(
         written.append(_timed(echo, png, lambda png=png, image=image: imwrite(png, image)))
         # The tile is the PNG as written (8-bit sRGB), so the sheet shows exactly its pixels.
         tile = np.round(matplotlib.image.imread(png)[..., :3] * 255.0).astype(np.uint8)
-        tiles.append((scenes.TITLES[name], tile))
+        tiles.append((builtin_scenes.TITLES[name], tile))
     sheet_path = folder / "contact_sheet.png"
     written.append(
         _timed(echo, sheet_path, lambda: matplotlib.image.imsave(sheet_path, contact_sheet(tiles)))
@@ -119,7 +119,7 @@ def run_demo(
         written.append(
             _timed(echo, sphere, lambda s=sphere, m=latlong: m.to_sphere(sphere_size).save(str(s)))
         )
-    from envmap import compare_scenes  # issue 4: envmap mode against raytrace mode
+    from envmap import builtin_comparisons  # issue 4: envmap mode against raytrace mode
 
-    written += compare_scenes.run_demo(folder, quick=quick, echo=echo)
+    written += builtin_comparisons.run_demo(folder, quick=quick, echo=echo)
     return written

@@ -188,8 +188,8 @@ def capture(
         _int(size, "size"),
         exclude_objects=bool(exclude_objects),
         filter=filter,
-        max_depth=_int(max_depth, "max_depth"),
-        spp=_int(spp, "spp"),
-        threads=_int(threads, "threads"),
+        max_depth=max_depth,
+        spp=spp,
+        threads=threads,
         progress=progress,
     )

@@ -17,17 +17,18 @@ The output is bit-identical for every ``threads``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
+from numpy.typing import DTypeLike
 
 from envmap import _core
 from envmap.errors import InvalidInputError
-from envmap.probe import Probe
 from envmap.scene import Scene
 
-__all__ = ["AOVS", "MODES", "RenderResult", "render"]
+__all__ = ["AOVS", "MODES", "RenderOptions", "RenderResult", "render"]
 
 MODES = ("envmap", "fixed-function", "raytrace")
 """The render modes."""
@@ -44,10 +45,18 @@ textured Phong surfaces, 0 elsewhere; ``label`` (H x W, raytrace mode only) the 
 ``1 << code`` of every assumption broken along the true path."""
 
 
-@dataclass(frozen=True)
+RenderOptions = _core.RenderOptions
+"""How to render: ``RenderOptions(mode="envmap", filter="bilinear", spp=1, threads=0, aovs=(),
+max_depth=8, probe=None)``, each an attribute too (see :func:`render` for their meaning). The
+constructor validates the whole; setting an attribute checks its type and names, and
+:func:`render` checks the rest."""
+
+
+@dataclass(frozen=True, repr=False)
 class RenderResult:
-    """A render with auxiliary outputs: ``image`` (H x W x 3 float32, linear RGB) and ``aovs``
-    (name -> float32 array, see :data:`AOVS`)."""
+    """What :func:`render` returns: ``image`` (H x W x 3 float32, linear RGB) and ``aovs`` (name
+    -> float32 array, see :data:`AOVS`; empty unless asked for). ``np.asarray(result)`` is the
+    image."""
 
     image: np.ndarray
     aovs: dict[str, np.ndarray] = field(default_factory=dict)
@@ -56,74 +65,63 @@ class RenderResult:
         """``result["depth"]`` is ``result.aovs["depth"]``."""
         return self.aovs[name]
 
+    def __array__(self, dtype: DTypeLike | None = None, copy: bool | None = None) -> np.ndarray:
+        """The image, so that numpy functions take a result as its image."""
+        image = self.image
+        if dtype is not None and np.dtype(dtype) != image.dtype:
+            if copy is False:
+                raise ValueError("RenderResult: converting the image to another dtype needs a copy")
+            return image.astype(dtype)
+        return image.copy() if copy else image
 
-def _int(value: object, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise InvalidInputError(f"{name}: expected an integer, got {value!r}")
-    return int(value)
+    def __repr__(self) -> str:
+        height, width = self.image.shape[:2]
+        return f"RenderResult(image={width}x{height}x{self.image.shape[2]}, aovs={list(self.aovs)})"
 
 
 def render(
     scene: Scene,
     camera: _core.Camera,
-    mode: str = "envmap",
-    filter: str = "bilinear",
-    spp: int = 1,
-    threads: int = 0,
+    options: RenderOptions | None = None,
+    *,
     progress: Callable[[float], object] | None = None,
-    aovs: Iterable[str] = (),
-    max_depth: int = 8,
-    probe: Probe | None = None,
-) -> np.ndarray | RenderResult:
+    **kwargs: Any,
+) -> RenderResult:
     """Renders ``scene`` through ``camera``.
 
+    The options are ``options`` (a :class:`RenderOptions`; None: the defaults) with the
+    keyword arguments, its fields, set over them: ``render(scene, camera, mode="raytrace")``,
+    ``render(scene, camera, RenderOptions(spp=4), threads=1)``.
+
     Args:
-        mode: ``"envmap"`` or ``"fixed-function"``.
-        filter: environment-map filter, ``"nearest"``, ``"bilinear"`` or ``"trilinear"`` (mip
-            level from a ray-cone footprint, so curved mirrors do not sparkle).
-        spp: samples per pixel, 1..4096 (1 = the pixel centre; more: a fixed stratified pattern).
-        threads: worker threads, 0 = all hardware threads.
+        mode: ``"envmap"`` (default), ``"fixed-function"`` or ``"raytrace"``.
+        filter: environment-map filter, ``"nearest"``, ``"bilinear"`` (default) or
+            ``"trilinear"`` (mip level from a ray-cone footprint, so curved mirrors do not sparkle).
+        spp: samples per pixel, 1..4096 (1, the default = the pixel centre; more: a fixed
+            stratified pattern).
+        threads: worker threads, 0 (default) = all hardware threads.
+        aovs: a name or names from :data:`AOVS` (default none).
+        max_depth: raytrace mode: most surface interactions of a path (the primary hit is the
+            first), 1..64 (default 8); rays past it read the environment map.
+        probe: envmap mode: a :class:`envmap.Probe` read instead of the scene's environment.
         progress: called from the calling thread with the fraction done (increasing, ending
             with 1.0); an exception it raises cancels the render.
-        aovs: names from :data:`AOVS`.
-        max_depth: raytrace mode: most surface interactions of a path (the primary hit is the
-            first), 1..64; rays past it read the environment map.
-        probe: envmap mode: a :class:`envmap.Probe` read instead of the scene's environment.
 
     Returns:
-        The H x W x 3 float32 linear image, or, when ``aovs`` is not empty, a
-        :class:`RenderResult` holding it and the AOV arrays.
+        A :class:`RenderResult`: the H x W x 3 float32 linear image and the AOV arrays.
 
     Raises:
-        InvalidInputError: an unknown mode, filter or AOV, spp, threads or max_depth out of range,
-            label/flags outside the raytrace mode, a probe that is not a Probe, an empty scene.
+        InvalidInputError: an unknown mode, filter or AOV, spp, threads or max_depth out of range
+            or not integers, label/flags outside the raytrace mode, a probe that is not a Probe,
+            options that are not RenderOptions, an empty scene.
+        TypeError: a keyword argument that is not an option.
         KeyboardInterrupt: Ctrl-C (the render stops within a fraction of a second).
     """
     if not isinstance(scene, Scene):
         raise InvalidInputError(f"scene: expected an envmap.Scene, got {type(scene).__name__}")
     if not isinstance(camera, _core.Camera):
         raise InvalidInputError(f"camera: expected an envmap.Camera, got {type(camera).__name__}")
-    if isinstance(aovs, str):
-        aovs = (aovs,)
-    names = [str(a) for a in aovs]
     if progress is not None and not callable(progress):
         raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
-    if probe is not None and not isinstance(probe, Probe):
-        raise InvalidInputError(
-            f"probe: expected an envmap.Probe or None, got {type(probe).__name__}"
-        )
-    image, arrays = _core.render(
-        scene._scene,
-        camera,
-        mode=mode,
-        filter=filter,
-        spp=_int(spp, "spp"),
-        threads=_int(threads, "threads"),
-        aovs=names,
-        progress=progress,
-        max_depth=_int(max_depth, "max_depth"),
-        probe=None if probe is None else probe._probe,
-    )
-    if not names:
-        return image
+    image, arrays = _core.render(scene._scene, camera, options, progress, **kwargs)
     return RenderResult(image=image, aovs=dict(arrays))

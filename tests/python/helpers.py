@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import envmap
 import numpy as np
 import OpenImageIO as oiio
 
@@ -12,6 +13,40 @@ def unit_vectors(rng: np.random.Generator, n: int) -> np.ndarray:
     """n directions uniform on the sphere (float64)."""
     v = rng.normal(size=(n, 3))
     return v / np.linalg.norm(v, axis=1, keepdims=True)
+
+
+def sky_latlong(width: int = 128) -> envmap.LatLongMap:
+    """The built-in sky as a lat-long map, ``width`` texels wide."""
+    return envmap.LatLongMap(envmap.environments.sky(width))
+
+
+# ---- the lat-long convention (docs/conventions.md), restated independently of the library ----
+
+
+def latlong_uv(d: np.ndarray) -> np.ndarray:
+    """(..., 2) lat-long (u, v) of directions d (any length): u = 0.5 + atan2(-x, z) / 2 pi in
+    [0, 1), v = acos(y) / pi (0 at +y)."""
+    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
+    u = 0.5 + np.arctan2(-d[..., 0], d[..., 2]) / (2 * np.pi)
+    return np.stack([np.where(u >= 1, u - 1, u), np.arccos(np.clip(d[..., 1], -1, 1)) / np.pi], -1)
+
+
+def latlong_dir(uv: np.ndarray) -> np.ndarray:
+    """(..., 3) unit directions of lat-long (u, v): the inverse of :func:`latlong_uv`."""
+    u, v = uv[..., 0], uv[..., 1]
+    s = np.sin(np.pi * v)
+    return np.stack([np.sin(2 * np.pi * u) * s, np.cos(np.pi * v), -np.cos(2 * np.pi * u) * s], -1)
+
+
+def latlong_nearest(texels: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The nearest texel of the H x W (x C) lat-long ``texels`` in direction d, and the
+    lookup's distance (in texels) to a texel edge (small: the filter's choice is ambiguous)."""
+    uv = latlong_uv(d)
+    x, y = uv[..., 0] * texels.shape[1], uv[..., 1] * texels.shape[0]
+    i = np.floor(x).astype(int) % texels.shape[1]
+    j = np.clip(np.floor(y).astype(int), 0, texels.shape[0] - 1)
+    fx, fy = x - np.floor(x), y - np.floor(y)
+    return texels[j, i], np.minimum(np.minimum(fx, 1 - fx), np.minimum(fy, 1 - fy))
 
 
 def wheel_read(path: Path, fmt: str = "float") -> np.ndarray:

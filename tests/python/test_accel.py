@@ -130,7 +130,7 @@ def test_intersect_rejects_bad_input() -> None:
     o = np.zeros((4, 3), np.float32)
     with pytest.raises(envmap.InvalidInputError, match="origins and directions differ"):
         _core.intersect(vertices, indices, o, np.zeros((3, 3), np.float32))
-    with pytest.raises(envmap.InvalidInputError, match=r"indices\[0\]"):
+    with pytest.raises(envmap.InvalidInputError, match="indices: expected an integer array"):
         _core.intersect(vertices, indices + 0.5, o, o)
     with pytest.raises(envmap.InvalidInputError, match="out of range"):
         _core.intersect(vertices, indices + len(vertices), o, o)

@@ -6,10 +6,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
-
-
-def _sky(width: int = 128) -> envmap.LatLongMap:
-    return envmap.LatLongMap(envmap.environments.sky(width))
+from helpers import sky_latlong
 
 
 def test_empty_scene_capture_equals_to_cube() -> None:
@@ -17,7 +14,7 @@ def test_empty_scene_capture_equals_to_cube() -> None:
     # (2 pi/32 pi/16 sin theta)^(1/2) >= 0.061 even at the poles, capture texels <= 2/32), so
     # to_cube reads one trilinear sub-texel per texel at the texel's angular size -- capture's
     # primary cone. Same directions, same lookups: equal to float rounding (1e-5).
-    env = _sky(32)
+    env = sky_latlong(32)
     reference = env.to_cube(32).data
     scene = envmap.Scene(env)
     cube = envmap.capture(scene, (0.1, 0.2, -0.3), 32, filter="trilinear")
@@ -35,7 +32,7 @@ def test_room_face_centres_show_diffuse_walls() -> None:
     color = np.array([0.7, 0.5, 0.3])
     light_pos = np.array([1.0, 2.5, 0.5])
     ambient, diffuse = np.array([0.1, 0.2, 0.15]), np.array([0.9, 0.8, 1.0])
-    scene = envmap.Scene(_sky(64))
+    scene = envmap.Scene(sky_latlong(64))
     scene.add_box(tuple(lo), tuple(hi), envmap.Diffuse(tuple(color)), role="environment")
     scene.light = envmap.Light(
         position=tuple(light_pos), ambient=tuple(ambient), diffuse=tuple(diffuse)
@@ -55,7 +52,7 @@ def test_room_face_centres_show_diffuse_walls() -> None:
 
 
 def test_capture_sees_objects_when_asked() -> None:
-    scene = envmap.Scene(_sky(64))
+    scene = envmap.Scene(sky_latlong(64))
     scene.add_box((-3, -3, -3), (3, 3, 3), envmap.Emissive((0.25, 0.5, 0.75)), role="environment")
     scene.add_sphere((1.5, 0, 0), 0.5, envmap.Mirror(0.5))
     hidden = envmap.capture(scene, (0, 0, 0), 5)
@@ -66,7 +63,7 @@ def test_capture_sees_objects_when_asked() -> None:
 
 
 def test_deterministic_across_threads() -> None:
-    scene = envmap.Scene(_sky(64))
+    scene = envmap.Scene(sky_latlong(64))
     scene.add_box((-3, -1, -3), (3, 3, 3), envmap.Diffuse(), role="environment")
     scene.add_sphere((1, 0, 0), 0.5, envmap.Glass())
     a = envmap.capture(scene, (0, 0.5, 0), 12, exclude_objects=False, threads=1, spp=2)
@@ -76,7 +73,7 @@ def test_deterministic_across_threads() -> None:
 
 def test_progress_reaches_one() -> None:
     seen: list[float] = []
-    envmap.capture(envmap.Scene(_sky(64)), (0, 0, 0), 16, progress=seen.append)
+    envmap.capture(envmap.Scene(sky_latlong(64)), (0, 0, 0), 16, progress=seen.append)
     assert seen and seen[-1] == 1.0 and all(0.0 <= f <= 1.0 for f in seen)
 
 
@@ -96,4 +93,4 @@ def test_progress_reaches_one() -> None:
 def test_bad_input_names_the_field(kwargs: dict, field: str) -> None:
     args = {"at": (0, 0, 0), "size": 4} | kwargs
     with pytest.raises(envmap.InvalidInputError, match=field):
-        envmap.capture(envmap.Scene(_sky(64)), **args)
+        envmap.capture(envmap.Scene(sky_latlong(64)), **args)

@@ -15,7 +15,7 @@ import envmap
 import numpy as np
 import OpenImageIO as oiio
 import pytest
-from envmap import scenes
+from envmap import builtin_scenes
 from envmap.scene_io import load_scene
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -55,7 +55,7 @@ def python_cli() -> list[str]:
 @pytest.fixture
 def scene_file(tmp_path: Path) -> Path:
     """The mirror-teapot example at a small environment, in a temporary folder."""
-    description = scenes.scene_description("mirror_teapot", 48, 40, env_width=128)
+    description = builtin_scenes.scene_description("mirror_teapot", 48, 40, env_width=128)
     path = tmp_path / "teapot.json"
     path.write_text(json.dumps(description))
     return path
@@ -99,7 +99,7 @@ def test_png_output_and_mode_override(scene_file: Path) -> None:
     png, _ = wheel_read(folder / "ff.png")
     scene, camera, options = load_scene(scene_file)
     options["mode"] = "fixed-function"
-    expected = envmap.render(scene, camera, **options)
+    expected = envmap.render(scene, camera, **options).image
     # 8-bit sRGB: the wheel decodes to value / 255; our encoder rounds, so within half a step.
     encoded = np.where(
         expected <= 0.0031308,

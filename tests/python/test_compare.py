@@ -251,11 +251,11 @@ SHOWS = {
 
 @pytest.fixture(scope="module")
 def scene_results() -> dict[str, envmap.Comparison]:
-    from envmap import compare_scenes
+    from envmap import builtin_comparisons
 
     out = {}
-    for name in compare_scenes.NAMES:
-        scene, camera, options, probe = compare_scenes.build(name, 96, 96, 128, probe_size=64)
+    for name in builtin_comparisons.NAMES:
+        scene, camera, options, probe = builtin_comparisons.build(name, 96, 96, 128, probe_size=64)
         out[name] = envmap.compare(scene, camera, probe=probe, **options)
     return out
 

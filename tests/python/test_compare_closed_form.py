@@ -14,6 +14,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
+from helpers import latlong_nearest
 
 MAP_W, MAP_H = 64, 32
 FOV = 40.0
@@ -59,18 +60,6 @@ def _box_t(o: np.ndarray, d: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.n
     near = np.nanmax(np.minimum(t0, t1), axis=-1)
     far = np.nanmin(np.maximum(t0, t1), axis=-1)
     return np.where((near <= far) & (near > 0), near, np.inf)
-
-
-def _lookup(texels: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Nearest lat-long texel in direction d, and the lookup's distance (texels) to a texel edge."""
-    d = _normalize(d)
-    u = 0.5 + np.arctan2(-d[..., 0], d[..., 2]) / (2 * np.pi)
-    v = np.arccos(np.clip(d[..., 1], -1, 1)) / np.pi
-    x, y = u * texels.shape[1], v * texels.shape[0]
-    i = np.floor(x).astype(int) % texels.shape[1]
-    j = np.clip(np.floor(y).astype(int), 0, texels.shape[0] - 1)
-    fx, fy = x - np.floor(x), y - np.floor(y)
-    return texels[j, i], np.minimum(np.minimum(fx, 1 - fx), np.minimum(fy, 1 - fy))
 
 
 @pytest.fixture
@@ -159,7 +148,7 @@ def _glass_reference(
 
     def read(active: np.ndarray, w: np.ndarray, direction: np.ndarray) -> None:
         nonlocal edge_ok
-        value, edge = _lookup(texels, direction)
+        value, edge = latlong_nearest(texels, direction)
         color[active] += (w[..., None] * value)[active]
         edge_ok &= ~(active & (w >= EDGE_WEIGHT) & (edge < EDGE_MARGIN))
 
@@ -253,7 +242,7 @@ def test_single_mirror_sphere_agrees_within_filter_tolerance(latlong) -> None:
     hit = np.isfinite(t)
     n = _normalize(eye + np.where(hit, t, 0)[..., None] * d - center)
     r = d - 2 * _dot(n, d)[..., None] * n
-    _, edge = _lookup(texels, np.where(hit[..., None], r, d))
+    _, edge = latlong_nearest(texels, np.where(hit[..., None], r, d))
     for result in (nearest, bilinear):
         _assert_labels(result.labels, np.where(hit, envmap.Label.AGREE, 0), "mirror sphere")
         assert np.all(result.labels[result.labels != 0] == envmap.Label.AGREE)

@@ -42,9 +42,9 @@ def _jobs(world: tuple) -> dict[str, Callable[[], np.ndarray]]:
     camera = _camera()
     dirs = np.random.default_rng(7).normal(size=(2000, 3)).astype(np.float32)
     return {
-        "envmap": lambda: envmap.render(scene, camera, mode="envmap", filter="trilinear"),
-        "fixed-function": lambda: envmap.render(scene, camera, mode="fixed-function"),
-        "raytrace": lambda: envmap.render(scene, camera, mode="raytrace", spp=2),
+        "envmap": lambda: envmap.render(scene, camera, mode="envmap", filter="trilinear").image,
+        "fixed-function": lambda: envmap.render(scene, camera, mode="fixed-function").image,
+        "raytrace": lambda: envmap.render(scene, camera, mode="raytrace", spp=2).image,
         "compare-error": lambda: envmap.compare(scene, camera).error,
         "to_cube": lambda: sky.to_cube(24).data,
         "to_sphere": lambda: sky.to_sphere(32).data,
@@ -109,8 +109,8 @@ def test_cancelled_render_leaves_scene_usable(world: tuple) -> None:
 
     def make_render(size: int) -> Callable[[Callable[[float], None] | None], np.ndarray]:
         camera = _camera(size)
-        return lambda progress=None: envmap.render(
-            scene, camera, mode="raytrace", spp=4, progress=progress
+        return lambda progress=None: (
+            envmap.render(scene, camera, mode="raytrace", spp=4, progress=progress).image
         )
 
     size = _cancel_some_size(make_render, (160, 320, 640))
@@ -135,7 +135,7 @@ def test_cancel_one_while_others_render(world: tuple) -> None:
     """Cancelling one thread's render does not disturb renders running beside it."""
     scene, _, _ = world
     camera = _camera(96)
-    fresh = envmap.render(scene, camera, mode="raytrace")
+    fresh = envmap.render(scene, camera, mode="raytrace").image
 
     def worker(k: int) -> np.ndarray | None:
         if k == 0:
@@ -143,7 +143,7 @@ def test_cancel_one_while_others_render(world: tuple) -> None:
                 lambda p: envmap.render(scene, camera, mode="raytrace", spp=4, progress=p)
             )
             return None
-        return envmap.render(scene, camera, mode="raytrace")
+        return envmap.render(scene, camera, mode="raytrace").image
 
     with ThreadPoolExecutor(4) as pool:
         results = list(pool.map(worker, range(4)))
@@ -156,7 +156,7 @@ def test_bit_identical_across_runs_and_thread_counts(world: tuple, mode: str) ->
     scene, _, _ = world
     camera = _camera(72)
     images = {
-        (threads, run): envmap.render(scene, camera, mode=mode, spp=2, threads=threads)
+        (threads, run): envmap.render(scene, camera, mode=mode, spp=2, threads=threads).image
         for threads in (1, 2, 0)
         for run in (0, 1)
     }

@@ -11,7 +11,7 @@ from pathlib import Path
 import envmap
 import numpy as np
 import pytest
-from envmap import cli, compare_scenes, scenes
+from envmap import builtin_comparisons, builtin_scenes, cli
 from envmap.demo import CAPTION_HEIGHT, SHEET_COLUMNS
 from helpers import wheel_read
 
@@ -29,10 +29,10 @@ def demo(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, str]:
 
 
 def expected_files() -> list[str]:
-    names = [f"{n}.{ext}" for n in scenes.NAMES for ext in ("exr", "png")]
+    names = [f"{n}.{ext}" for n in builtin_scenes.NAMES for ext in ("exr", "png")]
     names.append("contact_sheet.png")
     names += [f"env_{e}_{kind}.png" for e in ("sky", "axes") for kind in ("cross", "sphere")]
-    names += [f"compare_{n}" for n in compare_scenes.NAMES]  # issue 4's comparisons
+    names += [f"compare_{n}" for n in builtin_comparisons.NAMES]  # issue 4's comparisons
     return names
 
 
@@ -44,20 +44,20 @@ def test_every_file_is_written_and_printed_with_its_time(demo: tuple[Path, str])
         assert line is not None and line.endswith(" s)"), (name, printed)
 
 
-@pytest.mark.parametrize("name", scenes.NAMES)
+@pytest.mark.parametrize("name", builtin_scenes.NAMES)
 def test_exr_is_the_scene_render(demo: tuple[Path, str], name: str) -> None:
-    scene, camera, options = scenes.build(name, QUICK_SIZE, QUICK_SIZE, QUICK_ENV_WIDTH)
-    expected = envmap.render(scene, camera, **options)
+    scene, camera, options = builtin_scenes.build(name, QUICK_SIZE, QUICK_SIZE, QUICK_ENV_WIDTH)
+    expected = envmap.render(scene, camera, **options).image
     image = wheel_read(demo[0] / f"{name}.exr")
     assert np.array_equal(image, expected)
     assert image[..., :3].std() > 0.05, "a flat image"
 
 
-@pytest.mark.parametrize("index", range(len(scenes.NAMES)))
+@pytest.mark.parametrize("index", range(len(builtin_scenes.NAMES)))
 def test_contact_sheet_tile_is_the_png(demo: tuple[Path, str], index: int) -> None:
     folder = demo[0]
     sheet = wheel_read(folder / "contact_sheet.png", "uint8")[..., :3]
-    tile = wheel_read(folder / f"{scenes.NAMES[index]}.png", "uint8")[..., :3]
+    tile = wheel_read(folder / f"{builtin_scenes.NAMES[index]}.png", "uint8")[..., :3]
     h, w = tile.shape[:2]
     top = (index // SHEET_COLUMNS) * (CAPTION_HEIGHT + h) + CAPTION_HEIGHT
     left = (index % SHEET_COLUMNS) * w

@@ -10,7 +10,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
-from helpers import unit_vectors
+from helpers import latlong_dir, latlong_uv, unit_vectors
 
 # face: (major axis, its sign, sc as (axis, sign), tc as (axis, sign)); axes 0 = x, 1 = y, 2 = z.
 GL_CUBE_TABLE = {
@@ -46,18 +46,6 @@ def gl_dir(face: int, st: np.ndarray) -> np.ndarray:
     d[..., sa] = ss * (2 * st[..., 0] - 1)
     d[..., ta] = ts * (2 * st[..., 1] - 1)
     return d / np.linalg.norm(d, axis=-1, keepdims=True)
-
-
-def np_latlong_uv(d: np.ndarray) -> np.ndarray:
-    d = d / np.linalg.norm(d, axis=-1, keepdims=True)
-    u = 0.5 + np.arctan2(-d[..., 0], d[..., 2]) / (2 * np.pi)
-    return np.stack([np.where(u >= 1, u - 1, u), np.arccos(np.clip(d[..., 1], -1, 1)) / np.pi], -1)
-
-
-def np_latlong_dir(uv: np.ndarray) -> np.ndarray:
-    u, v = uv[..., 0], uv[..., 1]
-    s = np.sin(np.pi * v)
-    return np.stack([np.sin(2 * np.pi * u) * s, np.cos(np.pi * v), -np.cos(2 * np.pi * u) * s], -1)
 
 
 def np_spheremap_st(r: np.ndarray) -> np.ndarray:
@@ -149,10 +137,10 @@ def test_latlong_matches_the_formula(rng: np.random.Generator) -> None:
     d = unit_vectors(rng, 20000)
     uv = envmap.latlong_uv(d)
     away = np.abs(d[:, 1]) < 0.999  # acos loses digits near the poles; atan2 does not
-    np.testing.assert_allclose(uv[away], np_latlong_uv(d[away]), atol=1e-13, rtol=0)
-    np.testing.assert_allclose(uv, np_latlong_uv(d), atol=1e-7, rtol=0)
+    np.testing.assert_allclose(uv[away], latlong_uv(d[away]), atol=1e-13, rtol=0)
+    np.testing.assert_allclose(uv, latlong_uv(d), atol=1e-7, rtol=0)
     uv2 = rng.uniform(0, 1, size=(5000, 2))
-    np.testing.assert_allclose(envmap.latlong_dir(uv2), np_latlong_dir(uv2), atol=1e-15)
+    np.testing.assert_allclose(envmap.latlong_dir(uv2), latlong_dir(uv2), atol=1e-15)
 
 
 def test_latlong_landmarks() -> None:
@@ -196,7 +184,7 @@ def test_latlong_texel_centres_and_top_row() -> None:
     image = np.stack([i, j, np.zeros_like(i)], -1).astype(np.float32)
     m = envmap.LatLongMap(image)
     uv = np.stack([(i + 0.5) / w, (j + 0.5) / h], -1)
-    np.testing.assert_array_equal(m.sample(np_latlong_dir(uv), "nearest"), image)
+    np.testing.assert_array_equal(m.sample(latlong_dir(uv), "nearest"), image)
     assert m.sample(np.array([0.0, 1.0, 0.0]), "nearest")[1] == 0  # row 0
     assert m.sample(np.array([0.0, 0.0, 1.0]), "nearest")[0] in (7, 8)  # the centre column is +z
 

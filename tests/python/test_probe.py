@@ -6,14 +6,11 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
+from helpers import sky_latlong
 
 
 def _normalize(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
-def _sky() -> envmap.LatLongMap:
-    return envmap.LatLongMap(envmap.environments.sky(128))
 
 
 def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -22,7 +19,7 @@ def _unit(rng: np.random.Generator, n: int) -> np.ndarray:
 
 def test_box_lookup_is_direction_to_exit_point(rng: np.random.Generator) -> None:
     lo, hi, at = np.array([-2.0, -1, -3]), np.array([3.0, 2, 1]), np.array([0.5, 0.25, -1])
-    probe = envmap.Probe(_sky(), at, parallax="box", proxy=(tuple(lo), tuple(hi)))
+    probe = envmap.Probe(sky_latlong(), at, parallax="box", proxy=(tuple(lo), tuple(hi)))
     p = lo + (hi - lo) * rng.uniform(size=(2000, 3))
     d = _unit(rng, 2000)
     # Lagarde & Zanuttini: the exit distance is the smallest of the three slab exits.
@@ -40,7 +37,7 @@ def test_box_lookup_is_direction_to_exit_point(rng: np.random.Generator) -> None
 
 def test_sphere_lookup_is_direction_to_exit_point(rng: np.random.Generator) -> None:
     c, r, at = np.array([1.0, -0.5, 2]), 3.0, np.array([1.5, 0, 2.5])
-    probe = envmap.Probe(_sky(), tuple(at), parallax="sphere", proxy=(tuple(c), r))
+    probe = envmap.Probe(sky_latlong(), tuple(at), parallax="sphere", proxy=(tuple(c), r))
     p = c + 0.99 * r * _unit(rng, 2000) * rng.uniform(size=(2000, 1)) ** (1 / 3)
     d = _unit(rng, 2000)
     pc = p - c
@@ -52,7 +49,7 @@ def test_sphere_lookup_is_direction_to_exit_point(rng: np.random.Generator) -> N
     err = np.linalg.norm(got - _normalize(exit_point - at), axis=-1)[keep].max()
     assert err < 1e-5, err
     assert np.allclose(probe.lookup_direction((20, 0, 0), (0, 0, 1)), (0, 0, 1))
-    none = envmap.Probe(_sky(), (0, 0, 0))
+    none = envmap.Probe(sky_latlong(), (0, 0, 0))
     assert np.allclose(none.lookup_direction(p, d), d, atol=1e-7)
     assert probe.parallax == "sphere" and probe.proxy[1] == pytest.approx(3.0)
 
@@ -71,29 +68,31 @@ def test_sphere_lookup_is_direction_to_exit_point(rng: np.random.Generator) -> N
 )
 def test_bad_probe_raises_naming_field(kwargs: dict, field: str) -> None:
     with pytest.raises(envmap.InvalidInputError, match=field):
-        envmap.Probe(_sky(), (0, 0, 0), **kwargs)
+        envmap.Probe(sky_latlong(), (0, 0, 0), **kwargs)
 
 
 def test_bad_at_and_map() -> None:
     with pytest.raises(envmap.InvalidInputError, match="at"):
-        envmap.Probe(_sky(), (np.nan, 0, 0))
+        envmap.Probe(sky_latlong(), (np.nan, 0, 0))
     with pytest.raises(envmap.InvalidInputError, match="cubemap"):
         envmap.Probe(np.zeros((6, 4, 4, 3)), (0, 0, 0))
 
 
 def test_envmap_mode_reads_the_probe() -> None:
-    scene = envmap.Scene(_sky())
+    scene = envmap.Scene(sky_latlong())
     scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
     camera = envmap.Camera.look_at((0, 0.3, 4), (0, 0, 0), fov_y=40, width=32, height=32)
     plain = envmap.render(scene, camera, filter="nearest", aovs=("object_id",))
     # The scene's own map as a probe without parallax: bit-identical.
     same = envmap.render(
         scene, camera, filter="nearest", probe=envmap.Probe(scene.environment, (0, 5, 0))
-    )
+    ).image
     assert np.array_equal(same, plain.image)
     # A uniform probe: object pixels read it, the background still shows the scene's map.
     grey = envmap.LatLongMap(np.full((4, 8, 3), 0.5, dtype=np.float32))
-    image = envmap.render(scene, camera, filter="nearest", probe=envmap.Probe(grey, (0, 5, 0)))
+    image = envmap.render(
+        scene, camera, filter="nearest", probe=envmap.Probe(grey, (0, 5, 0))
+    ).image
     obj = plain["object_id"] >= 0
     assert np.all(image[obj] == 0.5)
     assert np.array_equal(image[~obj], plain.image[~obj])

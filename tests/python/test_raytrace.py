@@ -7,16 +7,13 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
+from helpers import sky_latlong
 
 Label = {name: code for code, name in enumerate(envmap.probe.LABELS)}
 
 
 def _uniform_latlong(value: float = 1.0) -> envmap.LatLongMap:
     return envmap.LatLongMap(np.full((8, 16, 3), value, dtype=np.float32))
-
-
-def _sky() -> envmap.LatLongMap:
-    return envmap.LatLongMap(envmap.environments.sky(128))
 
 
 @pytest.mark.parametrize("shape", ["sphere", "teapot"])
@@ -38,10 +35,10 @@ def test_white_furnace_renders_one(shape: str, material: object) -> None:
 
 @pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])
 def test_convex_mirror_sphere_agrees_with_envmap_mode(filter: str) -> None:
-    scene = envmap.Scene(_sky())
+    scene = envmap.Scene(sky_latlong())
     scene.add_sphere((0.1, -0.1, 0), 1.0, envmap.Mirror((0.9, 1.0, 0.8)))
     camera = envmap.Camera.look_at((0, 0.4, 4), (0, 0, 0), fov_y=45, width=40, height=32)
-    envmap_image = envmap.render(scene, camera, mode="envmap", filter=filter)
+    envmap_image = envmap.render(scene, camera, mode="envmap", filter=filter).image
     rt = envmap.render(
         scene, camera, mode="raytrace", filter=filter, aovs=("label", "flags", "object_id")
     )
@@ -59,7 +56,7 @@ def test_glass_sphere_labels_refraction_and_flags_it() -> None:
     # branch is the transmitted one wherever 1 - F > F, i.e. away from grazing incidence.
     # A sphere never totally reflects inside (the exit angle equals the entry refraction angle).
     eye = np.array([0.0, 0.0, 5.0])
-    scene = envmap.Scene(_sky())
+    scene = envmap.Scene(sky_latlong())
     scene.add_sphere((0, 0, 0), 1.0, envmap.Glass(1.5))
     camera = envmap.Camera.look_at(tuple(eye), (0, 0, 0), fov_y=30, width=40, height=40)
     rt = envmap.render(
@@ -87,7 +84,7 @@ def test_glass_absorption_on_axis_matches_closed_form() -> None:
     scene = envmap.Scene(_uniform_latlong(1.0))
     scene.add_sphere((0, 0, 0), 1.0, envmap.Glass(ior, absorption=tuple(absorption)))
     camera = envmap.Camera.look_at((0, 0, 6), (0, 0, 0), fov_y=30, width=33, height=33)
-    image = envmap.render(scene, camera, mode="raytrace")
+    image = envmap.render(scene, camera, mode="raytrace").image
     f = ((ior - 1) / (ior + 1)) ** 2
     e = np.exp(-2 * absorption)
     expected = f + (1 - f) ** 2 * e / (1 - f * e)
@@ -98,7 +95,7 @@ def test_glass_absorption_on_axis_matches_closed_form() -> None:
 
 
 def test_deterministic_across_threads() -> None:
-    scene = envmap.Scene(_sky())
+    scene = envmap.Scene(sky_latlong())
     scene.add_teapot(envmap.Glass(1.5, (1.0, 0.9, 0.8)), level=4)
     scene.add_sphere((1.8, 0.5, 0), 0.6, envmap.Mirror())
     scene.add_box((-5, -1, -5), (5, 5, 5), envmap.Diffuse(), role="environment")
@@ -111,7 +108,7 @@ def test_deterministic_across_threads() -> None:
 
 
 def test_bad_input_names_the_field() -> None:
-    scene = envmap.Scene(_sky())
+    scene = envmap.Scene(sky_latlong())
     scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
     camera = envmap.Camera.look_at((0, 0, 4), (0, 0, 0), width=8, height=8)
     for depth in (0, 65):

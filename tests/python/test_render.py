@@ -131,8 +131,8 @@ def test_spp_averages_the_stratified_samples(env: envmap.LatLongMap) -> None:
     camera = envmap.Camera.look_at((0, 0, 5), (0, 0, 0), (0, 1, 0), 30.0, 33, 9)
     black_env = envmap.LatLongMap(np.zeros((4, 8, 3), np.float32))
     scene.environment = black_env
-    one = envmap.render(scene, camera, spp=1)
-    many = envmap.render(scene, camera, spp=16)
+    one = envmap.render(scene, camera, spp=1).image
+    many = envmap.render(scene, camera, spp=16).image
     assert set(np.unique(one)) <= {0.0, 1.0}
     partial = np.unique(many[..., 0][(many[..., 0] > 0) & (many[..., 0] < 1)])
     assert partial.size >= 1 and np.all(np.isin(np.round(partial * 16, 4), np.arange(1, 16))), (
@@ -291,3 +291,41 @@ def test_a_scene_cannot_change_under_a_running_render(env: envmap.LatLongMap) ->
         worker.join()
     assert len(scene) == 3 and [str(e) for e in errors] == ["done"]
     scene.add_sphere((3, 0, 0), 1.0, envmap.Mirror())  # free again afterwards
+
+
+def test_options_class_and_keywords_agree(env: envmap.LatLongMap) -> None:
+    scene = _teapot_scene(env, level=2)
+    options = envmap.RenderOptions(mode="raytrace", spp=2, aovs=["depth"], threads=1)
+    assert (options.mode, options.spp, options.aovs, options.threads) == (
+        "raytrace",
+        2,
+        ["depth"],
+        1,
+    )
+    by_class = envmap.render(scene, _camera(24, 16), options)
+    by_keywords = envmap.render(
+        scene, _camera(24, 16), mode="raytrace", spp=2, aovs="depth", threads=1
+    )
+    assert np.array_equal(by_class.image, by_keywords.image)
+    assert np.array_equal(by_class["depth"], by_keywords["depth"])
+    # Keywords override the options' fields; the options object is not changed.
+    over = envmap.render(scene, _camera(24, 16), options, mode="envmap", aovs=())
+    assert over.aovs == {} and options.mode == "raytrace"
+    with pytest.raises(envmap.InvalidInputError, match=r"spp: expected an integer, got 2\.5"):
+        options.spp = 2.5  # type: ignore[assignment]
+    with pytest.raises(
+        envmap.InvalidInputError, match=r"options: expected an envmap\.RenderOptions"
+    ):
+        envmap.render(scene, _camera(), {"mode": "envmap"})  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="unexpected keyword argument 'samples'"):
+        envmap.render(scene, _camera(), samples=4)
+    assert "raytrace" in repr(options) and "depth" in repr(options)
+
+
+def test_render_result_is_its_image_to_numpy(env: envmap.LatLongMap) -> None:
+    result = envmap.render(_teapot_scene(env, level=2), _camera(24, 16), aovs=["normal"])
+    assert isinstance(result, envmap.RenderResult)
+    assert np.asarray(result) is result.image
+    assert np.asarray(result, dtype=np.float64).dtype == np.float64
+    assert repr(result) == "RenderResult(image=24x16x3, aovs=['normal'])"
+    assert envmap.render(_teapot_scene(env, level=2), _camera(8, 8)).aovs == {}

@@ -10,6 +10,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
+from helpers import latlong_nearest
 
 W = H = 256
 EYE = np.array([0.0, 0.0, 4.0])
@@ -38,19 +39,6 @@ def _primary_directions(w: int = W, h: int = H) -> np.ndarray:
     x = (2 * i / w - 1) * th * w / h
     y = (1 - 2 * j / h) * th
     return _normalize(x[..., None] * right + y[..., None] * true_up - back)
-
-
-def _latlong_lookup(image: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Nearest texel of d, and the distance (in texels) of the lookup to a texel edge."""
-    d = _normalize(d)
-    u = 0.5 + np.arctan2(-d[..., 0], d[..., 2]) / (2 * np.pi)
-    v = np.arccos(np.clip(d[..., 1], -1, 1)) / np.pi
-    x, y = u * image.shape[1], v * image.shape[0]
-    i = np.floor(x).astype(int) % image.shape[1]
-    j = np.clip(np.floor(y).astype(int), 0, image.shape[0] - 1)
-    fx, fy = x - np.floor(x), y - np.floor(y)
-    edge = np.minimum(np.minimum(fx, 1 - fx), np.minimum(fy, 1 - fy))
-    return image[j, i], edge
 
 
 def _sphere_hits(d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -98,15 +86,15 @@ def test_mirror_sphere_and_background_match_closed_form(latlong) -> None:
     texels, env = latlong
     scene = envmap.Scene(env)
     scene.add_sphere(CENTER, RADIUS, envmap.Mirror(tint=(1.0, 0.75, 0.5)))
-    image = envmap.render(scene, _camera(), filter="nearest")
+    image = envmap.render(scene, _camera(), filter="nearest").image
     assert image.shape == (H, W, 3) and image.dtype == np.float32
 
     d = _primary_directions()
     hit, t, cos_i = _sphere_hits(d)
     n = _normalize(EYE + t[..., None] * d - CENTER)
     r = d - 2 * np.sum(n * d, axis=-1, keepdims=True) * n
-    reflected, edge_r = _latlong_lookup(texels, r)
-    background, edge_b = _latlong_lookup(texels, d)
+    reflected, edge_r = latlong_nearest(texels, r)
+    background, edge_b = latlong_nearest(texels, d)
     reference = np.where(hit[..., None], reflected * [1.0, 0.75, 0.5], background)
     edge = np.where(hit, edge_r, edge_b)
     judged = (edge >= EDGE_MARGIN) & (~hit | (cos_i >= COS_MARGIN))
@@ -123,7 +111,7 @@ def test_glass_sphere_matches_single_interface_closed_form(latlong, ior: float) 
     tint = np.array([0.9, 1.0, 0.8])
     scene = envmap.Scene(env)
     scene.add_sphere(CENTER, RADIUS, envmap.Glass(ior=ior, tint=tuple(tint)))
-    image = envmap.render(scene, _camera(), filter="nearest")
+    image = envmap.render(scene, _camera(), filter="nearest").image
 
     d = _primary_directions()
     hit, t, cos_i = _sphere_hits(d)
@@ -136,8 +124,8 @@ def test_glass_sphere_matches_single_interface_closed_form(latlong, ior: float) 
     rs = (n1 * cos_i - n2 * cos_t) / (n1 * cos_i + n2 * cos_t)
     rp = (n1 * cos_t - n2 * cos_i) / (n1 * cos_t + n2 * cos_i)
     f = 0.5 * (rs**2 + rp**2)
-    lr, edge_r = _latlong_lookup(texels, r)
-    lt, edge_t = _latlong_lookup(texels, transmitted)
+    lr, edge_r = latlong_nearest(texels, r)
+    lt, edge_t = latlong_nearest(texels, transmitted)
     reference = f[..., None] * lr + (1 - f)[..., None] * tint * lt
     judged = hit & (cos_i >= COS_MARGIN) & (np.minimum(edge_r, edge_t) >= EDGE_MARGIN)
     assert judged[hit].mean() > 0.85, "too many pixels excluded"

@@ -103,7 +103,7 @@ PHONG = {"color": tuple(KD), "specular": tuple(KS), "shininess": SHININESS}
 
 
 def test_fixed_function_lighting_is_gouraud_of_the_gl_equation() -> None:
-    image = envmap.render(_scene(envmap.Phong(**PHONG)), _camera(), mode="fixed-function")
+    image = envmap.render(_scene(envmap.Phong(**PHONG)), _camera(), mode="fixed-function").image
     inside, reference = _reference_fixed_function()
     err = np.abs(image - reference).max(axis=-1)[inside]
     # float32 lighting of values in [0, 1]; powers up to 12 amplify rounding a little: 1e-5.
@@ -113,7 +113,7 @@ def test_fixed_function_lighting_is_gouraud_of_the_gl_equation() -> None:
 
 
 def test_envmap_mode_lights_per_pixel_with_a_local_viewer() -> None:
-    image = envmap.render(_scene(envmap.Phong(**PHONG)), _camera(), mode="envmap")
+    image = envmap.render(_scene(envmap.Phong(**PHONG)), _camera(), mode="envmap").image
     inside, reference = _reference_per_pixel()
     err = np.abs(image - reference).max(axis=-1)[inside]
     assert err.max() < 1e-4, f"max error {err.max():.3g}"  # a power of 12 of float32 dot products
@@ -133,7 +133,7 @@ def test_texture_environment_combines_as_opengl(texenv: str, mode: str) -> None:
     material = envmap.Phong(
         **PHONG, texture=texture, texgen="sphere", texenv=texenv, blend_color=tuple(BLEND)
     )
-    image = envmap.render(_scene(material), _camera(), mode=mode)
+    image = envmap.render(_scene(material), _camera(), mode=mode).image
     inside, cf = _reference_fixed_function() if mode == "fixed-function" else _reference_per_pixel()
     ct, at = TEXEL[:3].astype(np.float64), float(TEXEL[3])
     expected = {
@@ -191,7 +191,7 @@ def test_trilinear_ray_cones_stop_a_curved_mirror_sparkling(rng: np.random.Gener
     scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
     camera = envmap.Camera.look_at((0, 0, 4), (0, 0, 0), (0, 1, 0), 35.0, 48, 48)
     # The truth, as the pixel's box-filtered average: many samples, each bilinear.
-    truth = envmap.render(scene, camera, filter="bilinear", spp=256)
+    truth = envmap.render(scene, camera, filter="bilinear", spp=256).image
     ids = envmap.render(scene, camera, aovs=["object_id"])["object_id"]
     # Interior of the sphere: the silhouette band's cones are not modelled as well by anyone.
     inner = ids == 0
@@ -199,7 +199,7 @@ def test_trilinear_ray_cones_stop_a_curved_mirror_sparkling(rng: np.random.Gener
         inner[1:-1, 1:-1] &= inner[:-2, 1:-1] & inner[2:, 1:-1] & inner[1:-1, :-2] & inner[1:-1, 2:]
     errors = {}
     for filt in ("bilinear", "trilinear"):
-        image = envmap.render(scene, camera, filter=filt)
+        image = envmap.render(scene, camera, filter=filt).image
         errors[filt] = float(np.abs(image - truth)[inner].mean())
     print(errors)
     # Trilinear with the ray-cone footprint is far closer to the averaged truth than the

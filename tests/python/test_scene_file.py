@@ -17,7 +17,7 @@ import envmap
 import jsonschema
 import numpy as np
 import pytest
-from envmap import _core, compare_scenes, environments, scenes
+from envmap import _core, builtin_comparisons, builtin_scenes, environments
 from envmap.render import AOVS, MODES
 from envmap.scene_io import (
     load_scene,
@@ -68,7 +68,7 @@ def test_builtin_environments_match_python(name: str, width: int) -> None:
 
 
 def test_there_are_examples() -> None:
-    assert {p.stem for p in EXAMPLES} >= set(scenes.NAMES)
+    assert {p.stem for p in EXAMPLES} >= set(builtin_scenes.NAMES)
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
@@ -85,11 +85,11 @@ def test_example_validates_against_the_schema_and_loads(path: Path) -> None:
     assert options["mode"] == document["render"]["mode"]
 
 
-@pytest.mark.parametrize("name", scenes.NAMES)
+@pytest.mark.parametrize("name", builtin_scenes.NAMES)
 def test_example_file_is_the_built_in_scene(name: str) -> None:
     document = json.loads((ROOT / "examples" / f"{name}.json").read_text())
     document.pop("$schema")
-    assert document == scenes.scene_description(name)
+    assert document == builtin_scenes.scene_description(name)
 
 
 # ---- the schema and the parser accept and refuse the same documents ----
@@ -294,9 +294,9 @@ def test_invalid_json_is_an_io_error(tmp_path: Path) -> None:
 # ---- round trips ----
 
 
-@pytest.mark.parametrize("name", scenes.NAMES)
+@pytest.mark.parametrize("name", builtin_scenes.NAMES)
 def test_round_trip_is_canonical_and_renders_identically(name: str, tmp_path: Path) -> None:
-    original = json.dumps(small(scenes.scene_description(name)))
+    original = json.dumps(small(builtin_scenes.scene_description(name)))
     scene, camera, options = parse_scene(original, "original.json")
     first, second = tmp_path / "first.json", tmp_path / "second.json"
     save_scene(first, scene, camera, **options)
@@ -332,8 +332,8 @@ def test_a_numpy_environment_is_saved_beside_the_scene(tmp_path: Path) -> None:
     assert np.array_equal(envmap.imread(tmp_path / "scene.environment.exr"), image)
     loaded, loaded_camera, options = load_scene(path)
     assert options["filter"] == "nearest"
-    expected = envmap.render(scene, camera, filter="nearest")
-    assert np.array_equal(envmap.render(loaded, loaded_camera, **options), expected)
+    expected = envmap.render(scene, camera, filter="nearest").image
+    assert np.array_equal(envmap.render(loaded, loaded_camera, **options).image, expected)
 
 
 def test_make_environment_is_written_by_reference(tmp_path: Path) -> None:
@@ -513,11 +513,12 @@ def test_the_probe_is_in_the_options_in_envmap_mode_only() -> None:
         loaded = parse_scene_file(json.dumps(probe_document(render={"mode": mode})), "t.json")
         assert loaded.probe is not None
         assert ("probe" in loaded.options) == (mode == "envmap")
-        assert envmap.render(loaded.scene, loaded.camera, **loaded.options).shape == (16, 16, 3)
+        result = envmap.render(loaded.scene, loaded.camera, **loaded.options)
+        assert result.image.shape == (16, 16, 3)
     scene, camera, options = parse_scene(json.dumps(probe_document()), "t.json")
-    with_probe = envmap.render(scene, camera, **options)
-    assert np.array_equal(with_probe, envmap.render(scene, camera, probe=options["probe"]))
-    assert not np.array_equal(with_probe, envmap.render(scene, camera))
+    with_probe = envmap.render(scene, camera, **options).image
+    assert np.array_equal(with_probe, envmap.render(scene, camera, probe=options["probe"]).image)
+    assert not np.array_equal(with_probe, envmap.render(scene, camera).image)
 
 
 def test_saving_writes_the_declaration_back(tmp_path: Path) -> None:
@@ -582,25 +583,34 @@ def test_bad_probe_fields_name_their_path(probe: dict[str, Any], message: str) -
 # ---- the comparison scenes as examples ----
 
 COMPARE_EXAMPLES = {
-    name: ROOT / "examples" / f"compare_{name}.json" for name in compare_scenes.NAMES
+    name: ROOT / "examples" / f"compare_{name}.json" for name in builtin_comparisons.NAMES
 }
-ROOM_CENTRE = [(lo + hi) / 2 for lo, hi in zip(compare_scenes.ROOM_MIN, compare_scenes.ROOM_MAX)]
+ROOM_CENTRE = [
+    (lo + hi) / 2 for lo, hi in zip(builtin_comparisons.ROOM_MIN, builtin_comparisons.ROOM_MAX)
+]
 
 
-@pytest.mark.parametrize("name", compare_scenes.NAMES)
+@pytest.mark.parametrize("name", builtin_comparisons.NAMES)
 def test_compare_example_is_the_comparison_scene(name: str) -> None:
     document = json.loads(COMPARE_EXAMPLES[name].read_text())
     document.pop("$schema")
     probe = document.pop("probe", None)
-    assert document == compare_scenes.scene_description(name)
-    if name.startswith("room_probe"):  # the probe compare_scenes.build captures
+    assert document == builtin_comparisons.scene_description(name)
+    if name.startswith("room_probe"):  # the probe builtin_comparisons.build captures
         box = name.endswith("_box")
         assert probe == {
             "at": ROOM_CENTRE,
             "size": 128,
             "parallax": "box" if box else "none",
             **(
-                {"proxy": {"box": [list(compare_scenes.ROOM_MIN), list(compare_scenes.ROOM_MAX)]}}
+                {
+                    "proxy": {
+                        "box": [
+                            list(builtin_comparisons.ROOM_MIN),
+                            list(builtin_comparisons.ROOM_MAX),
+                        ]
+                    }
+                }
                 if box
                 else {}
             ),
@@ -611,7 +621,7 @@ def test_compare_example_is_the_comparison_scene(name: str) -> None:
 
 def test_the_room_example_probe_is_the_demo_capture() -> None:
     loaded = load_scene_file(COMPARE_EXAMPLES["room_probe_box"])
-    *_, demo_probe = compare_scenes.build("room_probe_box")
+    *_, demo_probe = builtin_comparisons.build("room_probe_box")
     assert np.array_equal(loaded.probe.probe.map.data, demo_probe.map.data)
     assert (loaded.probe.probe.parallax, loaded.probe.probe.proxy) == ("box", demo_probe.proxy)
 
@@ -667,8 +677,8 @@ def test_front_ends_overriding_the_mode_to_envmap_read_the_declared_probe(tmp_pa
     loaded = load_scene_file(example)
     c = loaded.camera
     camera = envmap.Camera.look_at(c.eye, c.target, c.up, c.fov_y, 40, 32)
-    expected = envmap.render(loaded.scene, camera, probe=loaded.probe.probe)
-    assert not np.array_equal(expected, envmap.render(loaded.scene, camera))
+    expected = envmap.render(loaded.scene, camera, probe=loaded.probe.probe).image
+    assert not np.array_equal(expected, envmap.render(loaded.scene, camera).image)
     size = ["--mode", "envmap", "--width", "40", "--height", "32"]
     assert main(["render", example, "-o", str(tmp_path / "py.exr"), *size]) == 0
     subprocess.run([binary, "-q", example, "-o", str(tmp_path / "cpp.exr"), *size], check=True)

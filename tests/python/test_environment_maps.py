@@ -8,8 +8,9 @@ import envmap
 import numpy as np
 import OpenImageIO as oiio
 import pytest
+from helpers import latlong_dir, latlong_uv
 
-from tests.python.test_mapping_conventions import gl_dir, np_latlong_dir, np_latlong_uv
+from tests.python.test_mapping_conventions import gl_dir
 
 # docs/conventions.md: horizontal cross: +Y above +Z; middle row -X, +Z, +X, -Z; -Y below +Z.
 # face -> (column, row) in units of the face size.
@@ -70,7 +71,7 @@ def test_nearest_and_bilinear_read_texel_values_at_texel_centres(rng: np.random.
     w, h = 32, 16
     image = rng.uniform(size=(h, w, 3)).astype(np.float32)
     j, i = np.mgrid[0:h, 0:w]
-    dll = np_latlong_dir(np.stack([(i + 0.5) / w, (j + 0.5) / h], -1))
+    dll = latlong_dir(np.stack([(i + 0.5) / w, (j + 0.5) / h], -1))
     ll = envmap.LatLongMap(image)
     np.testing.assert_array_equal(ll.sample(dll, "nearest"), image)
     np.testing.assert_allclose(ll.sample(dll, "bilinear"), image, atol=2e-4)
@@ -84,7 +85,7 @@ def test_bilinear_is_linear_between_lat_long_texel_centres() -> None:
     for i in range(w):
         uv = np.array([(i + 1.0) / w, 2.5 / h])
         expected = 0.5 * (image[2, i, 0] + image[2, (i + 1) % w, 0])
-        assert m.sample(np_latlong_dir(uv))[0] == pytest.approx(expected, abs=1e-4)
+        assert m.sample(latlong_dir(uv))[0] == pytest.approx(expected, abs=1e-4)
 
 
 def test_trilinear_lod_and_cone_angle(rng: np.random.Generator) -> None:
@@ -128,7 +129,7 @@ def area_average_reference(image: np.ndarray, n: int, k: int = 16) -> np.ndarray
     jj, ii, bb, aa = np.meshgrid(np.arange(n), np.arange(n), a, a, indexing="ij")
     st = np.stack([(ii + aa) / n, (jj + bb) / n], -1)
     for f in range(6):
-        uv = np_latlong_uv(gl_dir(f, st))
+        uv = latlong_uv(gl_dir(f, st))
         x = np.minimum((uv[..., 0] * w).astype(int), w - 1)
         y = np.minimum((uv[..., 1] * h).astype(int), h - 1)
         out[f] = image[y, x, 0].mean(axis=(2, 3))
@@ -226,12 +227,12 @@ def test_mirror_flips_every_face_left_right(tmp_path: Path, rng: np.random.Gener
 
 
 def test_detect_layout() -> None:
-    assert envmap.maps.detect_layout(2048, 1024) == "latlong"
-    assert envmap.maps.detect_layout(1024, 768) == "cross"
-    assert envmap.maps.detect_layout(768, 1024) == "vcross"
-    assert envmap.maps.detect_layout(3072, 512) == "strip"
+    assert envmap.environment_maps.detect_layout(2048, 1024) == "latlong"
+    assert envmap.environment_maps.detect_layout(1024, 768) == "cross"
+    assert envmap.environment_maps.detect_layout(768, 1024) == "vcross"
+    assert envmap.environment_maps.detect_layout(3072, 512) == "strip"
     with pytest.raises(envmap.InvalidInputError, match="1000x600"):
-        envmap.maps.detect_layout(1000, 600)
+        envmap.environment_maps.detect_layout(1000, 600)
 
 
 def test_unknown_shape_names_the_file_and_the_accepted_shapes(tmp_path: Path) -> None:
