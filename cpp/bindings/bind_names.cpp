@@ -12,6 +12,7 @@
 #include "envmap/core/name_table.h"
 #include "envmap/environment/builtin_environments.h"
 #include "envmap/environment/environment_map.h"
+#include "envmap/environment/probe.h"
 #include "envmap/environment/map_io.h"
 #include "envmap/image/tonemap.h"
 #include "envmap/material/material.h"
@@ -46,6 +47,7 @@ const std::map<std::string, Kind>& kinds() {
       {"material", kind_of(kMaterialKindNames)},
       {"mode", kind_of(kModeNames)},
       {"object", kind_of(kObjectTypeNames)},
+      {"parallax", kind_of(kParallaxNames)},
       {"role", kind_of(kRoleNames)},
       {"surface_mapping", kind_of(kSurfaceMappingNames)},
       {"texenv", kind_of(kTexEnvNames)},

@@ -50,10 +50,6 @@ py::array lookup_directions(const Probe& probe, const py::array& points, const p
 }  // namespace
 
 void bind_probe(py::module_& m) {
-  py::tuple labels(kLabelCount);
-  for (int k = 0; k < kLabelCount; ++k) labels[std::size_t(k)] = label_name(Label(k));
-  m.attr("LABELS") = labels;
-
   py::class_<Probe, std::shared_ptr<Probe>>(m, "Probe",
                                             "A captured map, its capture point and parallax proxy.")
       .def_static(

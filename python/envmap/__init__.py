@@ -23,7 +23,7 @@ from envmap import _core
 
 __version__: str = _core.__version__
 
-from envmap import environment_maps, environments, geometry, mapping, transform
+from envmap import environment_maps, environments, geometry, mapping, names, transform
 from envmap.compare import Comparison, Label, compare
 from envmap.environment_maps import (
     CubeMap,
@@ -88,6 +88,7 @@ __all__ = [
     "load_scene",
     "mapping",
     "maps",
+    "names",
     "reflect",
     "refract",
     "render",

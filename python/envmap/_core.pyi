@@ -12,7 +12,7 @@ import numpy
 import numpy.typing
 
 __all__: list[str] = [
-    "LABELS",
+    "NAMES",
     "Camera",
     "CubeMap",
     "Diffuse",
@@ -32,6 +32,7 @@ __all__: list[str] = [
     "builtin_environment",
     "builtin_texture",
     "capture",
+    "check_name",
     "compare",
     "cube_dir",
     "cube_face_uv",
@@ -521,6 +522,11 @@ def capture(
     A size x size x 6 cube map of the scene raytraced from `at`.
     """
 
+def check_name(kind: str, name: str, prefix: str = "") -> None:
+    """
+    Raises InvalidInputError (prefixed by `prefix`) unless `name` is in the table `kind` of NAMES.
+    """
+
 def compare(
     scene: Scene,
     camera: Camera,
@@ -820,5 +826,21 @@ def write_render(path: str, image: numpy.ndarray, aovs: dict = {}) -> list[str]:
     Writes a render as envmap-render does: the image, and its AOVs in '<stem>.aovs.exr'; returns the paths.
     """
 
-LABELS: tuple = ("background", "agree", "self", "inter", "parallax", "refraction", "tir", "depth")
+NAMES: dict = {
+    "aov": ("depth", "normal", "position", "object_id", "direction", "uv", "label", "flags"),
+    "builtin_environment": ("sky", "axes"),
+    "file_layout": ("latlong", "cross", "vcross", "strip", "faces", "sphere"),
+    "filter": ("nearest", "bilinear", "trilinear"),
+    "label": ("background", "agree", "self", "inter", "parallax", "refraction", "tir", "depth"),
+    "map_layout": ("latlong", "cube", "sphere"),
+    "material": ("mirror", "glass", "phong", "diffuse", "emissive"),
+    "mode": ("envmap", "fixed-function", "raytrace", "compare"),
+    "object": ("sphere", "mesh", "mesh_file", "torus", "box", "plane", "teapot"),
+    "parallax": ("none", "box", "sphere"),
+    "role": ("object", "environment"),
+    "surface_mapping": ("uv", "cylindrical", "spherical", "cubic"),
+    "texenv": ("modulate", "decal", "blend"),
+    "texgen": ("none", "sphere", "reflection"),
+    "tone_curve": ("clip", "reinhard", "aces", "hable"),
+}
 __version__: str = "0.1.0"

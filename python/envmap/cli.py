@@ -13,6 +13,7 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 from envmap.errors import EnvmapError
+from envmap.names import names
 
 if TYPE_CHECKING:
     from envmap.render import RenderOptions
@@ -43,8 +44,9 @@ def _parser() -> argparse.ArgumentParser:
 
 # ---- convert and info (environment maps) ----
 
-_CUBE_LAYOUTS = ("cross", "vcross", "strip", "faces")
-_SOURCE_LAYOUTS = ("auto", "latlong", "cross", "vcross", "strip", "faces", "sphere")
+# The file layouts that hold a cube map (all but the flat ones), and what a source file may be.
+_CUBE_LAYOUTS = tuple(n for n in names("file_layout") if n not in ("latlong", "sphere"))
+_SOURCE_LAYOUTS = ("auto", *names("file_layout"))
 
 
 def _pixels(text: str) -> int:
@@ -69,9 +71,7 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("input", metavar="IN", help="input map (a path with {face} for six face files)")
     p.add_argument("output", metavar="OUT", help="output file (with {face} for --layout faces)")
-    p.add_argument(
-        "--to", required=True, choices=("latlong", "cube", "sphere"), help="kind of map to make"
-    )
+    p.add_argument("--to", required=True, choices=names("map_layout"), help="kind of map to make")
     p.add_argument(
         "--size",
         required=True,
@@ -213,7 +213,7 @@ _TRACE_KEYS = ("filter", "spp", "threads", "max_depth")
 
 def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -> None:
     """--filter, --spp, --max-depth, --threads (and --width, --height when image_size)."""
-    p.add_argument("--filter", choices=("nearest", "bilinear", "trilinear"))
+    p.add_argument("--filter", choices=names("filter"))
     if image_size:
         p.add_argument("--width", type=_pixels)
         p.add_argument("--height", type=_pixels)
@@ -337,7 +337,7 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
         "--probe-at", metavar="X,Y,Z", help="capture a probe at this point (--probe-at=-1,0,0)"
     )
     p.add_argument("--probe-size", type=_pixels, default=128, help="probe cube face size")
-    p.add_argument("--parallax", choices=("none", "box", "sphere"), default="none")
+    p.add_argument("--parallax", choices=names("parallax"), default="none")
     p.add_argument(
         "--proxy",
         metavar="NUMBERS",

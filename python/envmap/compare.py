@@ -31,6 +31,7 @@ import numpy as np
 
 from envmap import _core
 from envmap.errors import EnvmapIOError, InvalidInputError
+from envmap.names import names
 from envmap.probe import Probe
 from envmap.scene import Camera, Scene
 
@@ -40,22 +41,19 @@ if TYPE_CHECKING:
 __all__ = ["LABEL_MEANINGS", "STAT_FIELDS", "Comparison", "Label", "compare"]
 
 
-class Label(IntEnum):
-    """Per-pixel label codes: the first assumption of environment mapping the true path breaks."""
-
-    BACKGROUND = 0
-    AGREE = 1
-    SELF = 2
-    INTER = 3
-    PARALLAX = 4
-    REFRACTION = 5
-    TIR = 6
-    DEPTH = 7
-
+class _LabelCode(IntEnum):
     @property
     def bit(self) -> int:
         """This label's bit in ``Comparison.flags``."""
         return 1 << int(self)
+
+
+# The members come from the core's path-label table (cpp/envmap/render/path_label.h), in code
+# order, upper-cased: BACKGROUND = 0, AGREE, SELF, INTER, PARALLAX, REFRACTION, TIR, DEPTH = 7.
+Label = _LabelCode("Label", [(name.upper(), code) for code, name in enumerate(names("label"))])
+Label.__doc__ = (
+    "Per-pixel label codes: the first assumption of environment mapping the true path breaks."
+)
 
 
 LABEL_MEANINGS: dict[Label, str] = {

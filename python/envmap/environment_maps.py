@@ -59,9 +59,6 @@ SphereMap = _core.SphereMap
 ArrayLike = npt.ArrayLike
 
 
-_LAYOUTS = ("auto", "latlong", "cross", "vcross", "strip", "faces", "sphere")
-
-
 def _floats(a: ArrayLike) -> np.ndarray:
     """`a` as an array; Python lists of numbers become float64 (numpy arrays are kept as given)."""
     if isinstance(a, np.ndarray):
@@ -142,9 +139,7 @@ def load_envmap(
     each cube face left-right, for faces authored as seen from inside the cube (cmgen,
     py360convert). Returns a LatLongMap, CubeMap or SphereMap.
     """
-    if layout not in _LAYOUTS:
-        raise InvalidInputError(
-            f"layout: unknown environment-map layout {layout!r}; expected one of {', '.join(_LAYOUTS)}"
-        )
+    if not isinstance(layout, str):  # the core checks the name itself (and lists "auto")
+        raise InvalidInputError(f"layout: expected a string, got {layout!r}")
     v = None if view is None else np.asarray(view, dtype=np.float64)
     return _core.load_environment(str(path), layout, bool(mirror), v)

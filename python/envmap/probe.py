@@ -24,14 +24,15 @@ from numpy.typing import ArrayLike
 
 from envmap import _core
 from envmap.errors import InvalidInputError
+from envmap.names import check, names
 from envmap.scene import Scene
 
 __all__ = ["LABELS", "PARALLAX", "Probe", "capture"]
 
-PARALLAX = ("none", "box", "sphere")
+PARALLAX: tuple[str, ...] = names("parallax")
 """The parallax corrections of :class:`Probe`."""
 
-LABELS: tuple[str, ...] = tuple(_core.LABELS)
+LABELS: tuple[str, ...] = names("label")
 """Path label names in code order (``cpp/envmap/render/path_label.h``): background, agree, self,
 inter, parallax, refraction, tir, depth; the raytrace mode's ``label`` AOV holds the codes."""
 
@@ -83,10 +84,7 @@ class Probe:
                 f"cubemap: expected an envmap environment map, got {type(cubemap).__name__}"
             )
         point = _point(at, "at")
-        if parallax not in PARALLAX:
-            raise InvalidInputError(
-                f"parallax: unknown parallax {parallax!r}; expected one of {', '.join(PARALLAX)}"
-            )
+        check("parallax", parallax, "parallax: ")
         if parallax == "none":
             if proxy is not None:
                 raise InvalidInputError("proxy: must be None when parallax is 'none'")

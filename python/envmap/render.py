@@ -26,14 +26,15 @@ from numpy.typing import DTypeLike
 
 from envmap import _core
 from envmap.errors import InvalidInputError
+from envmap.names import names
 from envmap.scene import Scene
 
 __all__ = ["AOVS", "MODES", "RenderOptions", "RenderResult", "render"]
 
-MODES = ("envmap", "fixed-function", "raytrace")
-"""The render modes."""
+MODES: tuple[str, ...] = tuple(m for m in names("mode") if m != "compare")
+"""The render modes (``"compare"``, the table's last, is :func:`envmap.compare`)."""
 
-AOVS = ("depth", "normal", "position", "object_id", "direction", "uv", "label", "flags")
+AOVS: tuple[str, ...] = names("aov")
 """Auxiliary outputs, all of the pixel-centre primary ray, world space:
 ``depth`` (H x W) ray distance, +inf on a miss; ``normal`` (H x W x 3) unit shading normal facing
 the ray, 0 on a miss; ``position`` (H x W x 3) hit point; ``object_id`` (H x W) the object's

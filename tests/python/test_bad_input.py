@@ -235,7 +235,8 @@ CASES += [
     Case("load_envmap-five-channels", lambda f: envmap.load_envmap(f / "five.exr"),
          InvalidInputError, r"five\.exr: .*1 to 4 channels"),
     Case("load_envmap-unknown-layout", lambda f: envmap.load_envmap(f / "ok.exr", layout="crosss"),
-         InvalidInputError, r"layout: unknown environment-map layout 'crosss'"),
+         InvalidInputError, r'unknown environment-map layout "crosss" \(did you mean "cross"\?\); expected one of "auto", '
+         r'"latlong"'),
     Case("load_envmap-faces-unequal", lambda f: envmap.load_envmap(f / "uneq_{face}.exr"),
          InvalidInputError, r"uneq_negz\.exr is 8x8x3 but .*uneq_posx\.exr is 4x4x3"),
     Case("load_envmap-faces-missing-one", lambda f: envmap.load_envmap(f / "gap_{face}.exr"),
