@@ -49,17 +49,28 @@ _CUBE_LAYOUTS = tuple(n for n in names("file_layout") if n not in ("latlong", "s
 _SOURCE_LAYOUTS = ("auto", *names("file_layout"))
 
 
-def _pixels(text: str) -> int:
-    """argparse type: a size in pixels, at least 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected a whole number of pixels, got {text!r}"
-        ) from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1 pixel, got {value}")
-    return value
+def _at_least_one(unit: str) -> Callable[[str], int]:
+    """argparse type: a whole number >= 1 of `unit` (the word in its error messages)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"expected a whole number of {unit}s, got {text!r}"
+            ) from None
+        if value < 1:
+            raise argparse.ArgumentTypeError(f"must be at least 1 {unit}, got {value}")
+        return value
+
+    parse.__name__ = f"{unit} count"  # what argparse calls the type in its own messages
+    return parse
+
+
+_pixels = _at_least_one("pixel")
+_samples = _at_least_one("sample per pixel")
+_bounces = _at_least_one("bounce")
+_texels = _at_least_one("texel")
 
 
 def _add_convert_command(sub: argparse._SubParsersAction) -> None:
@@ -147,7 +158,12 @@ def _run_convert(args: argparse.Namespace) -> int:
             f"{args.output}: a path with {{face}} goes with --layout faces, and only with it"
         )
     _check_output(args.output)
-    source = envmap.load_envmap(args.input, layout=args.from_layout, mirror=args.mirror)
+    try:
+        source = envmap.load_envmap(args.input, layout=args.from_layout, mirror=args.mirror)
+    except InvalidInputError as exc:
+        if args.from_layout == "auto" and "cannot tell the environment-map layout" in str(exc):
+            raise InvalidInputError(f"{exc}; give IN's layout with --from-layout") from None
+        raise
     with _progress_bar(f"{args.input} -> {args.to}") as progress:
         try:
             if args.to == "latlong":
@@ -217,8 +233,8 @@ def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -
     if image_size:
         p.add_argument("--width", type=_pixels)
         p.add_argument("--height", type=_pixels)
-    p.add_argument("--spp", type=_pixels, help="samples per pixel")
-    p.add_argument("--max-depth", type=_pixels, help="raytrace mode: most bounces (default 8)")
+    p.add_argument("--spp", type=_samples, help="samples per pixel")
+    p.add_argument("--max-depth", type=_bounces, help="raytrace mode: most bounces (default 8)")
     p.add_argument("--threads", type=int, help="worker threads (0 = all)")
 
 
@@ -278,6 +294,7 @@ def _add_render_command(sub: argparse._SubParsersAction) -> None:
 
 def _run_render(args: argparse.Namespace) -> int:
     from envmap import _core
+    from envmap.errors import InvalidInputError
     from envmap.render import render
     from envmap.scene_io import load_scene
 
@@ -285,6 +302,11 @@ def _run_render(args: argparse.Namespace) -> int:
     loaded = load_scene(args.scene)
     scene, camera, settings = loaded
     camera, options = _overridden(settings, camera, args, loaded.probe)
+    if options.mode == "compare":
+        raise InvalidInputError(
+            f'{args.scene}: /render/mode is "compare", which makes two renders and their '
+            f"comparison: run 'envmap compare {args.scene} -o FOLDER', or render one mode with --mode"
+        )
     with _progress_bar(f"render {args.scene}") as progress:
         result = render(scene, camera, options, progress=progress)
     for path in _core.write_render(args.output, result.image, result.aovs):
@@ -334,14 +356,14 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
     _add_trace_options(p)
     p.add_argument(
-        "--probe-at", metavar="X,Y,Z", help="capture a probe at this point (--probe-at=-1,0,0)"
+        "--probe-at", metavar="X,Y,Z", help="capture a probe at this point"
     )
-    p.add_argument("--probe-size", type=_pixels, default=128, help="probe cube face size")
+    p.add_argument("--probe-size", type=_texels, default=128, help="probe cube face size")
     p.add_argument("--parallax", choices=names("parallax"), default="none")
     p.add_argument(
         "--proxy",
         metavar="NUMBERS",
-        help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R (write --proxy=-1,... for a leading minus)",
+        help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R",
     )
     p.set_defaults(run=_run_compare)
 
@@ -369,8 +391,14 @@ def _run_compare(args: argparse.Namespace) -> int:
 
     if args.probe_at is None and (args.parallax != "none" or args.proxy is not None):
         raise InvalidInputError("--parallax and --proxy need --probe-at (the capture point)")
-    if (args.parallax == "none") != (args.proxy is None):
-        raise InvalidInputError("--proxy goes with --parallax box or sphere, and only with them")
+    if args.parallax != "none" and args.proxy is None:
+        shape = "X0,Y0,Z0,X1,Y1,Z1 (its corners)" if args.parallax == "box" else "CX,CY,CZ,R"
+        raise InvalidInputError(
+            f"--parallax {args.parallax} needs --proxy {shape}: the {args.parallax} that the "
+            "probe's lookups are corrected against"
+        )
+    if args.parallax == "none" and args.proxy is not None:
+        raise InvalidInputError("--proxy needs --parallax box or sphere (the proxy's shape)")
     loaded = load_scene(args.scene)
     scene, camera, settings = loaded
     declared = loaded.probe
@@ -418,7 +446,7 @@ def _add_capture_command(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("--at", required=True, metavar="X,Y,Z", help="the capture point")
-    p.add_argument("--size", required=True, type=_pixels, help="cube face size in texels")
+    p.add_argument("--size", required=True, type=_texels, help="cube face size in texels")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help=".exr, .hdr or .png")
     p.add_argument("--layout", choices=_CUBE_LAYOUTS, help="(default: cross, or faces)")
     p.add_argument(
@@ -457,10 +485,31 @@ def _run_capture(args: argparse.Namespace) -> int:
     return 0
 
 
+# Flags whose value is a comma-separated list of numbers that may start with a minus sign.
+_COORDINATE_FLAGS = ("--at", "--probe-at", "--proxy")
+
+
+def _join_negative_values(argv: Sequence[str]) -> list[str]:
+    """``--at -1,0,0`` as ``--at=-1,0,0``: argparse would read ``-1,0,0`` as an unknown flag."""
+    out: list[str] = []
+    args = list(argv)
+    k = 0
+    while k < len(args):
+        if args[k] in _COORDINATE_FLAGS and k + 1 < len(args) and args[k + 1][:2].startswith(
+            ("-0", "-1", "-2", "-3", "-4", "-5", "-6", "-7", "-8", "-9", "-.")
+        ):
+            out.append(f"{args[k]}={args[k + 1]}")
+            k += 2
+        else:
+            out.append(args[k])
+            k += 1
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Runs the command line; returns the process exit status."""
     parser = _parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_negative_values(sys.argv[1:] if argv is None else argv))
     if not getattr(args, "run", None):
         parser.print_help()
         return 2

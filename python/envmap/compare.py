@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from enum import IntEnum
 from pathlib import Path
@@ -31,7 +31,7 @@ import numpy as np
 
 from envmap import _core
 from envmap.errors import EnvmapIOError, InvalidInputError
-from envmap.names import names
+from envmap.names import check, names
 from envmap.probe import Probe
 from envmap.scene import Camera, Scene
 
@@ -192,9 +192,14 @@ def compare(
     spp: int = 1,
     threads: int = 0,
     progress: Callable[[float], object] | None = None,
+    mode: str | None = None,
+    aovs: Iterable[str] = (),
 ) -> Comparison:
     """Renders ``scene`` in ``envmap`` and ``raytrace`` mode with the same ``filter`` and ``spp``
     and compares them pixel by pixel (see the module docstring).
+
+    ``envmap.compare(scene, camera, **options)`` with the options of :func:`envmap.load_scene`
+    compares a scene file with its own settings.
 
     Args:
         max_depth: bounces of the ray tracer, 1..64; a path cut there reads the map.
@@ -202,6 +207,9 @@ def compare(
             environment (with its parallax correction); None: the scene's environment.
         filter, spp, threads: as :func:`envmap.render`, shared by both renders.
         progress: called with the fraction done of both renders together.
+        mode, aovs: accepted so that a scene file's options pass through, and not used: a
+            comparison renders both modes, and its per-pixel arrays are its AOVs. ``mode``
+            must still be a render mode's name.
 
     Raises:
         InvalidInputError: bad options or an empty scene.
@@ -213,6 +221,8 @@ def compare(
         raise InvalidInputError(f"camera: expected an envmap.Camera, got {type(camera).__name__}")
     if progress is not None and not callable(progress):
         raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
+    if mode is not None:
+        check("mode", mode, "mode: ")
     if probe is not None and not isinstance(probe, Probe):
         raise InvalidInputError(
             f"probe: expected an envmap.Probe or None, got {type(probe).__name__}"

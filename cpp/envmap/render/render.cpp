@@ -130,7 +130,9 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
       render_tiles(RaytraceRenderer(scene, camera, options), camera, options, result, progress);
       break;
     case Mode::Compare:
-      throw InvalidArgument("mode 'compare' renders two images; use compare(), not render()");
+      throw InvalidArgument(
+          "render mode \"compare\" makes two renders and their comparison: compare them (compare.h, "
+          "envmap.compare, envmap compare) instead of rendering one");
   }
   return result;
 }
