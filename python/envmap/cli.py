@@ -355,9 +355,7 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
     _add_trace_options(p)
-    p.add_argument(
-        "--probe-at", metavar="X,Y,Z", help="capture a probe at this point"
-    )
+    p.add_argument("--probe-at", metavar="X,Y,Z", help="capture a probe at this point")
     p.add_argument("--probe-size", type=_texels, default=128, help="probe cube face size")
     p.add_argument("--parallax", choices=names("parallax"), default="none")
     p.add_argument(
@@ -491,18 +489,19 @@ _COORDINATE_FLAGS = ("--at", "--probe-at", "--proxy")
 
 def _join_negative_values(argv: Sequence[str]) -> list[str]:
     """``--at -1,0,0`` as ``--at=-1,0,0``: argparse would read ``-1,0,0`` as an unknown flag."""
+    import re
+
     out: list[str] = []
     args = list(argv)
     k = 0
     while k < len(args):
-        if args[k] in _COORDINATE_FLAGS and k + 1 < len(args) and args[k + 1][:2].startswith(
-            ("-0", "-1", "-2", "-3", "-4", "-5", "-6", "-7", "-8", "-9", "-.")
-        ):
-            out.append(f"{args[k]}={args[k + 1]}")
-            k += 2
-        else:
-            out.append(args[k])
-            k += 1
+        joined = (
+            args[k] in _COORDINATE_FLAGS
+            and k + 1 < len(args)
+            and re.match(r"-\.?\d", args[k + 1]) is not None
+        )
+        out.append(f"{args[k]}={args[k + 1]}" if joined else args[k])
+        k += 2 if joined else 1
     return out
 
 
