@@ -13,7 +13,7 @@ ENVMAP_WERROR ?= OFF
 
 export CMAKE_BUILD_PARALLEL_LEVEL := $(JOBS)
 
-.PHONY: demo test test-other-debian versions install apt venv lint format sanitize bench stubs clean
+.PHONY: demo test figures test-other-debian versions install apt venv lint format sanitize bench stubs clean
 
 apt:
 	@bash third_party/install-apt.sh
@@ -45,6 +45,11 @@ test: install
 # 13 host), from a fresh clone of HEAD; needs root. See tools/test-other-debian.sh.
 test-other-debian:
 	ENVMAP_WERROR=$(ENVMAP_WERROR) bash tools/test-other-debian.sh
+
+# The figures of docs/conventions.md (docs/img/*_axes.png), drawn by the installed package;
+# deterministic for one matplotlib version (commit them when a convention's picture changes).
+figures: install
+	$(PY) docs/make_figures.py
 
 # The Debian release, toolchain and package versions the build uses.
 versions:

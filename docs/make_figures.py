@@ -1,6 +1,7 @@
 """Figures for docs/conventions.md, drawn by envmap itself from the built-in `axes` environment.
 
-Run from the repository root: ``python docs/make_figures.py`` (writes docs/img/*.png).
+``make figures`` runs it with the project's .venv (it needs the installed package and
+matplotlib) and rewrites docs/img/*_axes.png; the same matplotlib gives the same bytes.
 """
 
 from __future__ import annotations
