@@ -80,7 +80,12 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
         description="Convert an environment map. Downsizing filters over each output texel's "
         "footprint (no aliasing); a progress bar appears when it takes more than a moment.",
     )
-    p.add_argument("input", metavar="IN", help="input map (a path with {face} for six face files)")
+    p.add_argument(
+        "input",
+        metavar="IN",
+        help="input map (a path with {face} for six face files), or a built-in: "
+        + ", ".join(f"builtin:{n}" for n in names("builtin_environment")),
+    )
     p.add_argument("output", metavar="OUT", help="output file (with {face} for --layout faces)")
     p.add_argument("--to", required=True, choices=names("map_layout"), help="kind of map to make")
     p.add_argument(
@@ -145,8 +150,24 @@ def _check_output(path: str) -> None:
         raise EnvmapIOError(f"{path}: cannot write: folder '{folder}' {problem}")
 
 
-def _run_convert(args: argparse.Namespace) -> int:
+# A built-in read as convert's input is made at this lat-long width, sharper than any --size
+# a conversion from it asks for in practice (cube faces of 512).
+_BUILTIN_SOURCE_WIDTH = 2048
+
+
+def _source_map(args: argparse.Namespace) -> object:
+    """convert's IN: a file, or ``builtin:NAME`` made as a scene file's environment makes it."""
     import envmap
+    from envmap.names import check
+    from envmap.scene_io import make_environment
+
+    if args.input.startswith("builtin:"):
+        name = check("builtin_environment", args.input[len("builtin:") :], "IN: ")
+        return make_environment(name, width=_BUILTIN_SOURCE_WIDTH)
+    return envmap.load_envmap(args.input, layout=args.from_layout, mirror=args.mirror)
+
+
+def _run_convert(args: argparse.Namespace) -> int:
     from envmap.errors import InvalidInputError
 
     if args.layout is not None and args.to != "cube":
@@ -159,7 +180,7 @@ def _run_convert(args: argparse.Namespace) -> int:
         )
     _check_output(args.output)
     try:
-        source = envmap.load_envmap(args.input, layout=args.from_layout, mirror=args.mirror)
+        source = _source_map(args)
     except InvalidInputError as exc:
         if args.from_layout == "auto" and "cannot tell the environment-map layout" in str(exc):
             raise InvalidInputError(f"{exc}; give IN's layout with --from-layout") from None
