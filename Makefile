@@ -87,11 +87,15 @@ format: venv
 	$(PY) -m ruff format python tests bench tools
 	$(PY) -m ruff check --fix python tests bench tools
 
+# Mitsuba's fastest CPU variant (llvm_ad_rgb) needs LLVM 19 (bench/apt-packages.txt).
+LIBLLVM19 = $$(ls /usr/lib/*/libLLVM-19.so /usr/lib/*/libLLVM.so.19* 2>/dev/null | head -n 1)
+
 bench: install
+	@bash third_party/install-apt.sh bench/apt-packages.txt
 	$(PY) -m pip install -q ".[bench]" --no-build-isolation -C build-dir=$(BUILD_DIR)
 	$(PY) bench/convert.py
 	$(PY) bench/render.py
-	$(PY) bench/raytrace.py
+	DRJIT_LIBLLVM_PATH="$(LIBLLVM19)" $(PY) bench/raytrace.py
 
 # Regenerates python/envmap/_core.pyi from the installed extension (commit the result).
 stubs: install
