@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -24,8 +25,9 @@
 namespace {
 
 struct Flags {
-  std::string scene, output, mode, filter;
+  std::string scene, output, mode, filter, fresnel;
   std::optional<int> width, height, spp, threads, max_depth;
+  std::optional<std::uint32_t> seed;
   std::vector<std::string> aovs;
   bool quiet = false;
 };
@@ -64,6 +66,8 @@ envmap::RenderOverrides overrides(const Flags& flags) {
   o.spp = flags.spp;
   o.threads = flags.threads;
   o.max_depth = flags.max_depth;
+  if (!flags.fresnel.empty()) o.fresnel = envmap::kFresnelModeNames.parse(flags.fresnel);
+  o.seed = flags.seed;
   if (!flags.aovs.empty()) {
     o.aovs = envmap::AovSet();
     for (const std::string& name : flags.aovs) o.aovs->add(envmap::parse_aov(name));
@@ -107,6 +111,9 @@ int main(int argc, char** argv) {
   app.add_option("--spp", flags.spp, "samples per pixel");
   app.add_option("--threads", flags.threads, "worker threads (0 = all)");
   app.add_option("--max-depth", flags.max_depth, "raytrace mode: most bounces");
+  app.add_option("--fresnel", flags.fresnel,
+                 "raytrace mode, glass: split (both lobes, deterministic) | sample (one, with probability F)");
+  app.add_option("--seed", flags.seed, "raytrace mode with --fresnel sample: the random numbers' seed");
   app.add_option("--aov", flags.aovs,
                  "AOV to write beside the image (<output>.aovs.exr): depth | normal | "
                  "position | object_id | direction | uv | label | flags; repeatable");

@@ -42,9 +42,10 @@ void bind_compare(py::module_& m) {
       "compare",
       [](const Scene& scene, const Camera& camera, const py::object& filter, const py::object& spp,
          const py::object& threads, const py::object& max_depth, const py::object& probe,
-         const py::object& progress) {
+         const py::object& progress, const py::object& fresnel, const py::object& seed) {
         const py::dict given(py::arg("filter") = filter, py::arg("spp") = spp, py::arg("threads") = threads,
-                             py::arg("max_depth") = max_depth, py::arg("probe") = probe);
+                             py::arg("max_depth") = max_depth, py::arg("probe") = probe,
+                             py::arg("fresnel") = fresnel, py::arg("seed") = seed);
         const RenderOptions options = render_options(RenderOptions{}, given, "compare");
         const auto [envmap_options, raytrace_options] = comparison_options(options);
         if (scene.objects().empty()) throw InvalidArgument("the scene has no objects to compare");
@@ -77,7 +78,7 @@ void bind_compare(py::module_& m) {
       },
       py::arg("scene"), py::arg("camera"), py::arg("filter") = "bilinear", py::arg("spp") = 1,
       py::arg("threads") = 0, py::arg("max_depth") = 8, py::arg("probe") = py::none(),
-      py::arg("progress") = py::none(),
+      py::arg("progress") = py::none(), py::arg("fresnel") = "split", py::arg("seed") = 0,
       "Renders envmap and raytrace modes alike and compares them (compare/compare.h); returns a dict of "
       "envmap, "
       "raytrace (H x W x 3), error (H x W float32), labels (H x W uint8), flags (H x W uint32) and stats "

@@ -42,6 +42,7 @@ const std::map<std::string, Kind>& kinds() {
       {"builtin_environment", kind_of(kBuiltinEnvironmentNames)},
       {"file_layout", kind_of(kFileLayoutNames)},
       {"filter", kind_of(kFilterNames)},
+      {"fresnel", kind_of(kFresnelModeNames)},
       {"label", kind_of(kLabelNames)},
       {"map_layout", kind_of(kLayoutNames)},
       {"material", kind_of(kMaterialKindNames)},

@@ -105,9 +105,10 @@ void bind_capture(py::module_& m) {
       "capture",
       [](const Scene& scene, const py::object& at, int size, bool exclude_objects, const py::object& filter,
          const py::object& max_depth, const py::object& spp, const py::object& threads,
-         const py::object& progress) {
+         const py::object& progress, const py::object& fresnel, const py::object& seed) {
         const py::dict given(py::arg("mode") = "raytrace", py::arg("filter") = filter,
-                             py::arg("max_depth") = max_depth, py::arg("spp") = spp, py::arg("threads") = threads);
+                             py::arg("max_depth") = max_depth, py::arg("spp") = spp, py::arg("threads") = threads,
+                             py::arg("fresnel") = fresnel, py::arg("seed") = seed);
         const RenderOptions options = render_options(RenderOptions{}, given, "capture");
         const Vec3 point = vec3(at, "at", Finite::Unchecked);
         validate(options);
@@ -116,7 +117,8 @@ void bind_capture(py::module_& m) {
       },
       py::arg("scene"), py::arg("at"), py::arg("size"), py::arg("exclude_objects") = true,
       py::arg("filter") = "bilinear", py::arg("max_depth") = 8, py::arg("spp") = 1, py::arg("threads") = 0,
-      py::arg("progress") = py::none(), "A size x size x 6 cube map of the scene raytraced from `at`.");
+      py::arg("progress") = py::none(), py::arg("fresnel") = "split", py::arg("seed") = 0,
+      "A size x size x 6 cube map of the scene raytraced from `at`.");
 }
 
 }  // namespace envmap::bindings

@@ -283,20 +283,22 @@ std::string options_repr(const RenderOptions& o) {
   for (const std::string& name : aov_names(o.aovs)) aovs += concat(aovs.empty() ? "" : ", ", "'", name, "'");
   return concat("RenderOptions(mode='", mode_name(o.mode), "', filter='", filter_name(o.filter), "', spp=", o.spp,
                 ", threads=", o.threads, ", aovs=[", aovs, "], max_depth=", o.max_depth,
-                ", probe=", o.probe ? "<Probe>" : "None", ")");
+                ", probe=", o.probe ? "<Probe>" : "None", ", fresnel='", kFresnelModeNames.name(o.fresnel),
+                "', seed=", o.seed, ")");
 }
 
 void bind_render_options(py::module_& m) {
   py::class_<RenderOptions> options(
       m, "RenderOptions",
-      "How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe. The "
+      "How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe, fresnel, "
+      "seed. The "
       "constructor validates the whole; the attributes check types and names, render() the rest.");
   options
       .def(py::init([](const py::object& mode, const py::object& filter, const py::object& spp,
                        const py::object& threads, const py::object& aovs, const py::object& max_depth,
-                       const py::object& probe) {
+                       const py::object& probe, const py::object& fresnel, const py::object& seed) {
              RenderOptions o;
-             const py::object values[] = {mode, filter, spp, threads, aovs, max_depth, probe};
+             const py::object values[] = {mode, filter, spp, threads, aovs, max_depth, probe, fresnel, seed};
              for (std::size_t k = 0; k < render_option_names().size(); ++k)
                set_render_option(o, render_option_names()[k], values[k]);
              validate(o);
@@ -304,7 +306,7 @@ void bind_render_options(py::module_& m) {
            }),
            py::arg("mode") = "envmap", py::arg("filter") = "bilinear", py::arg("spp") = 1,
            py::arg("threads") = 0, py::arg("aovs") = py::tuple(), py::arg("max_depth") = 8,
-           py::arg("probe") = py::none())
+           py::arg("probe") = py::none(), py::arg("fresnel") = "split", py::arg("seed") = 0)
       .def_property(
           "mode", [](const RenderOptions& o) { return std::string(mode_name(o.mode)); },
           [](RenderOptions& o, const py::object& v) { set_render_option(o, "mode", v); },
@@ -333,6 +335,16 @@ void bind_render_options(py::module_& m) {
           "probe", [](const RenderOptions& o) { return probe_object(o.probe); },
           [](RenderOptions& o, const py::object& v) { set_render_option(o, "probe", v); },
           "Envmap mode: an envmap.Probe read instead of the scene's environment, or None.")
+      .def_property(
+          "fresnel", [](const RenderOptions& o) { return std::string(kFresnelModeNames.name(o.fresnel)); },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "fresnel", v); },
+          "Raytrace mode, glass: \"split\" follows reflection and transmission weighted by Fresnel "
+          "(deterministic), \"sample\" one of them with probability F (as Mitsuba and pbrt).")
+      .def_property(
+          "seed", [](const RenderOptions& o) { return o.seed; },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "seed", v); },
+          "Raytrace mode with fresnel=\"sample\": the seed of its random numbers (the image is a pure "
+          "function of it, for any thread count).")
       .def("copy", [](const RenderOptions& o) { return o; }, "A copy.")
       .def("__copy__", [](const RenderOptions& o) { return o; })
       .def("__deepcopy__", [](const RenderOptions& o, const py::object&) { return o; }, py::arg("memo"))
@@ -387,8 +399,13 @@ void bind_overrides(py::module_& m) {
          const std::optional<std::string>& mode, const std::optional<std::string>& filter,
          std::optional<int> spp, std::optional<int> threads, std::optional<int> max_depth,
          const std::optional<std::vector<std::string>>& aovs, std::optional<int> width,
-         std::optional<int> height) {
+         std::optional<int> height, const std::optional<std::string>& fresnel, std::optional<int> seed) {
         RenderOverrides o;
+        if (fresnel) o.fresnel = kFresnelModeNames.parse(*fresnel);
+        if (seed) {
+          if (*seed < 0) throw InvalidArgument(concat("seed: expected an integer >= 0, got ", *seed));
+          o.seed = std::uint32_t(*seed);
+        }
         if (mode) o.mode = parse_mode(*mode);
         if (filter) o.filter = parse_filter(*filter);
         o.spp = spp;
@@ -406,7 +423,8 @@ void bind_overrides(py::module_& m) {
       py::arg("camera"), py::arg("options"), py::arg("declared_probe") = py::none(), py::kw_only(),
       py::arg("mode") = py::none(), py::arg("filter") = py::none(), py::arg("spp") = py::none(),
       py::arg("threads") = py::none(), py::arg("max_depth") = py::none(), py::arg("aovs") = py::none(),
-      py::arg("width") = py::none(), py::arg("height") = py::none(),
+      py::arg("width") = py::none(), py::arg("height") = py::none(), py::arg("fresnel") = py::none(),
+      py::arg("seed") = py::none(),
       "A scene file's (camera, options) with the command-line overrides given (not None) applied, as "
       "envmap-render applies its flags (render/overrides.h): the declared probe is used in envmap mode "
       "only; the options are validated.");

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <memory>
 #include <optional>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -35,12 +36,17 @@ py::dict options_dict(const RenderOptions& options) {
   d["threads"] = options.threads;
   d["max_depth"] = options.max_depth;
   d["aovs"] = aovs;
+  d["fresnel"] = kFresnelModeNames.name(options.fresnel);
+  d["seed"] = options.seed;
   return d;
 }
 
 RenderOptions options_from(const std::string& mode, const std::string& filter, int spp, int threads,
-                           const std::vector<std::string>& aovs, int max_depth) {
+                           const std::vector<std::string>& aovs, int max_depth, const std::string& fresnel,
+                           std::uint32_t seed) {
   RenderOptions options = render_options(mode, filter, spp, threads, max_depth, aovs);
+  options.fresnel = kFresnelModeNames.parse(fresnel);
+  options.seed = seed;
   validate(options);
   return options;
 }
@@ -108,8 +114,8 @@ void bind_scene_file(py::module_& m) {
       "save_scene",
       [](const std::string& path, const Scene& scene, const Camera& camera, const std::string& mode,
          const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs,
-         int max_depth, const std::string& probe) {
-        const RenderOptions options = options_from(mode, filter, spp, threads, aovs, max_depth);
+         int max_depth, const std::string& probe, const std::string& fresnel, std::uint32_t seed) {
+        const RenderOptions options = options_from(mode, filter, spp, threads, aovs, max_depth, fresnel, seed);
         const std::optional<ProbeDeclaration> declaration = declaration_from(probe);
         py::gil_scoped_release release;
         save_scene(path, scene, camera, options, declaration);
@@ -117,19 +123,21 @@ void bind_scene_file(py::module_& m) {
       py::arg("path"), py::arg("scene"), py::arg("camera"), py::arg("mode") = "envmap",
       py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
       py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8, py::arg("probe") = "",
+      py::arg("fresnel") = "split", py::arg("seed") = 0,
       "Writes a canonical scene file (environment/texture side files beside it when needed); `probe`: "
       "a probe declaration as JSON text, or empty.");
   m.def(
       "scene_to_json",
       [](const Scene& scene, const Camera& camera, const std::string& base_dir, const std::string& mode,
          const std::string& filter, int spp, int threads, const std::vector<std::string>& aovs,
-         int max_depth, const std::string& probe) {
-        return scene_to_json(scene, camera, options_from(mode, filter, spp, threads, aovs, max_depth),
+         int max_depth, const std::string& probe, const std::string& fresnel, std::uint32_t seed) {
+        return scene_to_json(scene, camera, options_from(mode, filter, spp, threads, aovs, max_depth, fresnel, seed),
                              base_dir, "", declaration_from(probe));
       },
       py::arg("scene"), py::arg("camera"), py::arg("base_dir") = ".", py::arg("mode") = "envmap",
       py::arg("filter") = "bilinear", py::arg("spp") = 1, py::arg("threads") = 0,
       py::arg("aovs") = std::vector<std::string>{}, py::arg("max_depth") = 8, py::arg("probe") = "",
+      py::arg("fresnel") = "split", py::arg("seed") = 0,
       "The canonical scene-file JSON text (no side files).");
   m.def("probe_cache_dir", &probe_cache_dir,
         "Where declared probes are cached: $ENVMAP_CACHE_DIR, $XDG_CACHE_HOME/envmap/probes or "

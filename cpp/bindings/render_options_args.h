@@ -4,6 +4,7 @@
 // bindings all go through set_render_option(). Callers then call validate().
 #include <pybind11/pybind11.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,7 +20,8 @@ namespace py = pybind11;
 
 /// The names set_render_option() takes, in the order of envmap.RenderOptions(...).
 inline const std::vector<std::string>& render_option_names() {
-  static const std::vector<std::string> names = {"mode", "filter", "spp", "threads", "aovs", "max_depth", "probe"};
+  static const std::vector<std::string> names = {"mode",      "filter", "spp",     "threads", "aovs",
+                                                 "max_depth", "probe",  "fresnel", "seed"};
   return names;
 }
 
@@ -79,6 +81,12 @@ inline void set_render_option(RenderOptions& options, const std::string& name, c
     options.aovs = option_aovs(value);
   } else if (name == "probe") {
     options.probe = option_probe(value);
+  } else if (name == "fresnel") {
+    options.fresnel = kFresnelModeNames.parse(option_str(value, "fresnel"));
+  } else if (name == "seed") {
+    const int seed = option_int(value, "seed");
+    if (seed < 0) throw InvalidArgument(concat("seed: expected an integer >= 0, got ", seed));
+    options.seed = std::uint32_t(seed);
   } else {
     throw py::type_error(concat(function, "() got an unexpected keyword argument '", name, "'"));
   }

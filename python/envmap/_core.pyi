@@ -405,7 +405,7 @@ class Scene:
 
 class RenderOptions:
     """
-    How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe. The constructor validates the whole; the attributes check types and names, render() the rest.
+    How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe, fresnel, seed. The constructor validates the whole; the attributes check types and names, render() the rest.
     """
     def __copy__(self) -> RenderOptions: ...
     def __deepcopy__(self, memo: typing.Any) -> RenderOptions: ...
@@ -418,6 +418,8 @@ class RenderOptions:
         aovs: typing.Any = (),
         max_depth: typing.Any = 8,
         probe: typing.Any = None,
+        fresnel: typing.Any = "split",
+        seed: typing.Any = 0,
     ) -> None: ...
     def __repr__(self) -> str: ...
     def copy(self) -> RenderOptions:
@@ -439,6 +441,13 @@ class RenderOptions:
     @filter.setter
     def filter(self, arg1: typing.Any) -> None: ...
     @property
+    def fresnel(self) -> str:
+        """
+        Raytrace mode, glass: "split" follows reflection and transmission weighted by Fresnel (deterministic), "sample" one of them with probability F (as Mitsuba and pbrt).
+        """
+    @fresnel.setter
+    def fresnel(self, arg1: typing.Any) -> None: ...
+    @property
     def max_depth(self) -> int:
         """
         Raytrace mode: most surface interactions of a path, 1..64.
@@ -459,6 +468,13 @@ class RenderOptions:
         """
     @probe.setter
     def probe(self, arg1: typing.Any) -> None: ...
+    @property
+    def seed(self) -> int:
+        """
+        Raytrace mode with fresnel="sample": the seed of its random numbers (the image is a pure function of it, for any thread count).
+        """
+    @seed.setter
+    def seed(self, arg1: typing.Any) -> None: ...
     @property
     def spp(self) -> int:
         """
@@ -487,6 +503,8 @@ def apply_overrides(
     aovs: collections.abc.Sequence[str] | None = None,
     width: typing.SupportsInt | typing.SupportsIndex | None = None,
     height: typing.SupportsInt | typing.SupportsIndex | None = None,
+    fresnel: str | None = None,
+    seed: typing.SupportsInt | typing.SupportsIndex | None = None,
 ) -> tuple[Camera, RenderOptions]:
     """
     A scene file's (camera, options) with the command-line overrides given (not None) applied, as envmap-render applies its flags (render/overrides.h): the declared probe is used in envmap mode only; the options are validated.
@@ -517,6 +535,8 @@ def capture(
     spp: typing.Any = 1,
     threads: typing.Any = 0,
     progress: typing.Any = None,
+    fresnel: typing.Any = "split",
+    seed: typing.Any = 0,
 ) -> CubeMap:
     """
     A size x size x 6 cube map of the scene raytraced from `at`.
@@ -536,6 +556,8 @@ def compare(
     max_depth: typing.Any = 8,
     probe: typing.Any = None,
     progress: typing.Any = None,
+    fresnel: typing.Any = "split",
+    seed: typing.Any = 0,
 ) -> dict:
     """
     Renders envmap and raytrace modes alike and compares them (compare/compare.h); returns a dict of envmap, raytrace (H x W x 3), error (H x W float32), labels (H x W uint8), flags (H x W uint32) and stats (label name -> pixels, fraction, mean_error, max_error). The GIL is released while it runs; progress receives the fraction done of both renders (the envmap render is the first half).
@@ -716,6 +738,8 @@ def save_scene(
     aovs: collections.abc.Sequence[str] = [],
     max_depth: typing.SupportsInt | typing.SupportsIndex = 8,
     probe: str = "",
+    fresnel: str = "split",
+    seed: typing.SupportsInt | typing.SupportsIndex = 0,
 ) -> None:
     """
     Writes a canonical scene file (environment/texture side files beside it when needed); `probe`: a probe declaration as JSON text, or empty.
@@ -737,6 +761,8 @@ def scene_to_json(
     aovs: collections.abc.Sequence[str] = [],
     max_depth: typing.SupportsInt | typing.SupportsIndex = 8,
     probe: str = "",
+    fresnel: str = "split",
+    seed: typing.SupportsInt | typing.SupportsIndex = 0,
 ) -> str:
     """
     The canonical scene-file JSON text (no side files).
@@ -831,6 +857,7 @@ NAMES: dict = {
     "builtin_environment": ("sky", "axes"),
     "file_layout": ("latlong", "cross", "vcross", "strip", "faces", "sphere"),
     "filter": ("nearest", "bilinear", "trilinear"),
+    "fresnel": ("split", "sample"),
     "label": ("background", "agree", "self", "inter", "parallax", "refraction", "tir", "depth"),
     "map_layout": ("latlong", "cube", "sphere"),
     "material": ("mirror", "glass", "phong", "diffuse", "emissive"),

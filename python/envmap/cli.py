@@ -245,7 +245,7 @@ def _run_info(args: argparse.Namespace) -> int:
 
 # ---- options shared by render, compare and capture ----
 
-_TRACE_KEYS = ("filter", "spp", "threads", "max_depth")
+_TRACE_KEYS = ("filter", "spp", "threads", "max_depth", "fresnel", "seed")
 
 
 def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -> None:
@@ -257,6 +257,13 @@ def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -
     p.add_argument("--spp", type=_samples, help="samples per pixel")
     p.add_argument("--max-depth", type=_bounces, help="raytrace mode: most bounces (default 8)")
     p.add_argument("--threads", type=int, help="worker threads (0 = all)")
+    p.add_argument(
+        "--fresnel",
+        choices=names("fresnel"),
+        help="raytrace mode, glass: split (both lobes, deterministic; default) or sample (one, "
+        "with probability F, as Mitsuba and pbrt)",
+    )
+    p.add_argument("--seed", type=int, help="raytrace mode with --fresnel sample: the random seed")
 
 
 def _overridden(
@@ -268,7 +275,10 @@ def _overridden(
     from envmap import _core
     from envmap.render import RenderOptions
 
-    flags = {k: getattr(args, k, None) for k in ("mode", "filter", "spp", "threads", "max_depth")}
+    flags = {
+        k: getattr(args, k, None)
+        for k in ("mode", "filter", "spp", "threads", "max_depth", "fresnel", "seed")
+    }
     return _core.apply_overrides(
         camera,
         RenderOptions(**settings),

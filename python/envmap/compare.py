@@ -194,6 +194,8 @@ def compare(
     progress: Callable[[float], object] | None = None,
     mode: str | None = None,
     aovs: Iterable[str] = (),
+    fresnel: str = "split",
+    seed: int = 0,
 ) -> Comparison:
     """Renders ``scene`` in ``envmap`` and ``raytrace`` mode with the same ``filter`` and ``spp``
     and compares them pixel by pixel (see the module docstring).
@@ -207,6 +209,8 @@ def compare(
             environment (with its parallax correction); None: the scene's environment.
         filter, spp, threads: as :func:`envmap.render`, shared by both renders.
         progress: called with the fraction done of both renders together.
+        fresnel, seed: the ray tracer's handling of glass, as :func:`envmap.render`
+            (``"split"``: both lobes, deterministic; ``"sample"``: one, with probability F).
         mode, aovs: accepted so that a scene file's options pass through, and not used: a
             comparison renders both modes, and its per-pixel arrays are its AOVs. ``mode``
             must still be a render mode's name.
@@ -236,5 +240,7 @@ def compare(
         max_depth=max_depth,
         probe=None if probe is None else probe._probe,
         progress=progress,
+        fresnel=fresnel,
+        seed=seed,
     )
     return Comparison(**result)

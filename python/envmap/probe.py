@@ -162,6 +162,8 @@ def capture(
     progress: Callable[[float], object] | None = None,
     filter: str = "bilinear",
     spp: int = 1,
+    fresnel: str = "split",
+    seed: int = 0,
 ) -> Any:
     """The cube map a probe at ``at`` holds: each texel raytraced from ``at`` along the cube-map
     direction of its centre (``spp`` > 1: the render's stratified pattern within the texel).
@@ -176,6 +178,7 @@ def capture(
         progress: called with the fraction done; an exception it raises cancels the capture.
         filter: environment-map filter for rays that leave the scene.
         spp: samples per texel, 1..4096.
+        fresnel, seed: the ray tracer's handling of glass, as :func:`envmap.render`.
 
     Returns:
         A :class:`~envmap.CubeMap` (6 x size x size x 3, linear RGB).
@@ -198,4 +201,6 @@ def capture(
         spp=spp,
         threads=threads,
         progress=progress,
+        fresnel=fresnel,
+        seed=seed,
     )

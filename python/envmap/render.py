@@ -105,6 +105,12 @@ def render(
         max_depth: raytrace mode: most surface interactions of a path (the primary hit is the
             first), 1..64 (default 8); rays past it read the environment map.
         probe: envmap mode: a :class:`envmap.Probe` read instead of the scene's environment.
+        fresnel: raytrace mode, glass: ``"split"`` (default) follows reflection and transmission
+            weighted by the Fresnel reflectance F and 1 - F (deterministic, noise-free at 1 spp);
+            ``"sample"`` follows one, reflection with probability F (as Mitsuba 3 and pbrt-v4:
+            unbiased and noisy, one path per sample).
+        seed: with ``fresnel="sample"``, the seed of the random numbers (default 0): the image
+            is a pure function of it, the same for every thread count.
         progress: called from the calling thread with the fraction done (increasing, ending
             with 1.0); an exception it raises cancels the render.
 

@@ -175,6 +175,8 @@ def save_scene(
     aovs: Sequence[str] = (),
     max_depth: int = 8,
     probe: Probe | DeclaredProbe | None = None,
+    fresnel: str = "split",
+    seed: int = 0,
 ) -> None:
     """Writes ``scene``, ``camera`` and the render options as a canonical scene file.
 
@@ -199,6 +201,8 @@ def save_scene(
         aovs=list(aovs),
         max_depth=max_depth,
         probe=_declaration(probe),
+        fresnel=fresnel,
+        seed=seed,
     )
 
 

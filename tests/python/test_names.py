@@ -37,7 +37,7 @@ def test_the_schema_lists_the_same_names() -> None:
     # docs/scene.schema.json is written by hand: it must not drift from the tables.
     schema = json.loads((ROOT / "docs" / "scene.schema.json").read_text())
     text = json.dumps(schema)
-    for kind in ("filter", "texenv", "texgen", "surface_mapping", "parallax", "aov"):
+    for kind in ("filter", "texenv", "texgen", "surface_mapping", "parallax", "aov", "fresnel"):
         for name in names.NAMES[kind]:
             assert f'"{name}"' in text, (kind, name)
 

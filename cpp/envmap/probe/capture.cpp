@@ -2,11 +2,13 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
 #include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
+#include "envmap/core/rng.h"
 #include "envmap/environment/mapping.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/raytrace_renderer.h"
@@ -45,7 +47,8 @@ std::shared_ptr<CubeMap> capture(const Scene& scene, const Vec3& at, int size, b
           Ray ray;
           ray.origin = at;
           ray.direction = cube_dir(face, st);
-          sum += tracer.trace(ray, cube_texel_angle(size, 2.0f * st.x - 1.0f, 2.0f * st.y - 1.0f)).color;
+          const SampleKey key{options.seed, std::uint32_t(row * n + std::size_t(i)), std::uint32_t(k)};
+          sum += tracer.trace(ray, cube_texel_angle(size, 2.0f * st.x - 1.0f, 2.0f * st.y - 1.0f), key).color;
         }
         if (options.spp > 1) sum *= inverse_spp;
         float* texel = &faces[(row * n + std::size_t(i)) * 3];

@@ -28,7 +28,8 @@ Color EnvmapRenderer::lookup(const Vec3& point, const Vec3& direction, float con
   return environment(direction, cone_angle);
 }
 
-ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit) const {
+// Deterministic: the sample key (for the ray tracer's random choices) is not needed.
+ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey&) const {
   ShadedSample out;
   const Vec3& d = ray.direction;
   if (!hit) {

@@ -12,6 +12,7 @@
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
+#include "envmap/core/rng.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
@@ -28,7 +29,7 @@ class EnvmapRenderer {
 
   const EmbreeScene& accel() const { return m_accel; }
   /// Shades one primary ray with its closest hit (nullopt = miss). Thread-safe, no allocation.
-  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit) const;
+  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key = {}) const;
 
  private:
   Color environment(const Vec3& direction, float cone_angle) const;

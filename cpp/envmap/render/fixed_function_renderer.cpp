@@ -40,7 +40,8 @@ FixedFunctionRenderer::FixedFunctionRenderer(const Scene& scene, const Camera& c
       m_light_eye(transform_point(m_eye_from_world, scene.light().position)),
       m_spread(camera.pixel_spread_angle()) {}
 
-ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hit>& hit) const {
+// Deterministic: the sample key (for the ray tracer's random choices) is not needed.
+ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey&) const {
   ShadedSample out;
   const Vec3& d = ray.direction;
   if (!hit) {

@@ -27,6 +27,7 @@
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
+#include "envmap/core/rng.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/scene/scene.h"
@@ -42,7 +43,7 @@ class FixedFunctionRenderer {
 
   const EmbreeScene& accel() const { return m_accel; }
   /// Shades one primary ray with its closest hit (nullopt = miss). Thread-safe, no allocation.
-  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit) const;
+  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key = {}) const;
 
  private:
   const Scene& m_scene;

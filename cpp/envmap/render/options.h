@@ -77,6 +77,15 @@ class AovSet {
   std::uint32_t m_bits = 0;
 };
 
+/// How the ray tracer follows a smooth dielectric's two lobes. Split: both, weighted by F and
+/// 1 - F (Whitted; deterministic, noise-free at 1 spp). Sample: one, reflection with
+/// probability F (as Mitsuba 3 and pbrt-v4 do; unbiased, noisy; equal work per path for
+/// comparisons with them). The envmap and fixed-function modes read both lobes of their one
+/// interface exactly whatever this says.
+enum class FresnelMode { Split, Sample };
+inline constexpr NameTable<FresnelMode, 2> kFresnelModeNames{
+    "fresnel mode", {{{"split", FresnelMode::Split}, {"sample", FresnelMode::Sample}}}};
+
 struct RenderOptions {
   Mode mode = Mode::EnvMap;
   /// Environment-map filter. Trilinear picks the mip level from a ray-cone footprint.
@@ -93,6 +102,11 @@ struct RenderOptions {
   /// Envmap mode: if set, secondary lookups read this probe (parallax-corrected) instead of
   /// the scene's environment; primary misses still read the scene's environment.
   std::shared_ptr<const Probe> probe;
+  /// Raytrace mode: how glass's reflection and transmission are followed (FresnelMode).
+  FresnelMode fresnel = FresnelMode::Split;
+  /// Raytrace mode with fresnel Sample: the random numbers' seed (core/rng.h); the image is a
+  /// pure function of it (and of the scene and options), whatever the thread count.
+  std::uint32_t seed = 0;
 };
 
 /// Throws InvalidArgument naming the field unless spp, threads and max_depth are in range and

@@ -9,6 +9,8 @@ void apply(const RenderOverrides& overrides, Camera& camera, RenderOptions& opti
   if (overrides.spp) options.spp = *overrides.spp;
   if (overrides.threads) options.threads = *overrides.threads;
   if (overrides.max_depth) options.max_depth = *overrides.max_depth;
+  if (overrides.fresnel) options.fresnel = *overrides.fresnel;
+  if (overrides.seed) options.seed = *overrides.seed;
   if (overrides.aovs) options.aovs = *overrides.aovs;
   // The declared probe is read by the envmap mode only.
   options.probe = options.mode == Mode::EnvMap ? declared_probe : nullptr;

@@ -2,6 +2,7 @@
 /// Front-end overrides of a scene file's render settings: the flags of `envmap-render` and of
 /// `envmap render` (python/envmap/cli.py) applied in one place, so both front ends agree.
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -19,6 +20,8 @@ struct RenderOverrides {
   std::optional<int> spp;
   std::optional<int> threads;
   std::optional<int> max_depth;
+  std::optional<FresnelMode> fresnel;
+  std::optional<std::uint32_t> seed;
   /// Replaces the whole set (the file's AOVs are not kept).
   std::optional<AovSet> aovs;
   /// Image size in pixels; the camera keeps its view (eye, target, up, fov_y).

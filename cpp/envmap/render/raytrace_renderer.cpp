@@ -88,21 +88,21 @@ Color RaytraceRenderer::environment(const Vec3& direction, float cone_angle) con
   return m_scene.environment()->sample(direction, m_options.filter, cone_angle);
 }
 
-ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& hit) const {
+ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key) const {
   ShadedSample out;
-  const TracedPath path = trace_from(ray, hit, m_spread, &out);
+  const TracedPath path = trace_from(ray, hit, m_spread, &out, key);
   out.color = path.color;
   out.label = std::uint8_t(path.label.label);
   out.flags = path.label.flags;
   return out;
 }
 
-TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle) const {
-  return trace_from(ray, intersect(ray), spread_angle, nullptr);
+TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const SampleKey& key) const {
+  return trace_from(ray, intersect(ray), spread_angle, nullptr, key);
 }
 
 TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
-                                        float spread, ShadedSample* primary) const {
+                                        float spread, ShadedSample* primary, const SampleKey& key) const {
   TracedPath out;
   const auto& objects = m_scene.objects();
   const int max_depth = m_options.max_depth;
@@ -186,7 +186,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (event == Label::Refraction && in.tir) event = Label::Tir;
     if (event != Label::Agree) classifier.event(event, f.dominant);
 
-    if (in.lobe_count > 0) {  // specular: the path goes on along every lobe
+    if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
       std::array<Frame, 2> children;
       int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance
       for (int k = 0; k < in.lobe_count; ++k) {
@@ -203,6 +203,17 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         c.from = id;
         c.depth = f.depth + 1;
         if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
+      }
+      if (in.lobe_count == 2 && m_options.fresnel == FresnelMode::Sample) {
+        // One lobe, reflection with probability F: its weight F / P(F) = 1 (and 1 - F over
+        // 1 - F for transmission), so only the tint stays. The path is one chain, so its
+        // depth names the draw uniquely.
+        const int k = uniform_float(key, std::uint32_t(f.depth)) < in.lobes[0].fresnel ? 0 : 1;
+        Frame& chosen = children[k];
+        chosen.weight = weight * in.lobes[k].tint;
+        chosen.dominant = f.dominant;
+        push(chosen);
+        continue;
       }
       // Pushed last first, so lobes[0] (the reflection) is traced first.
       for (int k = in.lobe_count - 1; k >= 0; --k) {

@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "envmap/accel/embree_scene.h"
+#include "envmap/core/rng.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/render/path_label.h"
@@ -87,16 +88,16 @@ class RaytraceRenderer {
   /// Shades one primary ray given its closest hit in accel() (nullopt = miss): the colour,
   /// the AOVs of the primary hit as the envmap mode (direction: the first reflected direction
   /// for Mirror, the transmitted one for Glass, the reflected one under TIR) and label/flags.
-  /// Thread-safe, no allocation.
-  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit) const;
+  /// With fresnel Sample, `key` names the random numbers (core/rng.h). Thread-safe, no allocation.
+  ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key = {}) const;
   /// Traces a ray from scratch (intersects it first) whose cone starts with `spread_angle`
-  /// (radians; width 0 at the origin). Thread-safe, no allocation.
-  TracedPath trace(const Ray& ray, float spread_angle) const;
+  /// (radians; width 0 at the origin); `key` as for shade(). Thread-safe, no allocation.
+  TracedPath trace(const Ray& ray, float spread_angle, const SampleKey& key = {}) const;
 
  private:
   struct Frame;
-  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread,
-                        ShadedSample* primary) const;
+  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
+                        const SampleKey& key) const;
   std::optional<Hit> intersect(const Ray& ray) const;
   Color environment(const Vec3& direction, float cone_angle) const;
 

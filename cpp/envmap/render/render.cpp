@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
@@ -66,7 +67,9 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
     p = 0;
     for (int y = tile.y0; y < tile.y1; ++y) {
       for (int x = tile.x0; x < tile.x1; ++x, ++p) {
-        const ShadedSample s = renderer.shade(rays[p], hits[p]);
+        const SampleKey key{options.seed, std::uint32_t(y) * std::uint32_t(camera.width()) + std::uint32_t(x),
+                            std::uint32_t(k)};
+        const ShadedSample s = renderer.shade(rays[p], hits[p], key);
         if (k < options.spp) sum[p] += s.color;
         if (aov_pass) write_aovs(result, x, y, s);
       }

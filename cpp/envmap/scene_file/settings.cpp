@@ -1,5 +1,7 @@
 // Camera, light and render options: parse and write (parts.h).
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "envmap/scene_file/parts.h"
@@ -44,13 +46,15 @@ OutJson light_json(const Light& light) {
 }
 
 RenderOptions parse_options(const Node& node) {
-  node.object({"mode", "filter", "spp", "threads", "max_depth", "aovs"});
+  node.object({"mode", "filter", "spp", "threads", "max_depth", "aovs", "fresnel", "seed"});
   RenderOptions options;
   if (node.has("mode")) options.mode = node["mode"].choice(kModeNames);
   if (node.has("filter")) options.filter = node["filter"].choice(kFilterNames);
   if (node.has("spp")) options.spp = node["spp"].integer(1, 4096);
   if (node.has("threads")) options.threads = node["threads"].integer(0, 1024);
   if (node.has("max_depth")) options.max_depth = node["max_depth"].integer(1, kMaxRaytraceDepth);
+  if (node.has("fresnel")) options.fresnel = node["fresnel"].choice(kFresnelModeNames);
+  if (node.has("seed")) options.seed = std::uint32_t(node["seed"].integer(0, std::numeric_limits<int>::max()));
   if (node.has("aovs")) {
     const Node aovs = node["aovs"];
     const std::size_t count = aovs.array(0, "an array of AOV names");
@@ -73,7 +77,9 @@ OutJson options_json(const RenderOptions& options) {
           {"spp", options.spp},
           {"threads", options.threads},
           {"max_depth", options.max_depth},
-          {"aovs", aovs}};
+          {"aovs", aovs},
+          {"fresnel", kFresnelModeNames.name(options.fresnel)},
+          {"seed", options.seed}};
 }
 
 }  // namespace envmap::scene_file
