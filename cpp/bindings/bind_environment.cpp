@@ -14,6 +14,7 @@
 
 #include "bindings.h"
 #include "envmap/core/parallel.h"
+#include "envmap/core/transform.h"
 #include "envmap/environment/convert.h"
 #include "envmap/environment/map_io.h"
 #include "envmap/environment/mapping.h"
@@ -154,6 +155,49 @@ Mat3 view_from(const py::object& view) {
   return m;
 }
 
+// to_world: None (the identity), a 3 x 3 rotation (world_from_map), or a scene file's transform
+// list of rotations, [{"rotate": [degrees, x, y, z]}, ...], composed as there (the first outermost).
+Mat3 to_world_from(const py::handle& value) {
+  if (value.is_none()) return Mat3(1.0f);
+  if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
+    const py::sequence steps = py::reinterpret_borrow<py::sequence>(value);
+    if (py::len(steps) == 0 || py::isinstance<py::dict>(steps[0])) {
+      Mat3 m(1.0f);
+      for (std::size_t k = 0; k < py::len(steps); ++k) {
+        const py::handle step = steps[k];
+        if (!py::isinstance<py::dict>(step) || py::len(step) != 1 || !step.contains("rotate")) {
+          throw InvalidArgument(concat("to_world: step ", k, ": expected rotations only, {\"rotate\": [degrees, ",
+                                       "x, y, z]} (an environment cannot be translated, scaled or sheared), got ",
+                                       std::string(py::repr(step))));
+        }
+        const py::handle r = step["rotate"];
+        std::vector<double> v;
+        try {
+          v = r.cast<std::vector<double>>();
+        } catch (const py::cast_error&) {
+        }
+        if (v.size() != 4) {
+          throw InvalidArgument(concat("to_world: step ", k, ": \"rotate\" expects [degrees, x, y, z], got ",
+                                       std::string(py::repr(r))));
+        }
+        m = m * Mat3(rotate(v[0], Vec3(float(v[1]), float(v[2]), float(v[3]))));
+      }
+      return m;
+    }
+  }
+  return matrix_from_array<Mat3>(value, "to_world",
+                                 "a 3 x 3 rotation matrix (world_from_map), a list of {\"rotate\": "
+                                 "[degrees, x, y, z]} steps, or None");
+}
+
+// `map` with to_world and scale (the identity and 1 leave it as made: bit-identical lookups).
+template <typename Map>
+std::shared_ptr<Map> transformed(std::shared_ptr<Map> map, const py::object& to_world, double scale) {
+  const Mat3 m = to_world_from(to_world);
+  if (m == Mat3(1.0f) && scale == 1.0) return map;
+  return std::static_pointer_cast<Map>(map->with_transform(m, float(scale)));
+}
+
 py::array read_only(py::array a) {
   a.attr("setflags")(py::arg("write") = false);
   return a;
@@ -290,6 +334,20 @@ void bind_environment(py::module_& m) {
           },
           py::arg("size"), py::arg("view") = py::none(), py::arg("progress") = py::none(),
           py::arg("threads") = 0)
+      .def_property_readonly(
+          "to_world", [](const EnvironmentMap& e) { return array_from_matrix(e.to_world()); },
+          "The 3 x 3 rotation world_from_map applied at lookup (float64 copy).")
+      .def_property_readonly("scale", &EnvironmentMap::scale, "The intensity scale applied at lookup.")
+      .def(
+          "transformed",
+          [](const EnvironmentMap& e, const py::object& to_world, const py::object& scale) {
+            const Mat3 m = to_world.is_none() ? e.to_world() : to_world_from(to_world);
+            const float s = scale.is_none() ? e.scale() : scale.cast<float>();
+            return e.with_transform(m, s);
+          },
+          py::arg("to_world") = py::none(), py::arg("scale") = py::none(),
+          "A map sharing this one's texels (no copy) with `to_world` and `scale` replacing the present ones "
+          "(None keeps each).")
       .def(
           "save",
           [](const EnvironmentMap& e, const py::object& path_in, const py::object& layout, bool mirror) {
@@ -302,10 +360,10 @@ void bind_environment(py::module_& m) {
           "'{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face "
           "left-right.");
 
-  latlong.def(py::init([](const py::array& image) {
-             return std::make_shared<LatLongMap>(image_from_array(image, "image"));
+  latlong.def(py::init([](const py::array& image, const py::object& to_world, double scale) {
+             return transformed(std::make_shared<LatLongMap>(image_from_array(image, "image")), to_world, scale);
            }),
-           py::arg("image"))
+           py::arg("image"), py::arg("to_world") = py::none(), py::arg("scale") = 1.0)
       .def_property_readonly("data",
                              [](py::object self) {
                                return read_only(view_of_image(self.cast<const LatLongMap&>().image(), self));
@@ -317,7 +375,7 @@ void bind_environment(py::module_& m) {
                       ")");
       });
 
-  cube.def(py::init([](const py::array& faces_in) {
+  cube.def(py::init([](const py::array& faces_in, const py::object& to_world, double scale) {
              if (faces_in.dtype().kind() != 'f') {
                throw InvalidArgument(concat("faces: expected a float32 or float64 array, got dtype ",
                                             std::string(py::str(faces_in.dtype()))));
@@ -330,9 +388,11 @@ void bind_environment(py::module_& m) {
              }
              auto a = CArray<float>::ensure(faces_in);
              const int n = int(a.shape(1)), c = a.ndim() == 4 ? int(a.shape(3)) : 1;
-             return std::make_shared<CubeMap>(n, c, std::vector<float>(a.data(), a.data() + a.size()));
+             return transformed(
+                 std::make_shared<CubeMap>(n, c, std::vector<float>(a.data(), a.data() + a.size())), to_world,
+                 scale);
            }),
-           py::arg("faces"))
+           py::arg("faces"), py::arg("to_world") = py::none(), py::arg("scale") = 1.0)
       .def_property_readonly(
           "data",
           [](py::object self) {
@@ -347,10 +407,13 @@ void bind_environment(py::module_& m) {
         return concat("CubeMap(size=", e.size(), ", channels=", e.channels(), ")");
       });
 
-  sphere.def(py::init([](const py::array& image, const py::object& view) {
-             return std::make_shared<SphereMap>(image_from_array(image, "image"), view_from(view));
+  sphere.def(py::init([](const py::array& image, const py::object& view, const py::object& to_world,
+                         double scale) {
+             return transformed(std::make_shared<SphereMap>(image_from_array(image, "image"), view_from(view)),
+                                to_world, scale);
            }),
-           py::arg("image"), py::arg("view") = py::none())
+           py::arg("image"), py::arg("view") = py::none(), py::arg("to_world") = py::none(),
+           py::arg("scale") = 1.0)
       .def_property_readonly("data",
                              [](py::object self) {
                                return read_only(view_of_image(self.cast<const SphereMap&>().image(), self));

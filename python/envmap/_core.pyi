@@ -114,6 +114,10 @@ class EnvironmentMap:
         progress: typing.Any = None,
         threads: typing.SupportsInt | typing.SupportsIndex = 0,
     ) -> SphereMap: ...
+    def transformed(self, to_world: typing.Any = None, scale: typing.Any = None) -> EnvironmentMap:
+        """
+        A map sharing this one's texels (no copy) with `to_world` and `scale` replacing the present ones (None keeps each).
+        """
     @property
     def channels(self) -> int: ...
     @property
@@ -121,10 +125,25 @@ class EnvironmentMap:
     @property
     def mip_levels(self) -> int: ...
     @property
+    def scale(self) -> float:
+        """
+        The intensity scale applied at lookup.
+        """
+    @property
     def texel_angle(self) -> float: ...
+    @property
+    def to_world(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The 3 x 3 rotation world_from_map applied at lookup (float64 copy).
+        """
 
 class LatLongMap(EnvironmentMap):
-    def __init__(self, image: numpy.ndarray) -> None: ...
+    def __init__(
+        self,
+        image: numpy.ndarray,
+        to_world: typing.Any = None,
+        scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+    ) -> None: ...
     def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
@@ -132,7 +151,12 @@ class LatLongMap(EnvironmentMap):
     def shape(self) -> tuple[int, int, int]: ...
 
 class CubeMap(EnvironmentMap):
-    def __init__(self, faces: numpy.ndarray) -> None: ...
+    def __init__(
+        self,
+        faces: numpy.ndarray,
+        to_world: typing.Any = None,
+        scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+    ) -> None: ...
     def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
@@ -142,7 +166,13 @@ class CubeMap(EnvironmentMap):
     def size(self) -> int: ...
 
 class SphereMap(EnvironmentMap):
-    def __init__(self, image: numpy.ndarray, view: typing.Any = None) -> None: ...
+    def __init__(
+        self,
+        image: numpy.ndarray,
+        view: typing.Any = None,
+        to_world: typing.Any = None,
+        scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+    ) -> None: ...
     def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...

@@ -12,12 +12,26 @@ Conventions (docs/conventions.md has them in full, with figures):
   ``s = rx/m + 0.5``, ``t = ry/m + 0.5``; stored like a photograph (t = 1 on the top row);
   ``view`` is the eye_from_world rotation (identity: looking down world -z, y up).
 
+**Rotation and intensity** (as Mitsuba 3's ``envmap`` ``to_world`` and ``scale``): every map
+carries ``to_world``, the rotation world_from_map (the layout's convention above holds in map
+space), and ``scale``, a finite intensity >= 0, applied at lookup without resampling:
+``radiance(d) = scale * map(to_world.T @ d)`` (scale multiplies the colour channels, not alpha).
+Pass them to the constructors (``LatLongMap(data, to_world=None, scale=1.0)``, likewise
+``CubeMap`` and ``SphereMap``) or make a view with ``map.transformed(to_world=..., scale=...)``,
+which shares the texels (None keeps the present value; given values replace, not compose).
+``to_world`` is a 3 x 3 rotation matrix or a scene file's transform list of rotations, e.g.
+``[{"rotate": [90, 0, 1, 0]}]`` (glRotate: counter-clockwise seen from the axis tip; the first
+step outermost). The identity and 1 read bit-identically to an untransformed map. Conversions
+(``to_latlong``, ``to_cube``, ``to_sphere``) resample in world space, so they bake both in;
+``save`` refuses a transformed map (convert it first).
+
 Every function takes numpy arrays of shape (..., 3) or (..., 2), keeps float32 as float32 and
 computes anything else in float64; bad input raises :class:`envmap.InvalidInputError`.
 """
 
 from __future__ import annotations
 
+import logging
 import os
 
 import numpy as np
@@ -34,6 +48,7 @@ __all__ = [
     "cube_dir",
     "cube_face_uv",
     "detect_layout",
+    "display_referred_note",
     "latlong_dir",
     "latlong_uv",
     "load_envmap",
@@ -45,18 +60,27 @@ __all__ = [
 #: ``sample(dirs, filter="bilinear", lod=None, cone_angle=None)`` ((..., 3) -> (..., C) float32),
 #: ``to_latlong(width, progress=None)``, ``to_cube(size, progress=None)``,
 #: ``to_sphere(size, view=None, progress=None)``, ``save(path, layout=None, mirror=False)``,
-#: and the properties ``layout`` ("latlong" | "cube" | "sphere"), ``channels``, ``mip_levels``.
+#: ``transformed(to_world=None, scale=None)`` (a view sharing the texels), and the properties
+#: ``layout`` ("latlong" | "cube" | "sphere"), ``channels``, ``mip_levels``, ``to_world`` (3 x 3
+#: float64) and ``scale``.
 EnvironmentMap = _core.EnvironmentMap
-#: ``LatLongMap(image)``: an H x W (x C) float image, W = 2H usually. ``.data`` is a read-only
+#: ``LatLongMap(image, to_world=None, scale=1.0)``: an H x W (x C) float image, W = 2H usually. ``.data`` is a read-only
 #: numpy view of the map's memory, ``.shape`` its shape.
 LatLongMap = _core.LatLongMap
-#: ``CubeMap(faces)``: a (6, N, N) or (6, N, N, C) float array in face order +X -X +Y -Y +Z -Z.
+#: ``CubeMap(faces, to_world=None, scale=1.0)``: a (6, N, N) or (6, N, N, C) float array in face order +X -X +Y -Y +Z -Z.
 #: ``.data`` is a read-only (6, N, N, C) view of the map's contiguous face buffer.
 CubeMap = _core.CubeMap
-#: ``SphereMap(image, view=None)``: an S x S (x C) image and its 3 x 3 eye_from_world rotation.
+#: ``SphereMap(image, view=None, to_world=None, scale=1.0)``: an S x S (x C) image and its 3 x 3
+#: eye_from_world rotation (in map space; ``to_world`` rotates the whole map on top of it).
 SphereMap = _core.SphereMap
 
 ArrayLike = npt.ArrayLike
+
+#: The logger :func:`load_envmap` reports display-referred (8-bit) files to, at INFO level.
+logger = logging.getLogger("envmap")
+
+# Extensions of 8-bit, display-referred files (image_io decodes them from sRGB to linear on read).
+_DISPLAY_REFERRED = (".png", ".jpg", ".jpeg")
 
 
 def _floats(a: ArrayLike) -> np.ndarray:
@@ -142,4 +166,26 @@ def load_envmap(
     if not isinstance(layout, str):  # the core checks the name itself (and lists "auto")
         raise InvalidInputError(f"layout: expected a string, got {layout!r}")
     v = None if view is None else np.asarray(view, dtype=np.float64)
-    return _core.load_environment(str(path), layout, bool(mirror), v)
+    result = _core.load_environment(str(path), layout, bool(mirror), v)
+    note = display_referred_note(path)
+    if note:
+        logger.info("%s", note)
+    return result
+
+
+def display_referred_note(path: str | os.PathLike[str]) -> str | None:
+    """A one-line note if ``path`` is an 8-bit display-referred file (PNG, JPEG), else None.
+
+    Such files hold sRGB-encoded display values, which envmap decodes to linear on read; as an
+    environment their radiance is at most 1 (no highlights brighter than white). The ``envmap``
+    command prints the note on stderr; :func:`load_envmap` logs it at INFO level on the
+    ``"envmap"`` logger (silent unless logging is configured; never a warning, so tests that turn
+    warnings into errors are unaffected).
+    """
+    name = os.fspath(path)
+    if not name.lower().endswith(_DISPLAY_REFERRED):
+        return None
+    return (
+        f"{name}: an 8-bit display-referred file, decoded from sRGB to linear "
+        "(radiance at most 1; use EXR or HDR for high dynamic range)"
+    )

@@ -65,6 +65,22 @@ Material = Union[_core.Mirror, _core.Glass, _core.Phong, _core.Diffuse, _core.Em
 _MATERIALS = (_core.Mirror, _core.Glass, _core.Phong, _core.Diffuse, _core.Emissive)
 
 
+def _as_environment(environment: Any) -> Any:
+    """``environment`` as a map: a path is loaded (layout auto), an H x W x 3 array is lat-long."""
+    if isinstance(environment, (str, os.PathLike)):
+        from envmap.environment_maps import load_envmap
+
+        return load_envmap(environment)
+    if isinstance(environment, np.ndarray):
+        if environment.ndim != 3 or environment.shape[2] != 3:
+            raise InvalidInputError(
+                "environment: an array is read as a lat-long map and must be H x W x 3, "
+                f"got shape {environment.shape}"
+            )
+        return _core.LatLongMap(environment)
+    return environment
+
+
 def _core_environment(environment: Any) -> Any:
     """The C++ environment map inside ``environment`` (an envmap map object)."""
     if isinstance(environment, _core.EnvironmentMap):
@@ -92,9 +108,13 @@ class Scene:
 
     def __init__(self, environment: Any) -> None:
         """Args:
-        environment: the environment map at infinity (``LatLongMap``, ``CubeMap`` or
-            ``SphereMap``).
+        environment: the environment map at infinity: a ``LatLongMap``, ``CubeMap`` or
+            ``SphereMap``; a path (str or os.PathLike), loaded with
+            :func:`envmap.load_envmap` (layout auto); or an H x W x 3 float array, which is
+            taken to be a **lat-long** map (use the map classes for other layouts, or for
+            ``to_world`` and ``scale``).
         """
+        environment = _as_environment(environment)
         self._scene = _core.Scene(_core_environment(environment))
         self._environment = environment
 
@@ -113,6 +133,7 @@ class Scene:
 
     @environment.setter
     def environment(self, environment: Any) -> None:
+        environment = _as_environment(environment)
         self._scene.environment = _core_environment(environment)
         self._environment = environment
 

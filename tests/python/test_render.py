@@ -176,7 +176,9 @@ def test_bad_input_is_a_clear_error(env: envmap.LatLongMap) -> None:
     with pytest.raises(err, match="index 7"):
         scene.add_mesh(np.zeros((3, 3)), [[0, 1, 7]], envmap.Mirror())
     with pytest.raises(err, match="environment"):
-        envmap.Scene(np.zeros((4, 8, 3)))
+        envmap.Scene(42)  # (an H x W x 3 array is a lat-long map: test_environment_transform.py)
+    with pytest.raises(err, match="environment"):
+        envmap.Scene(np.zeros((4, 8)))
     assert len(scene) == 0
     scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
     with pytest.raises(err, match=r'render mode "ray-trace".*"envmap", "fixed-function"'):

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <memory>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/mapping.h"
@@ -10,24 +13,26 @@
 namespace envmap {
 
 CubeMap::CubeMap(int size, int channels, std::vector<float> faces)
-    : m_size(size), m_channels(channels), m_data(std::move(faces)) {
+    : m_size(size), m_channels(channels), m_texels(std::make_shared<Texels>()) {
+  std::vector<float>& faces_in = m_texels->data;
+  faces_in = std::move(faces);
   if (size < 1 || channels < 1 || channels > kMaxMapChannels) {
     throw InvalidArgument(concat("cube map: expected face size >= 1 and 1 to ", kMaxMapChannels,
                                  " channels, got size ", size, ", channels ", channels));
   }
   const std::size_t expected = 6 * std::size_t(size) * std::size_t(size) * std::size_t(channels);
-  if (m_data.size() != expected) {
+  if (faces_in.size() != expected) {
     throw InvalidArgument(concat("cube map: expected 6 x ", size, " x ", size, " x ", channels, " = ",
-                                 expected, " floats, got ", m_data.size()));
+                                 expected, " floats, got ", faces_in.size()));
   }
-  if (const NonFinite found = find_non_finite(m_data.data(), m_data.size()); found.count() > 0) {
+  if (const NonFinite found = find_non_finite(faces_in.data(), faces_in.size()); found.count() > 0) {
     const std::size_t c = std::size_t(channels), n = std::size_t(size), texel = found.first / c;
-    throw InvalidArgument(concat("cube map: ", describe(found, m_data.size()), "; the first is face ",
+    throw InvalidArgument(concat("cube map: ", describe(found, faces_in.size()), "; the first is face ",
                                  kCubeFaceNames[texel / (n * n)], " pixel (x ", texel % n, ", y ",
                                  texel / n % n, ") channel ", found.first % c, " = ", found.first_value));
   }
   m_levels = mip_level_count(size, size);
-  m_level0 = std::make_unique<CubeLevel>(m_data.data(), size, channels);
+  m_texels->level0 = std::make_unique<CubeLevel>(faces_in.data(), size, channels);
 }
 
 namespace {
@@ -56,24 +61,25 @@ CubeMap::CubeMap(const std::array<Image, 6>& faces)
 Image CubeMap::face_image(int face) const {
   if (face < 0 || face > 5) throw InvalidArgument(concat("cube face must be 0..5, got ", face));
   Image image(m_size, m_size, m_channels);
-  const float* src = m_data.data() + std::size_t(face) * image.size();
+  const float* src = data() + std::size_t(face) * image.size();
   std::copy(src, src + image.size(), image.data());
   return image;
 }
 
 const CubeLevel& CubeMap::level(int l) const {
-  if (l <= 0) return *m_level0;
-  std::call_once(m_mips_once, [this] {
-    m_view[0] = m_level0.get();
+  Texels& t = *m_texels;
+  if (l <= 0) return *t.level0;
+  std::call_once(t.mips_once, [this, &t] {
+    t.view[0] = t.level0.get();
     for (int k = 1; k < m_levels; ++k) {
-      const CubeLevel& prev = *m_view[std::size_t(k - 1)];
+      const CubeLevel& prev = *t.view[std::size_t(k - 1)];
       std::vector<float> texels = cube_downsample(prev.texels(), prev.size(), m_channels);
-      m_mips.push_back(
+      t.mips.push_back(
           std::make_unique<CubeLevel>(nullptr, std::max(1, prev.size() / 2), m_channels, std::move(texels)));
-      m_view[std::size_t(k)] = m_mips.back().get();
+      t.view[std::size_t(k)] = t.mips.back().get();
     }
   });
-  return *m_view[std::size_t(std::min(l, m_levels - 1))];
+  return *t.view[std::size_t(std::min(l, m_levels - 1))];
 }
 
 template <int C>
@@ -93,7 +99,7 @@ void CubeMap::sample_at(int face, Vec2 st, Filter filter, float lod, float* out)
   }
 }
 
-void CubeMap::sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
+void CubeMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
   if (!valid_direction(dir)) {
     std::fill(out, out + m_channels, 0.0f);
     return;
@@ -102,7 +108,7 @@ void CubeMap::sample_lod_into(const Vec3& dir, Filter filter, float lod, float* 
   with_channels(m_channels, [&](auto c) { sample_at<decltype(c)::value>(cc.face, cc.st, filter, lod, out); });
 }
 
-void CubeMap::sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
+void CubeMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
   if (!valid_direction(dir)) {
     std::fill(out, out + m_channels, 0.0f);
     return;
@@ -116,7 +122,7 @@ void CubeMap::sample_cone_into(const Vec3& dir, Filter filter, float cone_angle,
   with_channels(m_channels, [&](auto c) { sample_at<decltype(c)::value>(cc.face, cc.st, filter, lod, out); });
 }
 
-float CubeMap::texel_angle_at(const Vec3& dir) const {
+float CubeMap::map_texel_angle_at(const Vec3& dir) const {
   if (!valid_direction(dir)) return texel_angle();
   const CubeCoord<float> cc = cube_face_uv(dir);
   return cube_texel_angle(m_size, 2.0f * cc.st.x - 1.0f, 2.0f * cc.st.y - 1.0f);

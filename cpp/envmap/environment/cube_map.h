@@ -29,33 +29,41 @@ class CubeMap final : public EnvironmentMap {
   int channels() const override { return m_channels; }
   int size() const { return m_size; }
   /// The 6 N N C floats of level 0.
-  const float* data() const { return m_data.data(); }
+  const float* data() const { return m_texels->data.data(); }
   /// A copy of one face of level 0 as an image (row 0 is t = 0).
   Image face_image(int face) const;
   /// Mip level l in [0, mip_levels()): faces of max(1, N >> l); built on first use (thread-safe).
   const CubeLevel& level(int l) const;
 
-  void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
-  void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
-  /// (2/N) / (1 + sc^2 + tc^2)^(3/4) at dir's texel; texel_angle() is the face-centre value 2/N.
-  float texel_angle_at(const Vec3& dir) const override;
+  /// texel_angle_at(dir) (environment_map.h) is (2/N) / (1 + sc^2 + tc^2)^(3/4) at dir's texel;
+  /// texel_angle() is the face-centre value 2/N.
   float texel_angle() const override { return 2.0f / float(m_size); }
+
+ protected:
+  void map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
+  void map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
+  float map_texel_angle_at(const Vec3& dir) const override;
+  std::shared_ptr<EnvironmentMap> clone() const override { return std::make_shared<CubeMap>(*this); }
 
  private:
   template <int C>
   void sample_at(int face, Vec2 st, Filter filter, float lod, float* out) const;
   const CubeLevel& level_view(int l) const {
-    if (l <= 0) return *m_level0;
+    if (l <= 0) return *m_texels->level0;
     level(l);  // builds once
-    return *m_view[std::size_t(l < m_levels ? l : m_levels - 1)];
+    return *m_texels->view[std::size_t(l < m_levels ? l : m_levels - 1)];
   }
 
+  /// Level 0 and its mips, shared by every transformed view of the map.
+  struct Texels {
+    std::vector<float> data;
+    std::unique_ptr<CubeLevel> level0;
+    mutable std::once_flag mips_once;
+    mutable std::vector<std::unique_ptr<CubeLevel>> mips;  // levels 1..
+    mutable std::array<const CubeLevel*, 32> view{};
+  };
   int m_size, m_channels, m_levels;
-  std::vector<float> m_data;
-  std::unique_ptr<CubeLevel> m_level0;
-  mutable std::once_flag m_mips_once;
-  mutable std::vector<std::unique_ptr<CubeLevel>> m_mips;  // levels 1..
-  mutable std::array<const CubeLevel*, 32> m_view{};
+  std::shared_ptr<Texels> m_texels;
 };
 
 }  // namespace envmap

@@ -1,9 +1,12 @@
-#include <utility>
-
 #include "envmap/environment/environment_map.h"
+
+#include <cmath>
+#include <memory>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/sphere_map.h"
 
 namespace envmap {
 
@@ -21,6 +24,25 @@ Color EnvironmentMap::sample_lod(const Vec3& dir, Filter filter, float lod) cons
   float out[kMaxMapChannels];
   sample_lod_into(dir, filter, lod, out);
   return to_color(out, channels());
+}
+
+std::shared_ptr<EnvironmentMap> EnvironmentMap::with_transform(const Mat3& to_world, float scale) const {
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r)
+      if (!std::isfinite(to_world[c][r]))
+        throw InvalidArgument(concat("to_world: expected a finite rotation matrix, got ", to_world[c][r],
+                                     " at row ", r, ", column ", c));
+  check_rotation(to_world, "to_world");
+  if (!std::isfinite(scale) || scale < 0.0f)
+    throw InvalidArgument(concat("scale: expected a finite number >= 0, got ", scale));
+  std::shared_ptr<EnvironmentMap> out = clone();
+  out->m_to_world = to_world;
+  // The transpose is the exact inverse of a rotation; a matrix within 1e-4 of one is used as given.
+  out->m_map_from_world = glm::transpose(to_world);
+  out->m_rotated = to_world != Mat3(1.0f);
+  out->m_scale = scale;
+  out->m_scaled = scale != 1.0f;
+  return out;
 }
 
 std::shared_ptr<const EnvironmentMap> make_constant_environment(const Color& radiance) {

@@ -38,6 +38,12 @@ constexpr int kMaxMapChannels = 4;
 
 class LatLongMap;
 
+/// Every map carries a rotation `to_world` (world_from_map; the map's own convention, as
+/// mapping.h states it, holds in map space) and an intensity `scale`, applied at lookup without
+/// resampling: radiance(d) = scale * map(map_from_world * d), scale multiplying the colour
+/// channels (the first three, or the first of a 1- or 2-channel map; never alpha). The default is
+/// the identity and 1, which skip the multiplies, so untransformed maps read bit-identically.
+/// with_transform() makes a transformed view that shares the texels (no copy).
 class EnvironmentMap {
  public:
   virtual ~EnvironmentMap() = default;
@@ -49,7 +55,7 @@ class EnvironmentMap {
   /// of the cone of directions the lookup stands for (0 = the finest level), as
   /// lod = log2(cone_angle / texel angle at the looked-up texel) (texel angles: mapping.h).
   /// Nearest and Bilinear ignore it and read level 0.
-  /// Not virtual: every map answers through sample_cone_into().
+  /// Not virtual: every map answers through map_cone_into().
   Color sample(const Vec3& dir, Filter filter, float cone_angle = 0.0f) const;
   /// As sample(), with an explicit mip level (fractional levels blend two levels; clamped to
   /// [0, mip_levels() - 1]). Nearest and Bilinear read the nearest / bilinear texels of
@@ -60,16 +66,40 @@ class EnvironmentMap {
 
   /// Channels per texel, 1..4.
   virtual int channels() const = 0;
-  /// As sample_lod() / sample(), writing all channels() values to out.
-  virtual void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const = 0;
-  virtual void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const = 0;
-  /// Texel angle of level 0 in radians at direction `dir` (see mapping.h), and its nominal
+  /// As sample_lod() / sample() (world direction, transform applied), writing all channels()
+  /// values to out.
+  void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
+    map_lod_into(map_direction(dir), filter, lod, out);
+    apply_scale(out);
+  }
+  void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
+    map_cone_into(map_direction(dir), filter, cone_angle, out);
+    apply_scale(out);
+  }
+  /// Texel angle of level 0 in radians at world direction `dir` (see mapping.h), and its nominal
   /// value (lat-long 2 pi/W, cube 2/N at a face centre, sphere 4/S).
-  virtual float texel_angle_at(const Vec3& dir) const = 0;
+  float texel_angle_at(const Vec3& dir) const { return map_texel_angle_at(map_direction(dir)); }
   virtual float texel_angle() const = 0;
 
+  /// world_from_map (a rotation), its inverse, and the intensity scale (finite, >= 0).
+  const Mat3& to_world() const { return m_to_world; }
+  const Mat3& map_from_world() const { return m_map_from_world; }
+  float scale() const { return m_scale; }
+  /// True when to_world is not exactly the identity / scale not exactly 1.
+  bool rotated() const { return m_rotated; }
+  bool scaled() const { return m_scaled; }
+  /// map_from_world * dir, or dir itself (bit for bit) when the map is not rotated.
+  Vec3 map_direction(const Vec3& dir) const { return m_rotated ? m_map_from_world * dir : dir; }
+  /// The colour scaled by scale() (unchanged when scale is 1).
+  Color scaled_color(const Color& c) const { return m_scaled ? c * m_scale : c; }
+  /// A map of the same texels (shared, not copied) and source with this to_world and scale
+  /// (replacing, not composing with, the present ones). Throws InvalidArgument naming
+  /// "to_world" unless it is a rotation to 1e-4 (sphere_map.h's check_rotation) and "scale"
+  /// unless it is finite and >= 0. The result is not yet shared: its maker may set_source().
+  std::shared_ptr<EnvironmentMap> with_transform(const Mat3& to_world, float scale) const;
+
   /// This map as a LatLongMap, or null: lets a hot loop reach LatLongMap::sample_level0_rgb()
-  /// (inline, no dispatch) without RTTI. Only LatLongMap overrides it.
+  /// (inline, no dispatch, transform applied) without RTTI. Only LatLongMap overrides it.
   virtual const LatLongMap* as_lat_long() const { return nullptr; }
 
   /// The file or built-in the map was made from, if its maker recorded it (set before the map is
@@ -77,8 +107,31 @@ class EnvironmentMap {
   const std::optional<ImageSource>& source() const { return m_source; }
   void set_source(std::optional<ImageSource> source) { m_source = std::move(source); }
 
+ protected:
+  EnvironmentMap() = default;
+  EnvironmentMap(const EnvironmentMap&) = default;
+  EnvironmentMap& operator=(const EnvironmentMap&) = delete;
+
+  /// The lookups in map space (the map's own convention; no transform, no scale).
+  virtual void map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const = 0;
+  virtual void map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const = 0;
+  virtual float map_texel_angle_at(const Vec3& dir) const = 0;
+  /// A copy sharing the texels (maps hold them through shared_ptr), for with_transform().
+  virtual std::shared_ptr<EnvironmentMap> clone() const = 0;
+
+  void apply_scale(float* out) const {
+    if (!m_scaled) return;
+    const int n = channels() >= 3 ? 3 : 1;
+    for (int c = 0; c < n; ++c) out[c] *= m_scale;
+  }
+
  private:
   std::optional<ImageSource> m_source;
+  Mat3 m_to_world{1.0f};
+  Mat3 m_map_from_world{1.0f};
+  float m_scale = 1.0f;
+  bool m_rotated = false;
+  bool m_scaled = false;
 };
 
 /// A uniform environment of radiance `radiance` in every direction and at every mip level

@@ -3,6 +3,9 @@
 /// v = colatitude down the height, as mapping.h states (centre +z, top +y, u wraps, v clamps).
 /// Lookups compute (u, v) with sampling.h's fast_atan2 (error < 4e-8 rad).
 
+#include <memory>
+#include <utility>
+
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/sampling.h"
 
@@ -15,23 +18,24 @@ class LatLongMap final : public EnvironmentMap {
   explicit LatLongMap(Image image);
 
   Layout layout() const override { return Layout::LatLong; }
-  int mip_levels() const override { return m_pyramid.levels(); }
-  int channels() const override { return m_image.channels(); }
-  int width() const { return m_image.width(); }
-  int height() const { return m_image.height(); }
+  int mip_levels() const override { return m_texels->pyramid.levels(); }
+  int channels() const override { return m_texels->image.channels(); }
+  int width() const { return m_texels->image.width(); }
+  int height() const { return m_texels->image.height(); }
   /// Level 0 (the image as given).
-  const Image& image() const { return m_image; }
+  const Image& image() const { return m_texels->image; }
   /// Mip level l in [0, mip_levels()); builds the pyramid on first call (thread-safe).
-  const Image& level(int l) const { return m_pyramid.image(l); }
+  const Image& level(int l) const { return m_texels->pyramid.image(l); }
 
-  void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
   /// sample_lod(dir, filter, 0) for a 3-channel map and filter Nearest or Bilinear, inline and
-  /// without dispatch (the renderers' common case); other maps or filters go the general way.
-  Color sample_level0_rgb(const Vec3& dir, Filter filter) const {
-    if (m_image.channels() != 3 || filter == Filter::Trilinear) return sample_lod(dir, filter, 0.0f);
+  /// without dispatch (the renderers' common case), to_world and scale applied; other maps or
+  /// filters go the general way.
+  Color sample_level0_rgb(const Vec3& world_dir, Filter filter) const {
+    if (channels() != 3 || filter == Filter::Trilinear) return sample_lod(world_dir, filter, 0.0f);
+    const Vec3 dir = map_direction(world_dir);
     if (!valid_direction(dir)) return Color(0.0f);
     const Vec2 uv = latlong_uv_fast(dir);
-    const FlatLevel& img = m_pyramid.level(0);
+    const FlatLevel& img = m_texels->pyramid.level(0);
     const float x = uv.x * float(img.width), y = uv.y * float(img.height);
     float out[3];
     if (filter == Filter::Nearest) {
@@ -39,23 +43,32 @@ class LatLongMap final : public EnvironmentMap {
     } else {
       bilinear_flat<3, true>(img, x, y, out);
     }
-    return {out[0], out[1], out[2]};
+    return scaled_color({out[0], out[1], out[2]});
   }
-  void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
   /// 2 pi / W everywhere: a texel's height (its width at the equator). Near the poles texels
   /// narrow along u; choosing the level from their height keeps smooth content exact there
   /// (texel-space mips average wedges whose centroid leaves the pole), at the price of less
   /// filtering along parallels, which conversions make up by supersampling (convert.h).
-  float texel_angle_at(const Vec3&) const override { return texel_angle(); }
-  float texel_angle() const override { return 2.0f * kPi / float(m_image.width()); }
+  float texel_angle() const override { return 2.0f * kPi / float(width()); }
   const LatLongMap* as_lat_long() const override { return this; }
+
+ protected:
+  void map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
+  void map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
+  float map_texel_angle_at(const Vec3&) const override { return texel_angle(); }
+  std::shared_ptr<EnvironmentMap> clone() const override { return std::make_shared<LatLongMap>(*this); }
 
  private:
   template <int C>
   void sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const;
 
-  Image m_image;
-  FlatPyramid m_pyramid{m_image};
+  /// The image and its pyramid, shared by every transformed view of the map.
+  struct Texels {
+    explicit Texels(Image level0) : image(std::move(level0)) {}
+    Image image;
+    FlatPyramid pyramid{image};
+  };
+  std::shared_ptr<const Texels> m_texels;
 };
 
 }  // namespace envmap

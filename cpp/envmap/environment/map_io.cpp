@@ -224,6 +224,10 @@ void save_environment(const EnvironmentMap& map, const std::string& path, const 
   } else {
     layout = parse_file_layout(layout_arg);
   }
+  if (map.rotated() || map.scaled()) {
+    throw InvalidArgument(concat(path, ": cannot save a map whose to_world or scale is set (the file would "
+                                 "lose them): convert it first, which bakes them into the texels"));
+  }
   const bool cube_layout = layout != FileLayout::LatLong && layout != FileLayout::Sphere;
   const Layout needed =
       cube_layout ? Layout::Cube : (layout == FileLayout::LatLong ? Layout::LatLong : Layout::Sphere);

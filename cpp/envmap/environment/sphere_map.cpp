@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/environment/mapping.h"
@@ -26,21 +28,22 @@ void check_rotation(const Mat3& m, const char* what) {
 }
 
 SphereMap::SphereMap(Image image, const Mat3& eye_from_world)
-    : m_image(std::move(image)), m_eye_from_world(eye_from_world) {
-  if (m_image.empty() || m_image.width() != m_image.height() || m_image.channels() > kMaxMapChannels) {
+    : m_eye_from_world(eye_from_world) {
+  if (image.empty() || image.width() != image.height() || image.channels() > kMaxMapChannels) {
     throw InvalidArgument(concat("sphere map: expected a square S x S image with 1 to ", kMaxMapChannels,
-                                 " channels, got ", m_image.width(), "x", m_image.height(), "x",
-                                 m_image.channels()));
+                                 " channels, got ", image.width(), "x", image.height(), "x",
+                                 image.channels()));
   }
   check_rotation(eye_from_world, "sphere map view");
-  require_finite(m_image, "sphere map");
+  require_finite(image, "sphere map");
+  m_texels = std::make_shared<const Texels>(std::move(image));
 }
 
 template <int C>
 void SphereMap::sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const {
   const Vec2 st = spheremap_st(m_eye_from_world * dir);
   auto read = [&](int l, float* dst) {
-    const FlatLevel& img = m_pyramid.level(l);
+    const FlatLevel& img = m_texels->pyramid.level(l);
     // Photo convention: row coordinate y = (1 - t) S.
     const float x = st.x * float(img.width), y = (1.0f - st.y) * float(img.height);
     if (filter == Filter::Nearest) {
@@ -50,24 +53,24 @@ void SphereMap::sample_impl(const Vec3& dir, Filter filter, float lod, float* ou
     }
   };
   if (filter == Filter::Trilinear) {
-    trilinear<C>(lod, m_pyramid.levels(), read, out);
+    trilinear<C>(lod, m_texels->pyramid.levels(), read, out);
   } else {
-    read(level_of(lod, m_pyramid.levels()), out);
+    read(level_of(lod, m_texels->pyramid.levels()), out);
   }
 }
 
-void SphereMap::sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
+void SphereMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
   if (!valid_direction(dir)) {
-    std::fill(out, out + m_image.channels(), 0.0f);
+    std::fill(out, out + channels(), 0.0f);
     return;
   }
-  with_channels(m_image.channels(), [&](auto c) { sample_impl<decltype(c)::value>(dir, filter, lod, out); });
+  with_channels(channels(), [&](auto c) { sample_impl<decltype(c)::value>(dir, filter, lod, out); });
 }
 
-void SphereMap::sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
+void SphereMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
   const float lod =
       filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
-  sample_lod_into(dir, filter, lod, out);
+  map_lod_into(dir, filter, lod, out);
 }
 
 }  // namespace envmap

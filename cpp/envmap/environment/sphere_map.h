@@ -4,6 +4,9 @@
 /// The map is view-dependent: it holds the rotation eye_from_world, and world direction d
 /// reads at spheremap_st(eye_from_world * d) (mapping.h).
 
+#include <memory>
+#include <utility>
+
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/sampling.h"
 
@@ -16,27 +19,36 @@ class SphereMap final : public EnvironmentMap {
   explicit SphereMap(Image image, const Mat3& eye_from_world = Mat3(1.0f));
 
   Layout layout() const override { return Layout::Sphere; }
-  int mip_levels() const override { return m_pyramid.levels(); }
-  int channels() const override { return m_image.channels(); }
-  int size() const { return m_image.width(); }
+  int mip_levels() const override { return m_texels->pyramid.levels(); }
+  int channels() const override { return m_texels->image.channels(); }
+  int size() const { return m_texels->image.width(); }
+  /// The view in map space (to_world, environment_map.h, rotates the whole map on top of it).
   const Mat3& eye_from_world() const { return m_eye_from_world; }
-  const Image& image() const { return m_image; }
+  const Image& image() const { return m_texels->image; }
   /// Mip level l in [0, mip_levels()); built on first use (thread-safe).
-  const Image& level(int l) const { return m_pyramid.image(l); }
+  const Image& level(int l) const { return m_texels->pyramid.image(l); }
 
-  void sample_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
-  void sample_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
   /// 4/S everywhere (every texel of the disk covers 16/S^2 sr).
-  float texel_angle_at(const Vec3&) const override { return texel_angle(); }
-  float texel_angle() const override { return 4.0f / float(m_image.width()); }
+  float texel_angle() const override { return 4.0f / float(size()); }
+
+ protected:
+  void map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
+  void map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
+  float map_texel_angle_at(const Vec3&) const override { return texel_angle(); }
+  std::shared_ptr<EnvironmentMap> clone() const override { return std::make_shared<SphereMap>(*this); }
 
  private:
   template <int C>
   void sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const;
 
-  Image m_image;
+  /// The image and its pyramid, shared by every transformed view of the map.
+  struct Texels {
+    explicit Texels(Image level0) : image(std::move(level0)) {}
+    Image image;
+    FlatPyramid pyramid{image};
+  };
+  std::shared_ptr<const Texels> m_texels;
   Mat3 m_eye_from_world;
-  FlatPyramid m_pyramid{m_image};
 };
 
 /// Throws InvalidArgument naming `what` unless m is a rotation to 1e-4.

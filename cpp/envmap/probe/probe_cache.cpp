@@ -69,6 +69,9 @@ void hash_environment(Fnv1a& h, const EnvironmentMap& map) {
     // A map kind this hash does not know could change without the hash noticing.
     throw InvalidArgument("probe cache: cannot hash an environment map that is not lat-long, cube or sphere");
   }
+  // Only when set, so the keys of untransformed maps stay as they were.
+  if (map.rotated()) h.value(map.to_world());
+  if (map.scaled()) h.value(map.scale());
 }
 
 std::string env(const char* name) {
