@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import math
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any
@@ -62,6 +63,32 @@ def _pixels(text: str) -> int:
     return value
 
 
+def _rotation(text: str) -> dict[str, list[float]]:
+    """argparse type: DEG,AX,AY,AZ as one step of a scene file's transform list."""
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 4 or not all(math.isfinite(v) for v in values):
+        raise argparse.ArgumentTypeError(
+            f"expected DEG,AX,AY,AZ (four finite numbers, e.g. 90,0,1,0), got {text!r}"
+        )
+    if values[1:] == [0.0, 0.0, 0.0]:
+        raise argparse.ArgumentTypeError(f"the axis must be non-zero, got {text!r}")
+    return {"rotate": values}
+
+
+def _scale(text: str) -> float:
+    """argparse type: an intensity scale, finite and >= 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value) or value < 0:
+        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text!r}")
+    return value
+
+
 def _add_convert_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "convert",
@@ -93,6 +120,23 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
         "--mirror",
         action="store_true",
         help="IN's cube faces are mirrored left-right (as cmgen and py360convert write them)",
+    )
+    p.add_argument(
+        "--rotate",
+        metavar="DEG,AX,AY,AZ",
+        type=_rotation,
+        action="append",
+        default=[],
+        help="rotate the environment by DEG degrees about axis (AX, AY, AZ), counter-clockwise "
+        "seen from the axis tip (glRotate); repeatable, composed as a scene file's to_world list "
+        "(the first outermost); baked into OUT by resampling",
+    )
+    p.add_argument(
+        "--scale",
+        metavar="S",
+        type=_scale,
+        default=1.0,
+        help="multiply the radiance by S (finite, >= 0); baked into OUT",
     )
     p.set_defaults(run=_run_convert)
 
@@ -148,6 +192,12 @@ def _run_convert(args: argparse.Namespace) -> int:
         )
     _check_output(args.output)
     source = envmap.load_envmap(args.input, layout=args.from_layout, mirror=args.mirror)
+    _note_display_referred(args.input)
+    if args.rotate or args.scale != 1.0:
+        try:
+            source = source.transformed(to_world=args.rotate or None, scale=args.scale)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"--rotate/--scale: {exc}") from None
     with _progress_bar(f"{args.input} -> {args.to}") as progress:
         try:
             if args.to == "latlong":
@@ -162,6 +212,15 @@ def _run_convert(args: argparse.Namespace) -> int:
     shape = "x".join(str(n) for n in result.data.shape)
     print(f"{args.output}: {args.to} map ({shape}{', ' + layout if layout else ''})")
     return 0
+
+
+def _note_display_referred(path: str) -> None:
+    """One line on stderr when `path` is an 8-bit (display-referred) file: envmap decoded it."""
+    from envmap.environment_maps import display_referred_note
+
+    note = display_referred_note(path)
+    if note:
+        print(f"note: {note}", file=sys.stderr)
 
 
 def _add_info_command(sub: argparse._SubParsersAction) -> None:

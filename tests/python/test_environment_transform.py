@@ -1,15 +1,19 @@
 """Environment to_world and scale: a 90 degree turn about +y equals the lat-long map rolled by a
 quarter of its width (docs/conventions.md: u = 0.5 + atan2(-x, z) / 2 pi, so a turn by +theta
 reads the file at u + theta / 2 pi, i.e. np.roll(data, -W * theta / 360, axis=1)), in every mode,
-capture and compare; scale multiplies exactly; bad input names the field."""
+capture and compare; scale multiplies exactly; scene files round-trip; bad input names the field."""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
 from pathlib import Path
 
 import envmap
 import numpy as np
 import pytest
+from helpers import wheel_read
 
 W, H = 64, 32
 TURN = [{"rotate": [90, 0, 1, 0]}]
@@ -186,6 +190,111 @@ def test_scene_accepts_a_path_or_an_array(data: np.ndarray, tmp_path: Path) -> N
     np.testing.assert_array_equal(envmap.render(_scene(data), camera).image, ref)  # type: ignore[arg-type]
     with pytest.raises(envmap.InvalidInputError, match="lat-long"):
         envmap.Scene(np.ones((4, 8), np.float32))
+
+
+def _scene_json(environment: dict) -> dict:
+    return {
+        "camera": {"eye": [0.4, 0.6, 4.0], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 60.0,
+                   "width": 48, "height": 32},
+        "environment": environment,
+        "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 0.7,
+                     "material": {"type": "mirror"}}],
+    }  # fmt: skip
+
+
+def test_scene_file_to_world_scale_and_round_trip(data: np.ndarray, tmp_path: Path) -> None:
+    envmap.LatLongMap(data).save(tmp_path / "env.exr")
+    env = {"file": "env.exr", "to_world": TURN, "scale": 2.0}
+    (tmp_path / "a.json").write_text(json.dumps(_scene_json(env)))
+    scene, camera, _ = envmap.scene_io.load_scene(tmp_path / "a.json")
+    assert scene.environment.scale == 2.0
+    ref = envmap.render(_scene_of_one(envmap.LatLongMap(data, to_world=TURN, scale=2.0)), camera)
+    np.testing.assert_array_equal(envmap.render(scene, camera).image, ref.image)
+    envmap.scene_io.save_scene(tmp_path / "b.json", scene, camera)
+    written = json.loads((tmp_path / "b.json").read_text())["environment"]
+    assert written["scale"] == 2.0 and "matrix" in written["to_world"][0]
+    again, camera2, _ = envmap.scene_io.load_scene(tmp_path / "b.json")
+    np.testing.assert_array_equal(again.environment.to_world, scene.environment.to_world)
+    envmap.scene_io.save_scene(tmp_path / "c.json", again, camera2)
+    assert (tmp_path / "b.json").read_text() == (tmp_path / "c.json").read_text()
+    # Identity writes nothing extra.
+    (tmp_path / "d.json").write_text(json.dumps(_scene_json({"file": "env.exr"})))
+    plain, camera3, _ = envmap.scene_io.load_scene(tmp_path / "d.json")
+    envmap.scene_io.save_scene(tmp_path / "e.json", plain, camera3)
+    written = json.loads((tmp_path / "e.json").read_text())["environment"]
+    assert "to_world" not in written and "scale" not in written
+
+
+def _scene_of_one(env: envmap.EnvironmentMap) -> envmap.Scene:
+    scene = envmap.Scene(env)
+    scene.add_sphere((0, 0, 0), 0.7, envmap.Mirror())
+    return scene
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        ({"to_world": [{"translate": [0, 1, 0]}]}, "/environment/to_world: .*translated"),
+        ({"to_world": [{"scale": [2, 2, 2]}]}, "/environment/to_world: .*rotations only"),
+        ({"to_world": [{"rotate": [90, 0, 1]}]}, "/environment/to_world/0/rotate"),
+        ({"scale": -1}, "/environment/scale: expected a finite number >= 0"),
+        ({"scale": "2"}, "/environment/scale"),
+    ],
+)
+def test_scene_file_bad_to_world_or_scale(tmp_path: Path, extra: dict, message: str) -> None:
+    env = {"builtin": "sky", "width": 16, **extra}
+    (tmp_path / "a.json").write_text(json.dumps(_scene_json(env)))
+    with pytest.raises(envmap.InvalidInputError, match=message):
+        envmap.scene_io.load_scene(tmp_path / "a.json")
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "envmap", *args], capture_output=True, text=True, check=False
+    )
+
+
+def test_cli_convert_rotate_and_scale_bake(data: np.ndarray, tmp_path: Path) -> None:
+    envmap.LatLongMap(data).save(tmp_path / "in.exr")
+    out = tmp_path / "out.exr"
+    done = _cli(
+        "convert", str(tmp_path / "in.exr"), str(out), "--to", "latlong", "--size", str(W),
+        "--rotate", "45,0,1,0", "--rotate", "45,0,1,0", "--scale", "2",
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    got = wheel_read(out)
+    # Two 45 degree turns compose to the quarter turn: a roll, doubled.
+    expected = 2.0 * np.roll(data, -(W // 4), axis=1)
+    np.testing.assert_allclose(got, expected, atol=2e-3)
+    assert not np.allclose(got, 2.0 * np.roll(data, W // 4, axis=1), atol=2e-3)
+
+
+@pytest.mark.parametrize(
+    ("flag", "value"), [("--rotate", "90,0,1"), ("--rotate", "90,0,0,0"), ("--scale", "-1"),
+                        ("--scale", "nan")]
+)  # fmt: skip
+def test_cli_convert_bad_flags(data: np.ndarray, tmp_path: Path, flag: str, value: str) -> None:
+    envmap.LatLongMap(data).save(tmp_path / "in.exr")
+    done = _cli(
+        "convert", str(tmp_path / "in.exr"), str(tmp_path / "o.exr"), "--to", "latlong",
+        "--size", "16", flag, value,
+    )  # fmt: skip
+    assert done.returncode != 0
+    assert flag in done.stderr
+
+
+def test_cli_notes_display_referred_input(data: np.ndarray, tmp_path: Path) -> None:
+    envmap.imwrite(tmp_path / "in.png", np.clip(data, 0, 1))
+    done = _cli(
+        "convert", str(tmp_path / "in.png"), str(tmp_path / "o.exr"), "--to", "latlong",
+        "--size", "16",
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    notes = [line for line in done.stderr.splitlines() if line.startswith("note:")]
+    assert len(notes) == 1 and "display-referred" in notes[0] and "linear" in notes[0]
+    exr = _cli("convert", str(tmp_path / "o.exr"), str(tmp_path / "p.exr"), "--to", "latlong",
+               "--size", "16")  # fmt: skip
+    assert "note:" not in exr.stderr
 
 
 def test_load_envmap_logs_display_referred(

@@ -11,9 +11,6 @@
 
 namespace envmap::scene_file {
 
-namespace {
-
-
 // Steps compose like calls on the OpenGL matrix stack: the first step is outermost.
 Mat4 parse_transform(const Node& node) {
   Mat4 world_from_object(1.0f);
@@ -62,6 +59,8 @@ OutJson transform_json(const Mat4& world_from_object) {
   }
   return steps;
 }
+
+namespace {
 
 Mesh parse_inline_mesh(const Node& node) {
   Mesh mesh;

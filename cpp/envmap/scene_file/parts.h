@@ -51,6 +51,11 @@ Material parse_material(const Node& node);
 OutJson material_json(const Material& material, std::uint32_t id, const WriteContext& context);
 
 // ---- objects.cpp ----
+/// A "transform" list (object "transform", environment "to_world"): steps compose like calls on
+/// the OpenGL matrix stack, the first outermost; written back as one matrix step (none for the
+/// identity).
+Mat4 parse_transform(const Node& node);
+OutJson transform_json(const Mat4& world_from_object);
 /// Adds the object `node` describes to `scene`.
 void parse_object(const Node& node, Scene& scene);
 OutJson object_json(const SceneObject& object, const WriteContext& context);

@@ -30,9 +30,7 @@ SceneFile parse_scene(const std::string& text, const std::string& name, const st
 
   const Camera camera = scene_file::parse_camera(top["camera"]);
   const Node environment = top["environment"];
-  const ImageSource env_source = scene_file::parse_image_source(environment, false);
-  SceneFile file{Scene(environment.checked([&] { return make_environment(env_source); })), camera,
-                 RenderOptions{}, std::nullopt};
+  SceneFile file{Scene(scene_file::parse_environment(environment)), camera, RenderOptions{}, std::nullopt};
   if (top.has("light")) {
     const Light light = scene_file::parse_light(top["light"]);
     top["light"].checked([&] {

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <memory>
 #include <string>
 #include <utility>
 
@@ -14,6 +16,7 @@
 #include "envmap/environment/convert.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/map_io.h"
+#include "envmap/environment/sphere_map.h"
 #include "envmap/image/image_io.h"
 #include "envmap/scene_file/scene_file.h"
 
@@ -57,6 +60,10 @@ ImageSource write_side_environment(const EnvironmentMap& map, const std::string&
   ImageSource source;
   source.file = path;
   source.layout = map.layout() == Layout::Cube ? "cross" : "latlong";
+  if (map.rotated() || map.scaled()) {
+    // The side file holds the texels as they are; the JSON beside it holds to_world and scale.
+    return write_side_environment(*map.with_transform(Mat3(1.0f), 1.0f), path);
+  }
   if (map.layout() == Layout::Sphere) {
     const int size = int(std::lround(4.0f / map.texel_angle()));  // texel_angle() = 4 / S
     save_environment(*to_latlong(map, 2 * std::max(1, size)), path, "latlong");
@@ -87,7 +94,9 @@ ImageSource parse_image_source(const Node& node, bool texture) {
   ImageSource source;
   if (!node.json().is_object()) node.expected("an object with \"builtin\" or \"file\"");
   if (node.has("builtin")) {
-    node.object({"builtin", "width", "layout"}, {"builtin"});
+    node.object(texture ? Names{"builtin", "width", "layout"}
+                        : Names{"builtin", "width", "layout", "to_world", "scale"},
+                {"builtin"});
     source.builtin = node["builtin"].name(kBuiltins, kBuiltinEnvironmentNames.what());
     if (node.has("width")) {
       source.width = node["width"].integer(8, 16384);
@@ -100,7 +109,7 @@ ImageSource parse_image_source(const Node& node, bool texture) {
       node.object({"file"}, {"file"});
       source.layout = "latlong";
     } else {
-      node.object({"file", "layout", "mirror"}, {"file"});
+      node.object({"file", "layout", "mirror", "to_world", "scale"}, {"file"});
       source.layout = node.has("layout") ? node["layout"].name(kFileLayouts, kFileLayoutNames.what()) : "auto";
       source.mirror = node.has("mirror") && node["mirror"].boolean();
     }
@@ -121,10 +130,39 @@ OutJson image_source_json(const ImageSource& s, bool texture, const WriteContext
   return OutJson{{"file", context.relative(s.file)}, {"layout", s.layout}, {"mirror", s.mirror}};
 }
 
+std::shared_ptr<const EnvironmentMap> parse_environment(const Node& node) {
+  const ImageSource source = parse_image_source(node, false);
+  Mat3 to_world(1.0f);
+  float scale = 1.0f;
+  if (node.has("to_world")) {
+    const Node field = node["to_world"];
+    const Mat4 m = parse_transform(field);
+    if (m[3] != Vec4(0.0f, 0.0f, 0.0f, 1.0f))
+      field.fail("expected rotations only: an environment is at infinity and cannot be translated");
+    to_world = Mat3(m);
+    field.checked([&] {
+      check_rotation(to_world, "rotations only (no scale, shear or mirror)");
+      return 0;
+    });
+  }
+  if (node.has("scale"))
+    scale = float(node["scale"].number(0.0, std::numeric_limits<float>::max(), false, "a finite number >= 0"));
+  std::shared_ptr<const EnvironmentMap> map = node.checked([&] { return make_environment(source); });
+  if (to_world == Mat3(1.0f) && scale == 1.0f) return map;
+  return node.checked([&] { return map->with_transform(to_world, scale); });
+}
+
 OutJson environment_json(const EnvironmentMap& map, const WriteContext& context) {
-  if (map.source()) return image_source_json(*map.source(), false, context);
-  const std::string path = context.side_file("environment", "the environment map");
-  return image_source_json(write_side_environment(map, path), false, context);
+  OutJson out;
+  if (map.source()) {
+    out = image_source_json(*map.source(), false, context);
+  } else {
+    const std::string path = context.side_file("environment", "the environment map");
+    out = image_source_json(write_side_environment(map, path), false, context);
+  }
+  if (map.rotated()) out["to_world"] = transform_json(Mat4(map.to_world()));
+  if (map.scaled()) out["scale"] = map.scale();
+  return out;
 }
 
 OutJson texture_json(const Image& image, std::uint32_t id, const WriteContext& context) {

@@ -21,7 +21,11 @@ ImageSource parse_image_source(const Node& node, bool texture);
 /// The canonical JSON of a source (paths relative to context.base_dir).
 OutJson image_source_json(const ImageSource& source, bool texture, const WriteContext& context);
 
-/// The scene's environment: its source, or a side file written now (see WriteContext).
+/// The scene's "environment": its source made into a map (make_environment), with its optional
+/// "to_world" (a transform list of rotations only) and "scale" (a number >= 0) applied.
+std::shared_ptr<const EnvironmentMap> parse_environment(const Node& node);
+/// The scene's environment: its source, or a side file written now (see WriteContext), and its
+/// "to_world" and "scale" when they are not the identity and 1.
 OutJson environment_json(const EnvironmentMap& map, const WriteContext& context);
 /// Object `id`'s Phong texture: its source, or a side file written now.
 OutJson texture_json(const Image& image, std::uint32_t id, const WriteContext& context);
