@@ -10,9 +10,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <set>
+#include <string>
 #include <system_error>
+#include <utility>
+#include <vector>
 
 #include "envmap/core/error.h"
 #include "envmap/core/memory_budget.h"
@@ -218,7 +222,7 @@ NamedImage read_image_with_names(const std::string& path) {
   }
   check_allocation(double(spec.width) * spec.height * spec.nchannels * sizeof(float),
                    concat(path, ": reading its ", spec.width, "x", spec.height, "x", spec.nchannels, " values"));
-  NamedImage result{Image(spec.width, spec.height, spec.nchannels), spec.channelnames};
+  NamedImage result{Image(spec.width, spec.height, spec.nchannels), spec.channelnames, {}};
   Image& image = result.image;
   const Decoding decoding = decoding_of(spec);
   const OIIO::TypeDesc::BASETYPE base = OIIO::TypeDesc::BASETYPE(spec.format.basetype);
@@ -226,6 +230,33 @@ NamedImage read_image_with_names(const std::string& path) {
     read_integer<std::uint8_t>(*in, OIIO::TypeDesc::UINT8, decoding, path, image);
   } else if (base == OIIO::TypeDesc::UINT16) {
     read_integer<std::uint16_t>(*in, OIIO::TypeDesc::UINT16, decoding, path, image);
+  } else if (format_of(path) == Format::Exr) {
+    // Float channels as stored; 32-bit integer (UINT) channels as the int32 their bits hold.
+    // All channels in one read (one decode); the integer ones are then read again on their own.
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data())) {
+      throw IoError(concat(path, ": cannot decode image: ", one_line(in->geterror())));
+    }
+    std::vector<std::uint32_t> integers;
+    for (int c = 0; c < spec.nchannels; ++c) {
+      float* first = image.data() + c;
+      if (spec.channelformat(c).basetype == OIIO::TypeDesc::UINT32) {
+        integers.resize(image.pixel_count());
+        if (!in->read_image(0, 0, c, c + 1, OIIO::TypeDesc::UINT32, integers.data())) {
+          throw IoError(concat(path, ": cannot decode image: ", one_line(in->geterror())));
+        }
+        for (std::size_t i = 0; i < integers.size(); ++i) {
+          std::int32_t value = 0;
+          std::memcpy(&value, &integers[i], sizeof(value));
+          first[i * std::size_t(spec.nchannels)] = float(value);
+        }
+      }
+    }
+    for (const OIIO::ParamValue& p : spec.extra_attribs) {
+      const std::string name = p.name().string();
+      if (name.rfind("envmap:", 0) == 0 && p.type() == OIIO::TypeDesc::STRING) {
+        result.attributes.emplace_back(name, p.get_string());
+      }
+    }
   } else {
     // Float files and the rare other integer widths: OpenImageIO converts to float, normalising
     // integers to [0, 1]; only the latter still need decoding.
@@ -305,6 +336,41 @@ void check_channel_names(const std::string& path, Format f, int channels,
   }
 }
 
+// True if any channel is Int32; throws for types that do not fit the file or the values.
+bool check_channel_types(const std::string& path, Format f, const Image& image,
+                         const std::vector<std::string>& names, const std::vector<ChannelType>& types) {
+  if (types.empty()) return false;
+  if (f != Format::Exr) throw InvalidArgument(concat(path, ": only EXR files store integer channels"));
+  const int channels = image.channels();
+  if (int(types.size()) != channels) {
+    throw InvalidArgument(
+        concat(path, ": got ", types.size(), " channel types for an image of ", channels, " channels"));
+  }
+  bool any = false;
+  for (std::size_t i = 0; i < image.size(); ++i) {
+    const std::size_t c = i % std::size_t(channels);
+    if (types[c] != ChannelType::Int32) continue;
+    any = true;
+    const float v = image.data()[i];
+    if (!(v == std::floor(v) && v >= -2147483648.0f && v < 2147483648.0f)) {
+      const std::string name = names.empty() ? default_channel_names(channels)[c] : names[c];
+      throw InvalidArgument(concat(path, ": integer channel '", name, "' holds ", v,
+                                   ", expected a whole number in [-2^31, 2^31)"));
+    }
+  }
+  return any;
+}
+
+void check_attributes(const std::string& path, Format f, const std::vector<ImageAttribute>& attributes) {
+  if (attributes.empty()) return;
+  if (f != Format::Exr) throw InvalidArgument(concat(path, ": only EXR files store envmap attributes"));
+  for (const ImageAttribute& a : attributes) {
+    if (a.first.rfind("envmap:", 0) != 0) {
+      throw InvalidArgument(concat(path, ": attribute '", a.first, "' must start with \"envmap:\""));
+    }
+  }
+}
+
 // Deletes the temporary file on every exit path that did not rename it.
 class TempFile {
  public:
@@ -335,12 +401,15 @@ fs::path temp_path_for(const fs::path& target) {
 }  // namespace
 
 void write_image(const std::string& path, const Image& image, const std::vector<std::string>& channel_names,
-                 const ToneMap& tonemap) {
+                 const ToneMap& tonemap, const std::vector<ChannelType>& channel_types,
+                 const std::vector<ImageAttribute>& attributes) {
   const Format f = format_of(path);
   if (image.empty()) throw InvalidArgument(concat(path, ": cannot write an empty image"));
   const int c = image.channels();
   check_channels(path, f, c);
   check_channel_names(path, f, c, channel_names);
+  const bool integers = check_channel_types(path, f, image, channel_names, channel_types);
+  check_attributes(path, f, attributes);
 
   const fs::path target = fs::absolute(fs::path(path));
   const fs::path folder = target.parent_path();
@@ -383,6 +452,27 @@ void write_image(const std::string& path, const Image& image, const std::vector<
     for (std::size_t i = 0; i < grey_as_rgb.size(); ++i) grey_as_rgb[i] = image.data()[i / 3];
     pixels = grey_as_rgb.data();
   }
+  std::vector<std::uint32_t> mixed;
+  if (integers) {
+    // Native per-channel layout: every channel is 4 bytes, float32 bits or int32 bits.
+    spec.channelformats.clear();
+    for (int k = 0; k < c; ++k) {
+      spec.channelformats.push_back(channel_types[std::size_t(k)] == ChannelType::Int32 ? OIIO::TypeDesc::UINT32
+                                                                                       : OIIO::TypeDesc::FLOAT);
+    }
+    mixed.resize(image.size());
+    for (std::size_t i = 0; i < mixed.size(); ++i) {
+      const float v = image.data()[i];
+      if (channel_types[i % std::size_t(c)] == ChannelType::Int32) {
+        const std::int32_t whole = std::int32_t(v);
+        std::memcpy(&mixed[i], &whole, sizeof(whole));
+      } else {
+        std::memcpy(&mixed[i], &v, sizeof(v));
+      }
+    }
+    pixels = mixed.data();
+  }
+  for (const ImageAttribute& a : attributes) spec.attribute(a.first, a.second);
   if (f == Format::Exr) spec.attribute("compression", "zip");
 
   TempFile temp(temp_path_for(target));
@@ -392,7 +482,8 @@ void write_image(const std::string& path, const Image& image, const std::vector<
     throw IoError(
         concat(path, ": cannot write in folder '", folder.string(), "': ", one_line(out->geterror())));
   }
-  if (!out->write_image(spec.format, pixels) || !out->close()) {
+  if (!out->write_image(integers ? OIIO::TypeDesc(OIIO::TypeDesc::UNKNOWN) : spec.format, pixels) ||
+      !out->close()) {
     throw IoError(concat(path, ": cannot write image: ", one_line(out->geterror())));
   }
   out.reset();

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "envmap/core/error.h"
@@ -76,6 +78,32 @@ Image tone_mapped(const Image& image, const ToneMap& tonemap) {
     if (!is_alpha(c, channels)) v[k] = tone_curve(tonemap.curve, v[k] * scale);
   }
   return out;
+}
+
+ToneMap parse_tone_map(const std::string& exposure, const std::string& curve) {
+  ToneMap tonemap;
+  try {
+    tonemap.curve = kToneCurveNames.parse(curve);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(concat("--tonemap: ", e.what()));
+  }
+  if (exposure == "auto") {
+    tonemap.auto_exposure = true;
+    return tonemap;
+  }
+  const char* begin = exposure.c_str();
+  char* end = nullptr;
+  const double value = std::strtod(begin, &end);
+  if (exposure.empty() || end != begin + exposure.size() || !std::isfinite(value)) {
+    throw InvalidArgument(
+        concat("--exposure \"", exposure, "\": expected a finite number of stops (EV) or \"auto\""));
+  }
+  tonemap.exposure = float(value);
+  return tonemap;
+}
+
+bool is_default(const ToneMap& tonemap) {
+  return !tonemap.auto_exposure && tonemap.exposure == 0.0f && tonemap.curve == ToneCurve::Clip;
 }
 
 }  // namespace envmap

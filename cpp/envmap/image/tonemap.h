@@ -20,6 +20,7 @@
 
 #include <array>
 #include <cstddef>
+#include <string>
 
 #include "envmap/core/name_table.h"
 #include "envmap/image/image.h"
@@ -52,5 +53,13 @@ float auto_exposure(const Image& image);
 /// The display-referred image: exposure, then the curve, per colour channel (see above).
 /// Throws InvalidArgument for a non-finite exposure.
 Image tone_mapped(const Image& image, const ToneMap& tonemap);
+
+/// The tone map the command lines' --exposure EV|auto and --tonemap CURVE name: `exposure` is a
+/// finite number of stops or "auto", `curve` a name of kToneCurveNames. Throws InvalidArgument
+/// naming the flag and what was expected.
+ToneMap parse_tone_map(const std::string& exposure, const std::string& curve);
+
+/// True unless `tonemap` is the default (exposure 0, clip): whether a flag asked for anything.
+bool is_default(const ToneMap& tonemap);
 
 }  // namespace envmap

@@ -160,6 +160,58 @@ TEST_F(ImageIoTest, ExrKeepsAovChannelNames) {
   }
 }
 
+TEST_F(ImageIoTest, ExrInt32ChannelsAreUintInTheFileAndReadBackSigned) {
+  // Channel 0 float, channel 1 int32 with -1, 0, large values; attributes kept.
+  Image image(4, 1, 2);
+  const float ids[4] = {-1.0f, 0.0f, 7.0f, 2147483520.0f};
+  for (int x = 0; x < 4; ++x) {
+    image.at(x, 0, 0) = 0.25f * float(x) - 3.5f;
+    image.at(x, 0, 1) = ids[x];
+  }
+  write_image(path("ids.exr"), image, {"depth", "object_id"}, {}, {ChannelType::Float, ChannelType::Int32},
+              {{"envmap:aovs", "depth,object_id"}});
+  // OpenImageIO itself sees a UINT channel holding the int32 bits.
+  auto in = OIIO::ImageInput::open(path("ids.exr"));
+  ASSERT_TRUE(in) << OIIO::geterror();
+  const int id = in->spec().channelindex("object_id");
+  ASSERT_GE(id, 0);
+  EXPECT_EQ(in->spec().channelformat(id).basetype, OIIO::TypeDesc::UINT32);
+  std::vector<std::uint32_t> raw(4);
+  ASSERT_TRUE(in->read_image(0, 0, id, id + 1, OIIO::TypeDesc::UINT32, raw.data()));
+  EXPECT_EQ(raw[0], 0xFFFFFFFFu);
+  EXPECT_EQ(raw[2], 7u);
+  in->close();
+
+  const NamedImage back = read_image_with_names(path("ids.exr"));
+  ASSERT_EQ(back.channel_names, (std::vector<std::string>{"depth", "object_id"}));
+  for (int x = 0; x < 4; ++x) {
+    EXPECT_EQ(back.image.at(x, 0, 0), image.at(x, 0, 0));
+    EXPECT_EQ(back.image.at(x, 0, 1), ids[x]);
+  }
+  ASSERT_EQ(back.attributes.size(), 1u);
+  EXPECT_EQ(back.attributes[0].first, "envmap:aovs");
+  EXPECT_EQ(back.attributes[0].second, "depth,object_id");
+}
+
+TEST_F(ImageIoTest, Int32ChannelsAndAttributesAreCheckedBeforeWriting) {
+  Image image(2, 1, 1);
+  image.at(0, 0, 0) = 1.5f;
+  EXPECT_NE(message_of([&] { write_image(path("a.exr"), image, {"label"}, {}, {ChannelType::Int32}); })
+                .find("integer channel 'label' holds 1.5"),
+            std::string::npos);
+  image.at(0, 0, 0) = 1.0f;
+  EXPECT_NE(message_of([&] { write_image(path("a.png"), image, {}, {}, {ChannelType::Int32}); })
+                .find("only EXR files store integer channels"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { write_image(path("a.exr"), image, {}, {}, {ChannelType::Int32, ChannelType::Float}); })
+                .find("2 channel types for an image of 1 channels"),
+            std::string::npos);
+  EXPECT_NE(message_of([&] { write_image(path("a.exr"), image, {}, {}, {}, {{"owner", "x"}}); })
+                .find("must start with \"envmap:\""),
+            std::string::npos);
+  EXPECT_TRUE(listing().empty());
+}
+
 TEST_F(ImageIoTest, HdrRoundTripWithinRgbePrecision) {
   // RGBE stores 8-bit mantissas under the exponent e of the largest channel m (m in
   // [2^(e-1), 2^e)); a mantissa step is 2^(e-8) <= m / 128, and OpenImageIO's decoder truncates,

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "envmap/core/error.h"
 
@@ -71,6 +72,34 @@ TEST(ToneMapTest, AutoExposurePutsTheNearestRankPercentileAtOne) {
   EXPECT_NEAR(out.at(98, 0, 0), 1.0f, 1e-5);  // the percentile pixel lands on 1
   EXPECT_LT(out.at(97, 0, 0), 1.0f);
   EXPECT_EQ(auto_exposure(Image(4, 4, 3, 0.0f)), 0.0f);  // black: no exposure change
+}
+
+TEST(ToneMapTest, ParseToneMapReadsTheCommandLineFlags) {
+  const ToneMap a = parse_tone_map("-1.5", "aces");
+  EXPECT_EQ(a.exposure, -1.5f);
+  EXPECT_EQ(a.curve, ToneCurve::Aces);
+  EXPECT_FALSE(a.auto_exposure);
+  EXPECT_TRUE(is_default(parse_tone_map("0", "clip")));
+  EXPECT_FALSE(is_default(a));
+  const ToneMap b = parse_tone_map("auto", "hable");
+  EXPECT_TRUE(b.auto_exposure);
+  EXPECT_EQ(b.curve, ToneCurve::Hable);
+  for (const char* bad : {"", "1.5x", "nan", "inf", "Auto"}) {
+    try {
+      parse_tone_map(bad, "clip");
+      ADD_FAILURE() << bad;
+    } catch (const InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("--exposure \"" + std::string(bad) + "\": expected"), std::string::npos)
+          << e.what();
+    }
+  }
+  try {
+    parse_tone_map("0", "filmic");
+    ADD_FAILURE();
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--tonemap: unknown tone curve \"filmic\"", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("\"reinhard\""), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
