@@ -16,6 +16,7 @@
 
 #include "envmap/core/error.h"
 #include "envmap/image/image_io.h"
+#include "envmap/image/tonemap.h"
 #include "envmap/render/overrides.h"
 #include "envmap/render/render.h"
 #include "envmap/render/render_output.h"
@@ -25,6 +26,8 @@ namespace {
 
 struct Flags {
   std::string scene, output, mode, filter;
+  std::string exposure = "0", tonemap = "clip";
+  bool tone_flags = false;  // --exposure or --tonemap given
   std::optional<int> width, height, spp, threads, max_depth;
   std::vector<std::string> aovs;
   bool quiet = false;
@@ -80,13 +83,21 @@ int run(const Flags& flags) {
     throw envmap::IoError(
         envmap::concat(flags.output, ": cannot write: folder '", folder.string(), "' does not exist"));
   }
-  envmap::is_linear_format(flags.output);  // throws InvalidArgument for an unknown extension
+  // Unknown extension, exposure or curve: fail before rendering.
+  const bool linear = envmap::is_linear_format(flags.output);
+  const envmap::ToneMap tonemap = envmap::parse_tone_map(flags.exposure, flags.tonemap);
+  if (linear && flags.tone_flags) {
+    std::cerr << "envmap-render: note: " << flags.output
+              << " is a linear format; --exposure and --tonemap apply only to PNG/JPEG/BMP and are ignored\n";
+  }
+  std::vector<envmap::Aov> order;
+  for (const std::string& name : flags.aovs) order.push_back(envmap::parse_aov(name));
   envmap::SceneFile file = envmap::load_scene(flags.scene);
   envmap::RenderOptions options = file.options;
   envmap::Camera camera = file.camera;
   envmap::apply(overrides(flags), camera, options, file.probe ? file.probe->probe : nullptr);
   const envmap::RenderResult result = render_with_progress(file, camera, options, flags.quiet);
-  for (const std::string& path : envmap::write_render(flags.output, result)) {
+  for (const std::string& path : envmap::write_render(flags.output, result, order, tonemap)) {
     if (!flags.quiet) std::cerr << "envmap-render: wrote " << path << "\n";
   }
   return 0;
@@ -108,8 +119,13 @@ int main(int argc, char** argv) {
   app.add_option("--threads", flags.threads, "worker threads (0 = all)");
   app.add_option("--max-depth", flags.max_depth, "raytrace mode: most bounces");
   app.add_option("--aov", flags.aovs,
-                 "AOV to write beside the image (<output>.aovs.exr): depth | normal | "
+                 "AOV to write beside the image (<output>.aovs.exr, in the order given): depth | normal | "
                  "position | object_id | direction | uv | label | flags; repeatable");
+  auto* exposure = app.add_option("--exposure", flags.exposure,
+                                  "exposure in stops (EV) or auto (99th-percentile luminance -> 1) for "
+                                  "PNG/JPEG/BMP output; EXR/HDR/TIFF stay linear (default 0)");
+  auto* tonemap = app.add_option("--tonemap", flags.tonemap,
+                                 "tone curve for PNG/JPEG/BMP output: clip | reinhard | aces | hable (default clip)");
   app.add_flag("-q,--quiet", flags.quiet, "no progress or file list on stderr");
   try {
     app.parse(argc, argv);
@@ -123,6 +139,7 @@ int main(int argc, char** argv) {
     std::cerr << "envmap-render: error: " << e.what() << "\n";
     return 2;
   }
+  flags.tone_flags = exposure->count() > 0 || tonemap->count() > 0;
   try {
     return run(flags);
   } catch (const envmap::Cancelled&) {

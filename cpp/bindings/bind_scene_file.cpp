@@ -136,19 +136,26 @@ void bind_scene_file(py::module_& m) {
         "$HOME/.cache/envmap/probes (\"\" if none is set).");
   m.def(
       "write_render",
-      [](const std::string& path, const py::array& image, const py::dict& aovs) {
+      [](const std::string& path, const py::array& image, const py::dict& aovs, const py::object& exposure,
+         const std::string& tonemap) {
+        const ToneMap tone = tone_map_from(exposure, tonemap);
         RenderResult result;
         result.image = image_from_array(image, "image");
+        std::vector<Aov> order;
         for (const auto& item : aovs) {
           const std::string name = py::str(item.first);
-          result.aovs[std::size_t(parse_aov(name))] = image_from_array(item.second.cast<py::array>(), name);
+          order.push_back(parse_aov(name));
+          result.aovs[std::size_t(order.back())] = image_from_array(item.second.cast<py::array>(), name);
         }
         py::gil_scoped_release release;
-        return write_render(path, result);
+        return write_render(path, result, order, tone);
       },
-      py::arg("path"), py::arg("image"), py::arg("aovs") = py::dict(),
-      "Writes a render as envmap-render does: the image, and its AOVs in '<stem>.aovs.exr'; returns the "
-      "paths.");
+      py::arg("path"), py::arg("image"), py::arg("aovs") = py::dict(), py::arg("exposure") = 0.0,
+      py::arg("tonemap") = "clip",
+      "Writes a render as envmap-render does: the image (tone-mapped if 8-bit), and its AOVs in "
+      "'<stem>.aovs.exr' in the dict's order (label, flags, object_id as int32 channels); returns the paths.");
+  m.def("aov_path", &aov_path, py::arg("path"),
+        "The AOV file written beside a render's image at `path`: '<path without extension>.aovs.exr'.");
   m.def(
       "make_environment",
       [](const std::string& builtin, int width, const std::string& file, const std::string& layout,

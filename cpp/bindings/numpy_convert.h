@@ -17,6 +17,7 @@
 #include "envmap/core/types.h"
 #include "envmap/geometry/mesh.h"
 #include "envmap/image/image.h"
+#include "envmap/image/tonemap.h"
 
 namespace envmap::bindings {
 
@@ -236,6 +237,33 @@ py::object table(const Items& items, py::ssize_t width) {
 inline py::tuple arrays_from_mesh(const Mesh& mesh) {
   return py::make_tuple(table<float>(mesh.positions, 3), table<std::int32_t>(mesh.triangles, 3),
                         table<float>(mesh.normals, 3), table<float>(mesh.uvs, 2));
+}
+
+// ---- tone mapping ----
+
+/// The ToneMap of Python's exposure (a finite number of stops, or the string "auto") and curve
+/// name; InvalidArgument "exposure: ..." or the tone-curve table's "unknown tone curve" otherwise.
+inline ToneMap tone_map_from(const py::handle& exposure, const std::string& curve) {
+  ToneMap tonemap;
+  tonemap.curve = kToneCurveNames.parse(curve);
+  if (py::isinstance<py::str>(exposure)) {
+    const std::string text = py::str(exposure);
+    if (text != "auto") {
+      throw InvalidArgument(concat("exposure: expected a finite number of stops or \"auto\", got \"", text, "\""));
+    }
+    tonemap.auto_exposure = true;
+    return tonemap;
+  }
+  const bool number = !py::isinstance<py::bool_>(exposure) &&
+                      (py::isinstance<py::float_>(exposure) || py::isinstance<py::int_>(exposure) ||
+                       py::hasattr(exposure, "__float__"));
+  const double value = number ? exposure.cast<double>() : 0.0;
+  if (!number || !std::isfinite(value)) {
+    throw InvalidArgument(concat("exposure: expected a finite number of stops or \"auto\", got ",
+                                 std::string(py::repr(exposure))));
+  }
+  tonemap.exposure = float(value);
+  return tonemap;
 }
 
 }  // namespace envmap::bindings

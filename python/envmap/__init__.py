@@ -38,7 +38,7 @@ from envmap.environment_maps import (
     spheremap_dir,
     spheremap_uv,
 )
-from envmap.imageio import imread, imwrite
+from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read_aovs, tonemap
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
 from envmap.render import RenderOptions, RenderResult, render
@@ -72,6 +72,7 @@ __all__ = [
     "Scene",
     "SphereMap",
     "__version__",
+    "auto_exposure",
     "capture",
     "compare",
     "cube_dir",
@@ -81,6 +82,7 @@ __all__ = [
     "fresnel",
     "geometry",
     "imread",
+    "imread_channels",
     "imwrite",
     "latlong_dir",
     "latlong_uv",
@@ -89,6 +91,7 @@ __all__ = [
     "mapping",
     "maps",
     "names",
+    "read_aovs",
     "reflect",
     "refract",
     "render",
@@ -96,5 +99,6 @@ __all__ = [
     "schlick",
     "spheremap_dir",
     "spheremap_uv",
+    "tonemap",
     "transform",
 ]

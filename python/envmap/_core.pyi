@@ -27,7 +27,9 @@ __all__: list[str] = [
     "RenderOptions",
     "Scene",
     "SphereMap",
+    "aov_path",
     "apply_overrides",
+    "auto_exposure",
     "box",
     "builtin_environment",
     "builtin_texture",
@@ -69,6 +71,7 @@ __all__: list[str] = [
     "teapot",
     "teapot_data",
     "teapot_triangle_patches",
+    "tonemap",
     "torus",
     "translate",
     "uv_sphere",
@@ -474,6 +477,11 @@ class RenderOptions:
     @threads.setter
     def threads(self, arg1: typing.Any) -> None: ...
 
+def aov_path(path: str) -> str:
+    """
+    The AOV file written beside a render's image at `path`: '<path without extension>.aovs.exr'.
+    """
+
 def apply_overrides(
     camera: Camera,
     options: RenderOptions,
@@ -490,6 +498,11 @@ def apply_overrides(
 ) -> tuple[Camera, RenderOptions]:
     """
     A scene file's (camera, options) with the command-line overrides given (not None) applied, as envmap-render applies its flags (render/overrides.h): the declared probe is used in envmap mode only; the options are validated.
+    """
+
+def auto_exposure(image: numpy.ndarray) -> float:
+    """
+    The exposure (stops) that puts the image's 99th-percentile luminance at 1 (0 if it is 0).
     """
 
 def box(min: typing.Any, max: typing.Any) -> tuple: ...
@@ -664,9 +677,9 @@ def probe_cache_dir() -> str:
     Where declared probes are cached: $ENVMAP_CACHE_DIR, $XDG_CACHE_HOME/envmap/probes or $HOME/.cache/envmap/probes ("" if none is set).
     """
 
-def read_image(path: str) -> tuple[numpy.ndarray, typing.Any]:
+def read_image(path: str) -> tuple[numpy.ndarray, typing.Any, dict]:
     """
-    Reads an image file; returns (H x W x C float32 linear array, channel names). See image_io.h.
+    Reads an image file; returns (H x W x C float32 linear array, channel names, {'envmap:...' attribute: value}). See image_io.h.
     """
 
 @typing.overload
@@ -793,6 +806,11 @@ def teapot_triangle_patches(
     Patch index (0..31) of each triangle of teapot(level).
     """
 
+def tonemap(image: numpy.ndarray, exposure: typing.Any = 0.0, curve: str = "clip") -> numpy.ndarray:
+    """
+    Display values in [0, 1] (linear, before sRGB encoding) of an image: 2^exposure, then the curve, per colour channel (alpha untouched); see tonemap.h. Returns H x W x C float32.
+    """
+
 def torus(
     major_radius: typing.SupportsFloat | typing.SupportsIndex = 1.0,
     minor_radius: typing.SupportsFloat | typing.SupportsIndex = 0.25,
@@ -815,15 +833,25 @@ def vertex_normals(vertices: typing.Any, indices: typing.Any) -> typing.Any:
     """
 
 def write_image(
-    path: str, image: numpy.ndarray, channel_names: collections.abc.Sequence[str] = []
+    path: str,
+    image: numpy.ndarray,
+    channel_names: collections.abc.Sequence[str] = [],
+    exposure: typing.Any = 0.0,
+    tonemap: str = "clip",
 ) -> None:
     """
-    Writes an H x W or H x W x C float array atomically; 8-bit formats are sRGB-encoded.
+    Writes an H x W or H x W x C float array atomically; 8-bit formats are tone-mapped (exposure in stops or 'auto', tone curve) and sRGB-encoded, linear formats (EXR, HDR, TIFF) are written as given.
     """
 
-def write_render(path: str, image: numpy.ndarray, aovs: dict = {}) -> list[str]:
+def write_render(
+    path: str,
+    image: numpy.ndarray,
+    aovs: dict = {},
+    exposure: typing.Any = 0.0,
+    tonemap: str = "clip",
+) -> list[str]:
     """
-    Writes a render as envmap-render does: the image, and its AOVs in '<stem>.aovs.exr'; returns the paths.
+    Writes a render as envmap-render does: the image (tone-mapped if 8-bit), and its AOVs in '<stem>.aovs.exr' in the dict's order (label, flags, object_id as int32 channels); returns the paths.
     """
 
 NAMES: dict = {

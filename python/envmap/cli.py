@@ -62,6 +62,89 @@ def _pixels(text: str) -> int:
     return value
 
 
+def _exposure(text: str) -> float | str:
+    """argparse type: an exposure in stops (a finite number) or ``auto``."""
+    import math
+
+    if text == "auto":
+        return text
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(
+            f'expected a finite number of stops (EV) or "auto", got {text!r}'
+        )
+    return value
+
+
+def _add_tone_options(p: argparse.ArgumentParser, what: str = "PNG/JPEG/BMP output") -> None:
+    """--exposure EV|auto and --tonemap CURVE (envmap.tonemap); EXR/HDR/TIFF stay linear."""
+    p.add_argument(
+        "--exposure",
+        type=_exposure,
+        metavar="EV|auto",
+        help=f"exposure in stops for {what}, or auto (99th-percentile luminance -> 1); "
+        "linear files (EXR, HDR, TIFF) are never changed (default 0)",
+    )
+    p.add_argument(
+        "--tonemap",
+        choices=names("tone_curve"),
+        help=f"tone curve for {what} (default clip)",
+    )
+
+
+def _tone(args: argparse.Namespace) -> dict[str, Any]:
+    """The exposure= and tonemap= keywords of the flags given (defaults otherwise)."""
+    exposure = args.exposure if args.exposure is not None else 0.0
+    return {"exposure": exposure, "tonemap": args.tonemap or "clip"}
+
+
+def _note_if_linear(args: argparse.Namespace, path: str) -> None:
+    """A note on stderr when --exposure/--tonemap were given for a linear (EXR/HDR/TIFF) file."""
+    from envmap.imageio import is_linear_format
+
+    if (args.exposure is not None or args.tonemap is not None) and is_linear_format(path):
+        print(
+            f"envmap: note: {path} is a linear format; --exposure and --tonemap apply only to "
+            "PNG/JPEG/BMP and are ignored",
+            file=sys.stderr,
+        )
+
+
+def _tone_mapped_map(source: Any, args: argparse.Namespace) -> Any:
+    """The map with --exposure/--tonemap applied to its texels (envmap.tonemap), for an 8-bit
+    OUT; the map itself otherwise. Auto exposure looks at all of its texels (all six faces)."""
+    import numpy as np
+
+    from envmap import environment_maps as maps
+    from envmap.imageio import auto_exposure, tonemap
+
+    tone = _tone(args)
+    if tone == {"exposure": 0.0, "tonemap": "clip"}:
+        return source
+    data = np.asarray(source.data)
+    flat = data.reshape(-1, data.shape[-2], data.shape[-1])
+    stops = auto_exposure(flat) if tone["exposure"] == "auto" else tone["exposure"]
+    mapped = tonemap(flat, stops, tone["tonemap"]).reshape(data.shape)
+    if isinstance(source, maps.CubeMap):
+        return maps.CubeMap(mapped)
+    if isinstance(source, maps.SphereMap):
+        return maps.SphereMap(mapped, view=source.view)
+    return maps.LatLongMap(mapped)
+
+
+def _save_map(source: Any, args: argparse.Namespace, layout: str | None) -> None:
+    """Saves a map to args.output, tone-mapped for 8-bit files (the faces of a {face} path
+    share one extension)."""
+    from envmap.imageio import is_linear_format
+
+    _note_if_linear(args, args.output)
+    linear = is_linear_format(args.output.replace("{face}", "face"))
+    (source if linear else _tone_mapped_map(source, args)).save(args.output, layout=layout)
+
+
 def _add_convert_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "convert",
@@ -94,6 +177,7 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="IN's cube faces are mirrored left-right (as cmgen and py360convert write them)",
     )
+    _add_tone_options(p)
     p.set_defaults(run=_run_convert)
 
 
@@ -158,7 +242,7 @@ def _run_convert(args: argparse.Namespace) -> int:
                 result = source.to_sphere(args.size, progress=progress)
         except InvalidInputError as exc:
             raise InvalidInputError(f"--size {args.size}: {exc}") from None
-    result.save(args.output, layout=layout)
+    _save_map(result, args, layout)
     shape = "x".join(str(n) for n in result.data.shape)
     print(f"{args.output}: {args.to} map ({shape}{', ' + layout if layout else ''})")
     return 0
@@ -271,8 +355,10 @@ def _add_render_command(sub: argparse._SubParsersAction) -> None:
         action="append",
         metavar="NAME",
         choices=AOVS,
-        help="auxiliary output to write (repeatable)",
+        help="auxiliary output to write (repeatable; kept in this order in the AOV file, read "
+        "back by envmap.read_aovs)",
     )
+    _add_tone_options(p, "a PNG/JPEG/BMP OUT")
     p.set_defaults(run=_run_render)
 
 
@@ -285,9 +371,14 @@ def _run_render(args: argparse.Namespace) -> int:
     loaded = load_scene(args.scene)
     scene, camera, settings = loaded
     camera, options = _overridden(settings, camera, args, loaded.probe)
+    _note_if_linear(args, args.output)
     with _progress_bar(f"render {args.scene}") as progress:
         result = render(scene, camera, options, progress=progress)
-    for path in _core.write_render(args.output, result.image, result.aovs):
+    # The AOVs in the order asked for (then any others the scene file asked for).
+    asked = list(dict.fromkeys(args.aov or ()))
+    order = [*asked, *(name for name in result.aovs if name not in asked)]
+    aovs = {name: result.aovs[name] for name in order if name in result.aovs}
+    for path in _core.write_render(args.output, result.image, aovs, **_tone(args)):
         print(path)
     return 0
 
@@ -342,6 +433,9 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
         "--proxy",
         metavar="NUMBERS",
         help="box: X0,Y0,Z0,X1,Y1,Z1; sphere: CX,CY,CZ,R (write --proxy=-1,... for a leading minus)",
+    )
+    _add_tone_options(
+        p, "envmap.png, raytrace.png and the report (auto: from the raytrace render, used for both)"
     )
     p.set_defaults(run=_run_compare)
 
@@ -399,7 +493,7 @@ def _run_compare(args: argparse.Namespace) -> int:
     with _progress_bar(f"compare {args.scene}") as progress:
         result = compare(scene, camera, probe=probe, progress=progress, **options)
     title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {probe.parallax})")
-    for path in result.save(args.output, title=title):
+    for path in result.save(args.output, title=title, **_tone(args)):
         print(path)
     print(result.table())
     return 0
@@ -425,6 +519,7 @@ def _add_capture_command(sub: argparse._SubParsersAction) -> None:
         "--include-objects", action="store_true", help="let the probe see role=object geometry"
     )
     _add_trace_options(p, image_size=False)
+    _add_tone_options(p, "a PNG OUT")
     p.set_defaults(run=_run_capture)
 
 
@@ -452,7 +547,7 @@ def _run_capture(args: argparse.Namespace) -> int:
             progress=progress,
             **options,
         )
-    cube.save(args.output, layout=layout)
+    _save_map(cube, args, layout)
     print(f"{args.output}: cube map (6x{args.size}x{args.size}x3, {layout})")
     return 0
 

@@ -116,9 +116,15 @@ class Comparison:
                 )
         return "\n".join(lines)
 
-    def figure(self, title: str | None = None, exposure: float = 1.0) -> Figure:
+    def figure(
+        self, title: str | None = None, exposure: float | str = 0.0, tonemap: str = "clip"
+    ) -> Figure:
         """A matplotlib figure (Agg, no display): both renders tone-mapped alike, the error
-        heat map with its colour bar, the label map with a legend, the stats table."""
+        heat map with its colour bar, the label map with a legend, the stats table.
+
+        ``exposure`` (stops, or ``"auto"``: resolved once from the raytrace render and used
+        for both) and ``tonemap`` (a tone curve) are those of :func:`envmap.tonemap`; they
+        change only how the renders are shown, never the error or the stats."""
         from envmap.plot import report_figure
 
         return report_figure(
@@ -129,26 +135,47 @@ class Comparison:
             self.stats,
             tuple(label.name for label in Label),
             title=title,
-            exposure=exposure,
+            exposure=self._exposure(exposure),
+            curve=tonemap,
         )
 
-    def save(self, folder: str | os.PathLike[str], title: str | None = None) -> list[Path]:
-        """Writes into ``folder`` (created if needed) ``envmap.exr``, ``raytrace.exr`` (linear),
-        ``envmap.png``, ``raytrace.png`` (sRGB, clipped), ``error.png`` (the heat map of
+    def _exposure(self, exposure: float | str) -> float | str:
+        """``"auto"`` as the stops that auto exposure gives the raytrace render."""
+        from envmap.imageio import auto_exposure
+
+        return auto_exposure(self.raytrace) if exposure == "auto" else exposure
+
+    def save(
+        self,
+        folder: str | os.PathLike[str],
+        title: str | None = None,
+        *,
+        exposure: float | str = 0.0,
+        tonemap: str = "clip",
+    ) -> list[Path]:
+        """Writes into ``folder`` (created if needed) ``envmap.exr``, ``raytrace.exr`` (linear,
+        as rendered), ``envmap.png``, ``raytrace.png`` (sRGB, with ``exposure`` and
+        ``tonemap``: :func:`envmap.imwrite`; ``"auto"`` is resolved once from the raytrace
+        render and used for both PNGs and the report), ``error.png`` (the heat map of
         :mod:`envmap.plot`), ``labels.png`` (:data:`envmap.plot.LABEL_COLORS`), ``stats.json``
-        and ``report.png`` (:meth:`figure`). Each file is written whole or not at all.
-        Returns the paths written."""
+        and ``report.png`` (:meth:`figure`, with the same exposure and curve). Each file is
+        written whole or not at all. Returns the paths written."""
         from envmap.imageio import imwrite
+        from envmap.names import check
         from envmap.plot import error_colors, label_colors, srgb_decode
 
+        check("tone_curve", tonemap, "tonemap: ")
+        stops = self._exposure(exposure)
         out = Path(folder)
         try:
             out.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise EnvmapIOError(f"{out}: cannot create the output folder: {exc.strerror}") from None
         paths = [out / n for n in ("envmap.exr", "raytrace.exr", "envmap.png", "raytrace.png")]
-        for path, image in zip(paths, (self.envmap, self.raytrace) * 2):
+        for path, image in zip(paths[:2], (self.envmap, self.raytrace)):
             imwrite(path, image)
+        for path, image in zip(paths[2:], (self.envmap, self.raytrace)):
+            imwrite(path, image, exposure=stops, tonemap=tonemap)
         # The PNG writer sRGB-encodes linear values: hand it the decoded display colours, so
         # the file holds exactly the documented 8-bit colours.
         for name, colors in (("error.png", error_colors(self.error)),
@@ -162,7 +189,7 @@ class Comparison:
             "error_png": ERROR_PNG_NOTE,
         }
         paths.append(_write_atomic(out / "stats.json", json.dumps(stats, indent=2) + "\n"))
-        figure = self.figure(title=title)
+        figure = self.figure(title=title, exposure=stops, tonemap=tonemap)
         paths.append(_write_atomic(out / "report.png", figure, dpi=100))
         return paths
 

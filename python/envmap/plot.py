@@ -2,8 +2,9 @@
 
 Every mapping here is fixed, so pictures of different scenes read the same way:
 
-- **Renders** are shown by :func:`tonemap`: linear RGB times ``exposure``, clipped to [0, 1],
-  then encoded with the exact sRGB curve (what a PNG written by envmap holds).
+- **Renders** are shown by :func:`tonemap`: :func:`envmap.tonemap` (the core's exposure in
+  stops and tone curve, the same code that writes PNGs), then the exact sRGB curve, so a
+  figure shows what a PNG written by envmap with that exposure and curve holds.
 - **Error** (mean absolute RGB difference, linear) is shown by :func:`error_colors` on a
   logarithmic scale from :data:`ERROR_RANGE` ``[0]`` = 1e-4 (and below, including exactly 0:
   the darkest colour) to ``[1]`` = 1 (and above: the brightest), through matplotlib's
@@ -66,9 +67,15 @@ def srgb_decode(encoded: np.ndarray) -> np.ndarray:
     return np.where(x <= 0.04045, x / 12.92, np.power((x + 0.055) / 1.055, 2.4))
 
 
-def tonemap(image: np.ndarray, exposure: float = 1.0) -> np.ndarray:
-    """Display values in [0, 1] (sRGB-encoded) of a linear H x W x 3 image."""
-    return srgb_encode(np.asarray(image, dtype=np.float64)[..., :3] * exposure)
+def tonemap(image: np.ndarray, exposure: float | str = 0.0, curve: str = "clip") -> np.ndarray:
+    """Display values in [0, 1], sRGB-encoded (ready for ``imshow``), of a linear H x W x 3
+    image: :func:`envmap.tonemap` with ``exposure`` (stops, or ``"auto"``) and ``curve``, then
+    :func:`srgb_encode`. With the defaults (0 stops, ``clip``) this is the sRGB encoding of the
+    values clipped to [0, 1]."""
+    from envmap.imageio import tonemap as core_tonemap
+
+    rgb = np.asarray(image)[..., :3]
+    return srgb_encode(core_tonemap(rgb, exposure, curve))
 
 
 def _error_position(error: np.ndarray) -> np.ndarray:
@@ -100,12 +107,16 @@ def report_figure(
     stats: Mapping[str, Mapping[str, float]],
     label_names: tuple[str, ...],
     title: str | None = None,
-    exposure: float = 1.0,
+    exposure: float | str = 0.0,
+    curve: str = "clip",
 ) -> Figure:
     """The comparison figure: both renders (tone-mapped alike), the error heat map with its
     colour bar, the label map with a legend of the labels present, and the stats table.
 
     Args:
+        exposure: stops applied to both renders (:func:`tonemap`); ``"auto"`` is resolved
+            once, from the raytrace render, and applied to both, so they stay comparable.
+        curve: the tone curve of both renders.
         stats: label name -> {"pixels", "fraction", "mean_error", "max_error"}.
         label_names: the name of each label code, in code order.
     """
@@ -117,9 +128,13 @@ def report_figure(
     grid = figure.add_gridspec(2, 3, height_ratios=(1.0, 1.0))
     axes = [figure.add_subplot(grid[0, c]) for c in range(3)] + [figure.add_subplot(grid[1, 0])]
     table_axes = figure.add_subplot(grid[1, 1:])
+    if exposure == "auto":
+        from envmap.imageio import auto_exposure
+
+        exposure = auto_exposure(raytrace_image)
     pictures = [
-        ("envmap mode", tonemap(envmap_image, exposure)),
-        ("raytrace mode", tonemap(raytrace_image, exposure)),
+        ("envmap mode", tonemap(envmap_image, exposure, curve)),
+        ("raytrace mode", tonemap(raytrace_image, exposure, curve)),
         ("error |envmap - raytrace| (mean over RGB)", None),
         ("label: first assumption broken", label_colors(labels)),
     ]

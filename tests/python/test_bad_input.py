@@ -225,6 +225,12 @@ CASES += [
          InvalidInputError, r"x\.jpg: cannot store 4 channels"),
     Case("imwrite-4d-array", lambda f: envmap.imwrite(f / "x.exr", np.zeros((2, 2, 2, 2), np.float32)),
          InvalidInputError, r"expected shape \(H, W\) or \(H, W, C\)"),
+    Case("imwrite-bad-exposure", lambda f: envmap.imwrite(f / "x.png", _image(), exposure="bright"),
+         InvalidInputError, r'exposure: expected a finite number of stops or "auto", got "bright"'),
+    Case("imwrite-unknown-tonemap", lambda f: envmap.imwrite(f / "x.png", _image(), tonemap="filmic"),
+         InvalidInputError, r'tonemap: unknown tone curve "filmic".*expected one of "clip"'),
+    Case("tonemap-nonfinite-exposure", lambda f: envmap.tonemap(_image(), float("inf")),
+         InvalidInputError, r"exposure: expected a finite number of stops or \"auto\", got inf"),
     # -- shapes and layouts --
     Case("load_envmap-unknown-shape", lambda f: envmap.load_envmap(f / "odd.exr"),
          InvalidInputError, r"odd\.exr: cannot tell the environment-map layout of a 5x3 image"),
@@ -548,6 +554,10 @@ RENDER_CLI_CASES = [
     ("envmap-render-not-json", ["render", "{f}/not_json.json", "-o", "{o}/o.exr"], r"not valid JSON"),
     ("envmap-render-bad-flag-value", ["render", "{f}/ok.json", "-o", "{o}/o.exr", "--spp", "0"],
      r"spp must be in \[1, 4096\], got 0"),
+    ("envmap-render-bad-exposure", ["render", "{f}/ok.json", "-o", "{o}/o.png", "--exposure", "bright"],
+     r'--exposure "bright": expected a finite number of stops \(EV\) or "auto"'),
+    ("envmap-render-unknown-tonemap", ["render", "{f}/ok.json", "-o", "{o}/o.png", "--tonemap", "filmic"],
+     r'--tonemap: unknown tone curve "filmic"; expected one of "clip"'),
 ]  # fmt: skip
 
 
