@@ -127,6 +127,7 @@ def test_write_render_keeps_the_dict_order(tmp_path: Path) -> None:
     np.testing.assert_array_equal(aovs["object_id"], ids.astype(np.int32))
     with pytest.raises(envmap.InvalidInputError, match=r"integer channel 'object_id' holds -0\.5"):
         _core.write_render(str(tmp_path / "v.exr"), image, {"object_id": ids + 0.5})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["w.aovs.exr", "w.exr"]  # nothing of v
 
 
 # ---- the tone flags end to end ----

@@ -19,7 +19,6 @@ bool is_integer_aov(Aov aov) { return aov == Aov::Label || aov == Aov::Flags || 
 
 std::vector<std::string> write_render(const std::string& path, const RenderResult& result,
                                       const std::vector<Aov>& order, const ToneMap& tonemap) {
-  write_image(path, result.image, {}, tonemap);
   std::vector<std::string> written{path};
 
   // The AOVs present, asked-for order first, then the rest in Aov order, each once.
@@ -33,7 +32,10 @@ std::vector<std::string> write_render(const std::string& path, const RenderResul
   };
   for (Aov aov : order) add(aov);
   for (int a = 0; a < kAovCount; ++a) add(Aov(a));
-  if (present.empty()) return written;
+  if (present.empty()) {
+    write_image(path, result.image, {}, tonemap);
+    return written;
+  }
 
   const int width = result.image.width(), height = result.image.height();
   int channels = 0;
@@ -62,8 +64,11 @@ std::vector<std::string> write_render(const std::string& path, const RenderResul
     }
     offset += aov.channels();
   }
+  // The AOV file first: its checks (integer values) then fail before anything is written, and
+  // the image (3 channels, which every format holds) goes to the same folder.
   written.push_back(aov_path(path));
   write_image(written.back(), packed, names, {}, types, {{kAovOrderAttribute, listed}});
+  write_image(path, result.image, {}, tonemap);
   return written;
 }
 

@@ -29,7 +29,8 @@ inline constexpr const char* kAovOrderAttribute = "envmap:aovs";
 /// Whether an AOV is stored as integers (label, flags, object_id).
 bool is_integer_aov(Aov aov);
 
-/// Writes the image and (if any) the AOV file; returns the paths written, image first.
+/// Writes the image and (if any) the AOV file (that one first, so a bad AOV leaves no image);
+/// returns the paths written, image first.
 /// `order` lists AOVs in the order they were asked for (AOVs of `result` missing from it follow
 /// in Aov order; repeats are ignored). Throws as write_image (IoError naming the path,
 /// InvalidArgument for a format that cannot hold the image). Each file is written atomically.
