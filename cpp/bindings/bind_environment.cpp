@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -259,7 +260,13 @@ void bind_environment(py::module_& m) {
   // Registered before the base class's methods so their signatures name these Python types.
   py::class_<LatLongMap, EnvironmentMap, std::shared_ptr<LatLongMap>> latlong(m, "LatLongMap");
   py::class_<CubeMap, EnvironmentMap, std::shared_ptr<CubeMap>> cube(m, "CubeMap");
-  py::class_<SphereMap, EnvironmentMap, std::shared_ptr<SphereMap>> sphere(m, "SphereMap");
+  // The base of the flat projections.
+  py::class_<FlatMap, EnvironmentMap, std::shared_ptr<FlatMap>>(
+      m, "FlatMap", "A flat-projection map: SphereMap, AngularMap, FisheyeMap or DualFisheyeMap.");
+  py::class_<SphereMap, FlatMap, std::shared_ptr<SphereMap>> sphere(m, "SphereMap");
+  py::class_<AngularMap, FlatMap, std::shared_ptr<AngularMap>> angular(m, "AngularMap");
+  py::class_<FisheyeMap, FlatMap, std::shared_ptr<FisheyeMap>> fisheye(m, "FisheyeMap");
+  py::class_<DualFisheyeMap, FlatMap, std::shared_ptr<DualFisheyeMap>> dual_fisheye(m, "DualFisheyeMap");
   base.def_property_readonly("layout", [](const EnvironmentMap& e) { return layout_name(e.layout()); })
       .def_property_readonly("channels", &EnvironmentMap::channels)
       .def_property_readonly("mip_levels", &EnvironmentMap::mip_levels)
@@ -291,16 +298,43 @@ void bind_environment(py::module_& m) {
           py::arg("size"), py::arg("view") = py::none(), py::arg("progress") = py::none(),
           py::arg("threads") = 0)
       .def(
+          "to_angular",
+          [](const EnvironmentMap& e, int size, const py::object& progress, int threads) {
+            const FlatProjection projection{Layout::Angular, kPi, Mat3(1.0f)};
+            return run_job([&](Progress& p) { return to_flat(e, size, projection, &p, threads); }, progress);
+          },
+          py::arg("size"), py::arg("progress") = py::none(), py::arg("threads") = 0,
+          "A size x size angular map (light probe).")
+      .def(
+          "to_fisheye",
+          [](const EnvironmentMap& e, int size, float fov, const py::object& progress, int threads) {
+            const FlatProjection projection{Layout::Fisheye, fov * kPi / 180.0f, Mat3(1.0f)};
+            return run_job([&](Progress& p) { return to_flat(e, size, projection, &p, threads); }, progress);
+          },
+          py::arg("size"), py::arg("fov") = kDefaultFisheyeFovDegrees, py::arg("progress") = py::none(),
+          py::arg("threads") = 0, "A size x size equidistant fisheye along +z of field of view `fov` degrees.")
+      .def(
+          "to_dual_fisheye",
+          [](const EnvironmentMap& e, int size, float fov, const py::object& progress, int threads) {
+            const FlatProjection projection{Layout::DualFisheye, fov * kPi / 180.0f, Mat3(1.0f)};
+            return run_job([&](Progress& p) { return to_flat(e, size, projection, &p, threads); }, progress);
+          },
+          py::arg("size"), py::arg("fov") = kDefaultDualFisheyeFovDegrees, py::arg("progress") = py::none(),
+          py::arg("threads") = 0, "A 2 size x size dual fisheye, each lens of field of view `fov` degrees.")
+      .def(
           "save",
-          [](const EnvironmentMap& e, const py::object& path_in, const py::object& layout, bool mirror) {
+          [](const EnvironmentMap& e, const py::object& path_in, const py::object& layout, bool mirror,
+             const std::string& convention) {
             const std::string name = cube_layout_arg(layout), path = path_arg(path_in);
             py::gil_scoped_release release;
-            save_environment(e, path, name, mirror);
+            save_environment(e, path, name, mirror, convention);
           },
           py::arg("path"), py::arg("layout") = py::none(), py::arg("mirror") = false,
+          py::arg("convention") = "opengl",
           "Writes the map to `path` (str or os.PathLike) in `layout` (None: latlong / cross, or faces for a "
-          "'{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face "
-          "left-right.");
+          "'{face}' path / the flat map's own kind; also vcross, strip). `mirror` flips each cube face "
+          "left-right; `convention` 'py360convert' writes cross and strip as py360convert's dice and horizon "
+          "(faces mirrored, F R B L U D).");
 
   latlong.def(py::init([](const py::array& image) {
              return std::make_shared<LatLongMap>(image_from_array(image, "image"));
@@ -363,14 +397,51 @@ void bind_environment(py::module_& m) {
         return concat("SphereMap(size=", e.size(), ", channels=", e.channels(), ")");
       });
 
+  auto flat_common = [](auto& cls, const char* name) {
+    using Map = typename std::remove_reference_t<decltype(cls)>::type;
+    cls.def_property_readonly("data",
+                              [](py::object self) {
+                                return read_only(view_of_image(self.cast<const Map&>().image(), self));
+                              })
+        .def_property_readonly("size", &Map::size)
+        .def_property_readonly("shape",
+                               [](const Map& e) {
+                                 return py::make_tuple(e.image().height(), e.image().width(), e.channels());
+                               })
+        .def("__repr__", [name](const Map& e) {
+          return concat(name, "(size=", e.size(), ", channels=", e.channels(), ")");
+        });
+  };
+  angular.def(py::init([](const py::array& image) {
+    return std::make_shared<AngularMap>(image_from_array(image, "image"));
+  }),
+              py::arg("image"));
+  flat_common(angular, "AngularMap");
+  fisheye
+      .def(py::init([](const py::array& image, float fov) {
+             return std::make_shared<FisheyeMap>(image_from_array(image, "image"), fov * kPi / 180.0f);
+           }),
+           py::arg("image"), py::arg("fov") = kDefaultFisheyeFovDegrees)
+      .def_property_readonly("fov", [](const FisheyeMap& e) { return e.fov() * 180.0f / kPi; });
+  flat_common(fisheye, "FisheyeMap");
+  dual_fisheye
+      .def(py::init([](const py::array& image, float fov) {
+             return std::make_shared<DualFisheyeMap>(image_from_array(image, "image"), fov * kPi / 180.0f);
+           }),
+           py::arg("image"), py::arg("fov") = kDefaultDualFisheyeFovDegrees)
+      .def_property_readonly("fov", [](const DualFisheyeMap& e) { return e.fov() * 180.0f / kPi; });
+  flat_common(dual_fisheye, "DualFisheyeMap");
+
   m.def(
       "load_environment",
-      [](const std::string& path, const std::string& layout, bool mirror, const py::object& view) {
+      [](const std::string& path, const std::string& layout, bool mirror, const py::object& view, float fov,
+         const std::string& convention) {
         const Mat3 eye_from_world = view_from(view);
         py::gil_scoped_release release;
-        return load_environment(path, layout, mirror, eye_from_world);
+        return load_environment(path, layout, mirror, eye_from_world, fov, convention);
       },
-      py::arg("path"), py::arg("layout") = "auto", py::arg("mirror") = false, py::arg("view") = py::none());
+      py::arg("path"), py::arg("layout") = "auto", py::arg("mirror") = false, py::arg("view") = py::none(),
+      py::arg("fov") = 0.0f, py::arg("convention") = "opengl");
 }
 
 }  // namespace envmap::bindings

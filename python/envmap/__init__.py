@@ -26,8 +26,11 @@ __version__: str = _core.__version__
 from envmap import environment_maps, environments, geometry, mapping, names, transform
 from envmap.compare import Comparison, Label, compare
 from envmap.environment_maps import (
+    AngularMap,
     CubeMap,
+    DualFisheyeMap,
     EnvironmentMap,
+    FisheyeMap,
     LatLongMap,
     SphereMap,
     cube_dir,
@@ -50,15 +53,18 @@ maps = environment_maps
 
 __all__ = [
     "IOR",
+    "AngularMap",
     "Camera",
     "Comparison",
     "CubeMap",
     "Diffuse",
+    "DualFisheyeMap",
     "Emissive",
     "EnvironmentMap",
     "EnvmapError",
     "EnvmapFileNotFoundError",
     "EnvmapIOError",
+    "FisheyeMap",
     "Glass",
     "InvalidInputError",
     "Label",

@@ -13,11 +13,15 @@ import numpy.typing
 
 __all__: list[str] = [
     "NAMES",
+    "AngularMap",
     "Camera",
     "CubeMap",
     "Diffuse",
+    "DualFisheyeMap",
     "Emissive",
     "EnvironmentMap",
+    "FisheyeMap",
+    "FlatMap",
     "Glass",
     "LatLongMap",
     "Light",
@@ -91,9 +95,24 @@ class EnvironmentMap:
         """
         (..., 3) world directions -> (..., C) float32 radiance. `lod` (a number or one per direction) picks the mip level; `cone_angle` (radians, full apex angle) picks it from the footprint.
         """
-    def save(self, path: typing.Any, layout: typing.Any = None, mirror: bool = False) -> None:
+    def save(
+        self,
+        path: typing.Any,
+        layout: typing.Any = None,
+        mirror: bool = False,
+        convention: str = "opengl",
+    ) -> None:
         """
-        Writes the map to `path` (str or os.PathLike) in `layout` (None: latlong / cross, or faces for a '{face}' path / sphere by the map's kind; also vcross, strip). `mirror` flips each cube face left-right.
+        Writes the map to `path` (str or os.PathLike) in `layout` (None: latlong / cross, or faces for a '{face}' path / the flat map's own kind; also vcross, strip). `mirror` flips each cube face left-right; `convention` 'py360convert' writes cross and strip as py360convert's dice and horizon (faces mirrored, F R B L U D).
+        """
+    def to_angular(
+        self,
+        size: typing.SupportsInt | typing.SupportsIndex,
+        progress: typing.Any = None,
+        threads: typing.SupportsInt | typing.SupportsIndex = 0,
+    ) -> FlatMap:
+        """
+        A size x size angular map (light probe).
         """
     def to_cube(
         self,
@@ -101,6 +120,26 @@ class EnvironmentMap:
         progress: typing.Any = None,
         threads: typing.SupportsInt | typing.SupportsIndex = 0,
     ) -> CubeMap: ...
+    def to_dual_fisheye(
+        self,
+        size: typing.SupportsInt | typing.SupportsIndex,
+        fov: typing.SupportsFloat | typing.SupportsIndex = 190.0,
+        progress: typing.Any = None,
+        threads: typing.SupportsInt | typing.SupportsIndex = 0,
+    ) -> FlatMap:
+        """
+        A 2 size x size dual fisheye, each lens of field of view `fov` degrees.
+        """
+    def to_fisheye(
+        self,
+        size: typing.SupportsInt | typing.SupportsIndex,
+        fov: typing.SupportsFloat | typing.SupportsIndex = 180.0,
+        progress: typing.Any = None,
+        threads: typing.SupportsInt | typing.SupportsIndex = 0,
+    ) -> FlatMap:
+        """
+        A size x size equidistant fisheye along +z of field of view `fov` degrees.
+        """
     def to_latlong(
         self,
         width: typing.SupportsInt | typing.SupportsIndex,
@@ -141,7 +180,12 @@ class CubeMap(EnvironmentMap):
     @property
     def size(self) -> int: ...
 
-class SphereMap(EnvironmentMap):
+class FlatMap(EnvironmentMap):
+    """
+    A flat-projection map: SphereMap, AngularMap, FisheyeMap or DualFisheyeMap.
+    """
+
+class SphereMap(FlatMap):
     def __init__(self, image: numpy.ndarray, view: typing.Any = None) -> None: ...
     def __repr__(self) -> str: ...
     @property
@@ -152,6 +196,44 @@ class SphereMap(EnvironmentMap):
     def size(self) -> int: ...
     @property
     def view(self) -> numpy.typing.NDArray[numpy.float64]: ...
+
+class AngularMap(FlatMap):
+    def __init__(self, image: numpy.ndarray) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def data(self) -> numpy.ndarray: ...
+    @property
+    def shape(self) -> tuple[int, int, int]: ...
+    @property
+    def size(self) -> int: ...
+
+class FisheyeMap(FlatMap):
+    def __init__(
+        self, image: numpy.ndarray, fov: typing.SupportsFloat | typing.SupportsIndex = 180.0
+    ) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def data(self) -> numpy.ndarray: ...
+    @property
+    def fov(self) -> float: ...
+    @property
+    def shape(self) -> tuple[int, int, int]: ...
+    @property
+    def size(self) -> int: ...
+
+class DualFisheyeMap(FlatMap):
+    def __init__(
+        self, image: numpy.ndarray, fov: typing.SupportsFloat | typing.SupportsIndex = 190.0
+    ) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def data(self) -> numpy.ndarray: ...
+    @property
+    def fov(self) -> float: ...
+    @property
+    def shape(self) -> tuple[int, int, int]: ...
+    @property
+    def size(self) -> int: ...
 
 class Probe:
     """
@@ -624,7 +706,12 @@ def latlong_uv(d: numpy.ndarray) -> numpy.ndarray:
     """
 
 def load_environment(
-    path: str, layout: str = "auto", mirror: bool = False, view: typing.Any = None
+    path: str,
+    layout: str = "auto",
+    mirror: bool = False,
+    view: typing.Any = None,
+    fov: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+    convention: str = "opengl",
 ) -> EnvironmentMap: ...
 def load_mesh(path: str) -> tuple:
     """
@@ -829,10 +916,20 @@ def write_render(path: str, image: numpy.ndarray, aovs: dict = {}) -> list[str]:
 NAMES: dict = {
     "aov": ("depth", "normal", "position", "object_id", "direction", "uv", "label", "flags"),
     "builtin_environment": ("sky", "axes"),
-    "file_layout": ("latlong", "cross", "vcross", "strip", "faces", "sphere"),
+    "file_layout": (
+        "latlong",
+        "cross",
+        "vcross",
+        "strip",
+        "faces",
+        "sphere",
+        "angular",
+        "fisheye",
+        "dual-fisheye",
+    ),
     "filter": ("nearest", "bilinear", "trilinear"),
     "label": ("background", "agree", "self", "inter", "parallax", "refraction", "tir", "depth"),
-    "map_layout": ("latlong", "cube", "sphere"),
+    "map_layout": ("latlong", "cube", "sphere", "angular", "fisheye", "dual-fisheye"),
     "material": ("mirror", "glass", "phong", "diffuse", "emissive"),
     "mode": ("envmap", "fixed-function", "raytrace", "compare"),
     "object": ("sphere", "mesh", "mesh_file", "torus", "box", "plane", "teapot"),

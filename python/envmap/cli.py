@@ -45,7 +45,8 @@ def _parser() -> argparse.ArgumentParser:
 # ---- convert and info (environment maps) ----
 
 # The file layouts that hold a cube map (all but the flat ones), and what a source file may be.
-_CUBE_LAYOUTS = tuple(n for n in names("file_layout") if n not in ("latlong", "sphere"))
+_FLAT_LAYOUTS = ("latlong", "sphere", "angular", "fisheye", "dual-fisheye")
+_CUBE_LAYOUTS = tuple(n for n in names("file_layout") if n not in _FLAT_LAYOUTS)
 _SOURCE_LAYOUTS = ("auto", *names("file_layout"))
 
 
@@ -65,7 +66,8 @@ def _pixels(text: str) -> int:
 def _add_convert_command(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "convert",
-        help="convert an environment map between lat-long, cube and sphere layouts",
+        help="convert an environment map between lat-long, cube, sphere, angular and fisheye "
+        "layouts",
         description="Convert an environment map. Downsizing filters over each output texel's "
         "footprint (no aliasing); a progress bar appears when it takes more than a moment.",
     )
@@ -76,7 +78,22 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
         "--size",
         required=True,
         type=_pixels,
-        help="lat-long width (even; height = width / 2), cube face side or sphere-map side",
+        help="lat-long width (even; height = width / 2), cube face side, sphere, angular or "
+        "fisheye map side, or dual-fisheye height (width = 2 x size)",
+    )
+    p.add_argument(
+        "--fov",
+        type=float,
+        default=None,
+        help="field of view in degrees of OUT with --to fisheye (default 180) or dual-fisheye "
+        "(default 190)",
+    )
+    p.add_argument(
+        "--from-fov",
+        type=float,
+        default=None,
+        help="field of view in degrees of IN with --from-layout fisheye (default 180) or "
+        "dual-fisheye (default 190)",
     )
     p.add_argument(
         "--layout",
@@ -92,7 +109,19 @@ def _add_convert_command(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--mirror",
         action="store_true",
-        help="IN's cube faces are mirrored left-right (as cmgen and py360convert write them)",
+        help="IN's cube faces are mirrored left-right (as cmgen writes them)",
+    )
+    p.add_argument(
+        "--mirror-output",
+        action="store_true",
+        help="write OUT's cube faces mirrored left-right (as cmgen reads them)",
+    )
+    p.add_argument(
+        "--convention",
+        choices=("opengl", "py360convert"),
+        default="opengl",
+        help="cube-face arrangement of IN and OUT: opengl (as stored) or py360convert (its "
+        "dice cross and horizon strip: faces mirrored, F R B L U D = +Z -X -Z +X +Y -Y)",
     )
     p.set_defaults(run=_run_convert)
 
@@ -146,19 +175,37 @@ def _run_convert(args: argparse.Namespace) -> int:
         raise InvalidInputError(
             f"{args.output}: a path with {{face}} goes with --layout faces, and only with it"
         )
+    if args.fov is not None and args.to not in ("fisheye", "dual-fisheye"):
+        raise InvalidInputError(f"--fov {args.fov}: applies only with --to fisheye or dual-fisheye")
     _check_output(args.output)
-    source = envmap.load_envmap(args.input, layout=args.from_layout, mirror=args.mirror)
+    source = envmap.load_envmap(
+        args.input,
+        layout=args.from_layout,
+        mirror=args.mirror,
+        fov=args.from_fov,
+        convention=args.convention,
+    )
     with _progress_bar(f"{args.input} -> {args.to}") as progress:
         try:
             if args.to == "latlong":
                 result = source.to_latlong(args.size, progress=progress)
             elif args.to == "cube":
                 result = source.to_cube(args.size, progress=progress)
+            elif args.to == "angular":
+                result = source.to_angular(args.size, progress=progress)
+            elif args.to == "fisheye":
+                fov = 180.0 if args.fov is None else args.fov
+                result = source.to_fisheye(args.size, fov, progress=progress)
+            elif args.to == "dual-fisheye":
+                fov = 190.0 if args.fov is None else args.fov
+                result = source.to_dual_fisheye(args.size, fov, progress=progress)
             else:
                 result = source.to_sphere(args.size, progress=progress)
         except InvalidInputError as exc:
             raise InvalidInputError(f"--size {args.size}: {exc}") from None
-    result.save(args.output, layout=layout)
+    if args.mirror_output and args.to != "cube":
+        raise InvalidInputError("--mirror-output: applies only with --to cube")
+    result.save(args.output, layout=layout, mirror=args.mirror_output, convention=args.convention)
     shape = "x".join(str(n) for n in result.data.shape)
     print(f"{args.output}: {args.to} map ({shape}{', ' + layout if layout else ''})")
     return 0

@@ -11,6 +11,12 @@ Conventions (docs/conventions.md has them in full, with figures):
 - **Sphere map** (OpenGL ``GL_SPHERE_MAP``), eye space: ``m = 2 sqrt(rx² + ry² + (rz + 1)²)``,
   ``s = rx/m + 0.5``, ``t = ry/m + 0.5``; stored like a photograph (t = 1 on the top row);
   ``view`` is the eye_from_world rotation (identity: looking down world -z, y up).
+- **Angular map** (Debevec's light probe; as ``maketx --lightprobe``): centre +z, rim -z,
+  right +x, up +y, the distance from the centre proportional to the angle; photo rows.
+- **Fisheye** (equidistant, field of view ``fov`` degrees): a lens along +z seen as
+  photographed (right is -x); directions beyond the field of view read their mirror image in
+  the lens plane. **Dual fisheye**: 2N x N, the left circle the lens along +z, the right circle
+  the lens along -z; each direction reads the lens whose axis is nearer.
 
 Every function takes numpy arrays of shape (..., 3) or (..., 2), keeps float32 as float32 and
 computes anything else in float64; bad input raises :class:`envmap.InvalidInputError`.
@@ -27,8 +33,11 @@ from envmap import _core
 from envmap.errors import InvalidInputError
 
 __all__ = [
+    "AngularMap",
     "CubeMap",
+    "DualFisheyeMap",
     "EnvironmentMap",
+    "FisheyeMap",
     "LatLongMap",
     "SphereMap",
     "cube_dir",
@@ -44,8 +53,10 @@ __all__ = [
 #: The base class of the three map kinds. Methods shared by all:
 #: ``sample(dirs, filter="bilinear", lod=None, cone_angle=None)`` ((..., 3) -> (..., C) float32),
 #: ``to_latlong(width, progress=None)``, ``to_cube(size, progress=None)``,
-#: ``to_sphere(size, view=None, progress=None)``, ``save(path, layout=None, mirror=False)``,
-#: and the properties ``layout`` ("latlong" | "cube" | "sphere"), ``channels``, ``mip_levels``.
+#: ``to_sphere(size, view=None, progress=None)``, ``to_angular(size, progress=None)``,
+#: ``to_fisheye(size, fov=180, progress=None)``, ``to_dual_fisheye(size, fov=190, progress=None)``,
+#: ``save(path, layout=None, mirror=False, convention="opengl")``, and the properties ``layout`` ("latlong" |
+#: "cube" | "sphere" | "angular" | "fisheye" | "dual-fisheye"), ``channels``, ``mip_levels``.
 EnvironmentMap = _core.EnvironmentMap
 #: ``LatLongMap(image)``: an H x W (x C) float image, W = 2H usually. ``.data`` is a read-only
 #: numpy view of the map's memory, ``.shape`` its shape.
@@ -55,6 +66,12 @@ LatLongMap = _core.LatLongMap
 CubeMap = _core.CubeMap
 #: ``SphereMap(image, view=None)``: an S x S (x C) image and its 3 x 3 eye_from_world rotation.
 SphereMap = _core.SphereMap
+#: ``AngularMap(image)``: an S x S (x C) light-probe angular map.
+AngularMap = _core.AngularMap
+#: ``FisheyeMap(image, fov=180)``: an S x S (x C) equidistant fisheye of ``fov`` degrees.
+FisheyeMap = _core.FisheyeMap
+#: ``DualFisheyeMap(image, fov=190)``: an N x 2N (x C) image of two fisheye lenses.
+DualFisheyeMap = _core.DualFisheyeMap
 
 ArrayLike = npt.ArrayLike
 
@@ -129,6 +146,8 @@ def load_envmap(
     layout: str = "auto",
     mirror: bool = False,
     view: ArrayLike | None = None,
+    fov: float | None = None,
+    convention: str = "opengl",
 ) -> EnvironmentMap:
     """Reads an environment map file.
 
@@ -137,9 +156,22 @@ def load_envmap(
     strip), or one of "latlong", "cross", "vcross", "strip", "faces", "sphere" (a sphere map
     is read only when asked for; ``view`` is its eye_from_world rotation). ``mirror`` flips
     each cube face left-right, for faces authored as seen from inside the cube (cmgen,
-    py360convert). Returns a LatLongMap, CubeMap or SphereMap.
+    py360convert). "angular", "fisheye" and "dual-fisheye" are read only when asked for;
+    ``fov`` is the fisheye's field of view in degrees (None: 180 for "fisheye", 190 for
+    "dual-fisheye"; any other layout refuses it). Returns a LatLongMap, CubeMap, SphereMap,
+    AngularMap, FisheyeMap or DualFisheyeMap.
+
+    ``convention`` arranges cube faces: "opengl" (as stored) or "py360convert" (as
+    ``py360convert.e2c`` writes them: every face mirrored, the 4:3 "dice" cross with the
+    middle row +X +Z -X -Z, the 6:1 "horizon" strip F R B L U D = +Z -X -Z +X +Y -Y; six
+    ``{face}`` files mirrored). It implies the mirroring, so it excludes ``mirror``.
     """
     if not isinstance(layout, str):  # the core checks the name itself (and lists "auto")
         raise InvalidInputError(f"layout: expected a string, got {layout!r}")
     v = None if view is None else np.asarray(view, dtype=np.float64)
-    return _core.load_environment(str(path), layout, bool(mirror), v)
+    if fov is not None and not float(fov) > 0.0:
+        raise InvalidInputError(f"fov: expected a positive angle in degrees, got {fov!r}")
+    f = 0.0 if fov is None else float(fov)
+    if not isinstance(convention, str):
+        raise InvalidInputError(f"convention: expected a string, got {convention!r}")
+    return _core.load_environment(str(path), layout, bool(mirror), v, f, convention)

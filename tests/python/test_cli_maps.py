@@ -289,3 +289,39 @@ def test_bad_input_gives_one_line_and_status_2(tmp_path: Path, direction_map: Pa
         "directions.exr",
         "odd.exr",
     ]
+
+
+def test_convert_writes_py360convert_dice_and_mirrored_output(
+    tmp_path: Path, direction_map: Path
+) -> None:
+    n = 16
+    dice = tmp_path / "dice.exr"
+    completed(
+        run(
+            "convert",
+            direction_map,
+            dice,
+            "--to",
+            "cube",
+            "--size",
+            n,
+            "--convention",
+            "py360convert",
+        )
+    )
+    image = wheel_read(dice)
+    # py360convert's dice: +X left of +Z, faces mirrored (seen from inside).
+    want = gl_face_dirs("+X", n)[:, ::-1]
+    assert angle_error(image[n : 2 * n, 0:n], want).max() < 0.1
+    mirrored = tmp_path / "mirrored.exr"
+    completed(
+        run("convert", direction_map, mirrored, "--to", "cube", "--size", n, "--mirror-output")
+    )
+    col, row = CROSS["+X"]
+    cell = wheel_read(mirrored)[row * n : (row + 1) * n, col * n : (col + 1) * n]
+    assert angle_error(cell, want).max() < 0.1
+    # --mirror still means IN: reading the mirrored cross back with it gives the OpenGL faces.
+    back = tmp_path / "back.exr"
+    completed(run("convert", mirrored, back, "--to", "cube", "--size", n, "--mirror"))
+    cell = wheel_read(back)[row * n : (row + 1) * n, col * n : (col + 1) * n]
+    assert angle_error(cell, gl_face_dirs("+X", n)).max() < 0.1

@@ -62,6 +62,15 @@ struct SphereOut {
   Vec2 extent(int, int) const { return Vec2(4.0f / float(n)); }
 };
 
+// Angular, fisheye and dual fisheye (FlatProjection's inverse), `w` x `n` texels.
+struct FlatOut {
+  int w, n;
+  FlatProjection projection;
+  Vec3 dir(int, float x, float y) const { return projection.dir(Vec2(x / float(w), y / float(n))); }
+  Vec3 centre(int index, int i, int j) const { return dir(index, float(i) + 0.5f, float(j) + 0.5f); }
+  Vec2 extent(int, int) const { return Vec2(projection.texel_angle(n)); }
+};
+
 // Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst.
 // Src is a concrete (final) map type, so its calls are direct, not virtual.
 template <typename Src, typename Out>
@@ -115,7 +124,7 @@ void convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_
     convert(*p, out, width, rows_per_image, images, dst, progress, threads);
   } else if (const auto* q = dynamic_cast<const CubeMap*>(&src)) {
     convert(*q, out, width, rows_per_image, images, dst, progress, threads);
-  } else if (const auto* s = dynamic_cast<const SphereMap*>(&src)) {
+  } else if (const auto* s = dynamic_cast<const FlatMap*>(&src)) {
     convert(*s, out, width, rows_per_image, images, dst, progress, threads);
   } else {
     convert(src, out, width, rows_per_image, images, dst, progress, threads);
@@ -163,6 +172,18 @@ std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, con
   convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress,
               threads);
   return std::make_shared<SphereMap>(std::move(image), eye_from_world);
+}
+
+std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const FlatProjection& projection,
+                                 Progress* progress, int threads) {
+  if (projection.kind == Layout::Sphere) return to_sphere(source, size, projection.eye_from_world, progress, threads);
+  check_size(concat(layout_name(projection.kind), " map size").c_str(), size, 1);
+  const int width = projection.width_for(size);
+  Image image(width, size, source.channels());
+  // Validates the projection before the work; the converted image replaces this one's.
+  make_flat_map(Image(width, size, 1), projection);
+  convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);
+  return make_flat_map(std::move(image), projection);
 }
 
 }  // namespace envmap

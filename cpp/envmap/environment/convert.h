@@ -24,7 +24,7 @@
 #include "envmap/core/progress.h"
 #include "envmap/environment/cube_map.h"
 #include "envmap/environment/lat_long_map.h"
-#include "envmap/environment/sphere_map.h"
+#include "envmap/environment/flat_map.h"
 
 namespace envmap {
 
@@ -41,6 +41,13 @@ std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progres
 std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size,
                                      const Mat3& eye_from_world = Mat3(1.0f), Progress* progress = nullptr,
                                      int threads = 0);
+
+/// A flat map of `projection` (flat_map.h) `size` texels high (the dual fisheye 2 size wide);
+/// size 1..kMaxConvertSize. Texels outside a disk hold the rim's direction (angular) or the
+/// lens direction extrapolated beyond the image circle (fisheye), so filtering at the rim reads
+/// sensible values.
+std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const FlatProjection& projection,
+                                 Progress* progress = nullptr, int threads = 0);
 
 /// Sub-samples per axis for an output texel `ratio` times wider than the source's coarsest texel.
 int supersampling_for(float ratio);

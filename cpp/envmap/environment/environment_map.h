@@ -2,7 +2,7 @@
 /// Environment maps: radiance arriving from a direction, stored as a lat-long image, a cube
 /// map or a sphere map. The conventions (which direction lands on which texel) are in
 /// mapping.h; filtering (bilinear, seamless cube edges, mip pyramids) in sampling.h.
-/// Concrete maps: lat_long_map.h, cube_map.h, sphere_map.h. Maps hold 1 to 4 channels; a
+/// Concrete maps: lat_long_map.h, cube_map.h, flat_map.h (sphere, angular, fisheye, dual fisheye). Maps hold 1 to 4 channels; a
 /// Color result reads 1- and 2-channel maps as grey and ignores a fourth channel.
 /// Every map is immutable after construction and safe to sample from many threads at once
 /// (mip levels are built once, on first need).
@@ -24,9 +24,15 @@ enum class Filter { Nearest, Bilinear, Trilinear };
 inline constexpr NameTable<Filter, 3> kFilterNames{
     "filter", {{{"nearest", Filter::Nearest}, {"bilinear", Filter::Bilinear}, {"trilinear", Filter::Trilinear}}}};
 /// The kinds of map (not file layouts: map_io.h's FileLayout).
-enum class Layout { LatLong, Cube, Sphere };
-inline constexpr NameTable<Layout, 3> kLayoutNames{
-    "map layout", {{{"latlong", Layout::LatLong}, {"cube", Layout::Cube}, {"sphere", Layout::Sphere}}}};
+/// Angular, Fisheye and DualFisheye are flat projections like Sphere (flat_map.h).
+enum class Layout { LatLong, Cube, Sphere, Angular, Fisheye, DualFisheye };
+inline constexpr NameTable<Layout, 6> kLayoutNames{"map layout",
+                                                   {{{"latlong", Layout::LatLong},
+                                                     {"cube", Layout::Cube},
+                                                     {"sphere", Layout::Sphere},
+                                                     {"angular", Layout::Angular},
+                                                     {"fisheye", Layout::Fisheye},
+                                                     {"dual-fisheye", Layout::DualFisheye}}}};
 
 /// kFilterNames.parse / .name, kLayoutNames.name (InvalidArgument in core/name_table.h's style).
 inline Filter parse_filter(const std::string& name) { return kFilterNames.parse(name); }

@@ -10,7 +10,7 @@
 #include "envmap/core/memory_budget.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
-#include "envmap/environment/sphere_map.h"
+#include "envmap/environment/flat_map.h"
 #include "envmap/image/image_io.h"
 
 namespace envmap {
@@ -24,7 +24,15 @@ struct Cell {
 };
 
 // Where each face (in face order) sits in a layout, in units of N.
-std::array<Cell, 6> cells(FileLayout layout) {
+std::array<Cell, 6> cells(FileLayout layout, CubeConvention convention) {
+  if (convention == CubeConvention::Py360convert) {
+    if (layout == FileLayout::Cross)  // dice
+      return {{{0, 1, false}, {2, 1, false}, {1, 0, false}, {1, 2, false}, {1, 1, false}, {3, 1, false}}};
+    if (layout == FileLayout::Strip)  // horizon: F R B L U D
+      return {{{3, 0, false}, {1, 0, false}, {4, 0, false}, {5, 0, false}, {0, 0, false}, {2, 0, false}}};
+    throw InvalidArgument(concat("the py360convert convention has no '", kFileLayoutNames.name(layout),
+                                 "' layout; it writes cross (dice), strip (horizon) or faces"));
+  }
   switch (layout) {
     case FileLayout::Cross:
       return {{{2, 1, false}, {0, 1, false}, {1, 0, false}, {1, 2, false}, {1, 1, false}, {3, 1, false}}};
@@ -73,6 +81,39 @@ std::string with_face(const std::string& pattern, int face) {
   const std::size_t at = path.find(kFacePattern);
   path.replace(at, std::string(kFacePattern).size(), kCubeFaceTags[face]);
   return path;
+}
+
+// The kind of map a file layout holds, and the file layout of a map kind other than cube.
+Layout map_kind_of(FileLayout layout) {
+  switch (layout) {
+    case FileLayout::LatLong:
+      return Layout::LatLong;
+    case FileLayout::Sphere:
+      return Layout::Sphere;
+    case FileLayout::Angular:
+      return Layout::Angular;
+    case FileLayout::Fisheye:
+      return Layout::Fisheye;
+    case FileLayout::DualFisheye:
+      return Layout::DualFisheye;
+    default:
+      return Layout::Cube;
+  }
+}
+
+FileLayout flat_file_layout(Layout kind) {
+  switch (kind) {
+    case Layout::Sphere:
+      return FileLayout::Sphere;
+    case Layout::Angular:
+      return FileLayout::Angular;
+    case Layout::Fisheye:
+      return FileLayout::Fisheye;
+    case Layout::DualFisheye:
+      return FileLayout::DualFisheye;
+    default:
+      return FileLayout::LatLong;
+  }
 }
 
 bool has_face_pattern(const std::string& path) { return path.find(kFacePattern) != std::string::npos; }
@@ -131,7 +172,14 @@ FileLayout detect_layout(int width, int height, const std::string& what) {
              "layout 'sphere'"));
 }
 
-Image cube_to_image(const CubeMap& cube, FileLayout layout, bool mirror) {
+// The mirror flag a convention implies; py360convert's faces are mirrored already.
+bool mirror_of(bool mirror, CubeConvention convention) {
+  if (convention == CubeConvention::OpenGL) return mirror;
+  if (mirror) throw InvalidArgument("mirror: the py360convert convention mirrors its faces already");
+  return true;
+}
+
+Image cube_to_image(const CubeMap& cube, FileLayout layout, bool mirror_in, CubeConvention convention) {
   if (layout != FileLayout::Cross && layout != FileLayout::VCross && layout != FileLayout::Strip) {
     throw InvalidArgument(
         concat("cube_to_image: layout must be cross, vcross or strip, got ", file_layout_name(layout)));
@@ -141,7 +189,8 @@ Image cube_to_image(const CubeMap& cube, FileLayout layout, bool mirror) {
   Image image(g.x * n, g.y * n, c, 0.0f);
   const std::size_t face_stride = std::size_t(n) * std::size_t(c),
                     image_stride = std::size_t(image.width()) * std::size_t(c);
-  const auto placed = cells(layout);
+  const auto placed = cells(layout, convention);
+  const bool mirror = mirror_of(mirror_in, convention);
   for (int f = 0; f < 6; ++f) {
     const Cell& cell = placed[std::size_t(f)];
     const float* src = cube.data() + std::size_t(f) * std::size_t(n) * face_stride;
@@ -151,8 +200,8 @@ Image cube_to_image(const CubeMap& cube, FileLayout layout, bool mirror) {
   return image;
 }
 
-std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, bool mirror,
-                                         const std::string& what) {
+std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, bool mirror_in,
+                                         const std::string& what, CubeConvention convention) {
   if (layout != FileLayout::Cross && layout != FileLayout::VCross && layout != FileLayout::Strip) {
     throw InvalidArgument(
         concat("cube_from_image: layout must be cross, vcross or strip, got ", file_layout_name(layout)));
@@ -174,7 +223,8 @@ std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, 
   std::vector<float> faces(6 * std::size_t(n) * std::size_t(n) * std::size_t(c));
   const std::size_t face_stride = std::size_t(n) * std::size_t(c),
                     image_stride = std::size_t(image.width()) * std::size_t(c);
-  const auto placed = cells(layout);
+  const auto placed = cells(layout, convention);
+  const bool mirror = mirror_of(mirror_in, convention);
   for (int f = 0; f < 6; ++f) {
     const Cell& cell = placed[std::size_t(f)];
     copy_face(image.pixel(cell.col * n, cell.row * n), image_stride,
@@ -186,7 +236,9 @@ std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, 
 }
 
 std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const std::string& layout_arg,
-                                                 bool mirror, const Mat3& eye_from_world) {
+                                                 bool mirror_in, const Mat3& eye_from_world, float fov_degrees,
+                                                 const std::string& convention_name) {
+  const CubeConvention convention = kCubeConventionNames.parse(convention_name);
   // Reject unknown names before touching the disk.
   if (layout_arg != "auto" && !kFileLayoutNames.contains(layout_arg)) {
     std::vector<std::string> valid = kFileLayoutNames.names();
@@ -198,35 +250,46 @@ std::shared_ptr<EnvironmentMap> load_environment(const std::string& path, const 
       throw InvalidArgument(
           concat(path, ": layout 'faces' needs a path with a '{face}' pattern, e.g. sky_{face}.exr"));
     }
-    return load_faces(path, mirror);
+    return load_faces(path, mirror_of(mirror_in, convention));
   }
   Image image = read_image(path);
   const FileLayout layout = layout_arg == "auto" ? detect_layout(image.width(), image.height(), path)
                                                  : parse_file_layout(layout_arg);
+  if (fov_degrees != 0.0f && layout != FileLayout::Fisheye && layout != FileLayout::DualFisheye) {
+    throw InvalidArgument(concat(path, ": fov applies to the fisheye and dual-fisheye layouts, not '",
+                                 file_layout_name(layout), "'"));
+  }
+  const float fov = fov_degrees != 0.0f                    ? fov_degrees
+                    : layout == FileLayout::DualFisheye ? kDefaultDualFisheyeFovDegrees
+                                                        : kDefaultFisheyeFovDegrees;
   switch (layout) {
     case FileLayout::LatLong:
       return naming_file(path, [&] { return std::make_shared<LatLongMap>(std::move(image)); });
     case FileLayout::Sphere:
       return naming_file(path, [&] { return std::make_shared<SphereMap>(std::move(image), eye_from_world); });
+    case FileLayout::Angular:
+      return naming_file(path, [&] { return std::make_shared<AngularMap>(std::move(image)); });
+    case FileLayout::Fisheye:
+      return naming_file(path, [&] { return std::make_shared<FisheyeMap>(std::move(image), fov * kPi / 180.0f); });
+    case FileLayout::DualFisheye:
+      return naming_file(path,
+                         [&] { return std::make_shared<DualFisheyeMap>(std::move(image), fov * kPi / 180.0f); });
     default:
-      return cube_from_image(image, layout, mirror, path);
+      return cube_from_image(image, layout, mirror_in, path, convention);
   }
 }
 
 void save_environment(const EnvironmentMap& map, const std::string& path, const std::string& layout_arg,
-                      bool mirror) {
+                      bool mirror_in, const std::string& convention_name) {
+  const CubeConvention convention = kCubeConventionNames.parse(convention_name);
   FileLayout layout;
   if (layout_arg.empty()) {
-    layout = map.layout() == Layout::LatLong  ? FileLayout::LatLong
-             : map.layout() == Layout::Sphere ? FileLayout::Sphere
-             : has_face_pattern(path)         ? FileLayout::Faces
-                                              : FileLayout::Cross;
+    layout = map.layout() == Layout::Cube ? (has_face_pattern(path) ? FileLayout::Faces : FileLayout::Cross)
+                                          : flat_file_layout(map.layout());
   } else {
     layout = parse_file_layout(layout_arg);
   }
-  const bool cube_layout = layout != FileLayout::LatLong && layout != FileLayout::Sphere;
-  const Layout needed =
-      cube_layout ? Layout::Cube : (layout == FileLayout::LatLong ? Layout::LatLong : Layout::Sphere);
+  const Layout needed = map_kind_of(layout);
   if (map.layout() != needed) {
     throw InvalidArgument(concat("cannot save a ", layout_name(map.layout()), " map as layout '",
                                  file_layout_name(layout), "': convert it to ", layout_name(needed),
@@ -237,7 +300,10 @@ void save_environment(const EnvironmentMap& map, const std::string& path, const 
       write_image(path, static_cast<const LatLongMap&>(map).image());
       return;
     case FileLayout::Sphere:
-      write_image(path, static_cast<const SphereMap&>(map).image());
+    case FileLayout::Angular:
+    case FileLayout::Fisheye:
+    case FileLayout::DualFisheye:
+      write_image(path, static_cast<const FlatMap&>(map).image());
       return;
     case FileLayout::Faces: {
       if (!has_face_pattern(path)) {
@@ -245,6 +311,7 @@ void save_environment(const EnvironmentMap& map, const std::string& path, const 
             concat(path, ": layout 'faces' needs a path with a '{face}' pattern, e.g. sky_{face}.exr"));
       }
       const auto& cube = static_cast<const CubeMap&>(map);
+      const bool mirror = mirror_of(mirror_in, convention);
       for (int f = 0; f < 6; ++f) {
         const Image face = cube.face_image(f);
         write_image(with_face(path, f), mirror ? mirrored(face) : face);
@@ -252,7 +319,7 @@ void save_environment(const EnvironmentMap& map, const std::string& path, const 
       return;
     }
     default:
-      write_image(path, cube_to_image(static_cast<const CubeMap&>(map), layout, mirror));
+      write_image(path, cube_to_image(static_cast<const CubeMap&>(map), layout, mirror_in, convention));
   }
 }
 

@@ -13,7 +13,7 @@
 #include "envmap/environment/cube_map.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/map_io.h"
-#include "envmap/environment/sphere_map.h"
+#include "envmap/environment/flat_map.h"
 #include "envmap/image/image_io.h"
 #include "envmap/probe/capture.h"
 
@@ -65,9 +65,12 @@ void hash_environment(Fnv1a& h, const EnvironmentMap& map) {
   } else if (auto* sphere = dynamic_cast<const SphereMap*>(&map)) {
     h.image(sphere->image());
     h.value(sphere->eye_from_world());
+  } else if (auto* flat = dynamic_cast<const FlatMap*>(&map)) {
+    h.image(flat->image());
+    h.value(flat->projection().fov);
   } else {
     // A map kind this hash does not know could change without the hash noticing.
-    throw InvalidArgument("probe cache: cannot hash an environment map that is not lat-long, cube or sphere");
+    throw InvalidArgument("probe cache: cannot hash an environment map that is not lat-long, cube or a flat projection");
   }
 }
 

@@ -31,7 +31,7 @@ Names file_layouts() {
   return names;
 }
 const Names kFileLayouts = file_layouts();
-const Names kBuiltinLayouts = kLayoutNames.names();
+const Names kBuiltinLayouts{"latlong", "cube", "sphere"};
 const Names kTextureLayouts{"latlong", "sphere"};
 const Names kBuiltins = kBuiltinEnvironmentNames.names();
 
@@ -60,6 +60,10 @@ ImageSource write_side_environment(const EnvironmentMap& map, const std::string&
   if (map.layout() == Layout::Sphere) {
     const int size = int(std::lround(4.0f / map.texel_angle()));  // texel_angle() = 4 / S
     save_environment(*to_latlong(map, 2 * std::max(1, size)), path, "latlong");
+  } else if (map.layout() != Layout::Cube && map.layout() != Layout::LatLong) {
+    // Angular and fisheye maps: a lat-long map of about their texel angle.
+    const int half = int(std::lround(kPi / map.texel_angle()));
+    save_environment(*to_latlong(map, 2 * std::max(1, half)), path, "latlong");
   } else {
     save_environment(map, path, source.layout);
   }
