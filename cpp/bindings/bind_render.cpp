@@ -208,17 +208,21 @@ void bind_scene(py::module_& m) {
           "add_mesh",
           [role](Scene& s, const py::array& vertices, const py::array& indices, const Material& material,
                  const py::object& normals, const py::object& uvs, const std::string& r,
-                 const py::object& t) {
+                 const py::object& t, float crease_angle) {
             return s.add_mesh(mesh_from_arrays(vertices, indices, normals, uvs), material, role(r),
-                              transform(t));
+                              transform(t), crease_angle);
           },
           py::arg("vertices"), py::arg("indices"), py::arg("material"), py::arg("normals") = py::none(),
-          py::arg("uvs") = py::none(), py::arg("role") = "object", py::arg("transform") = py::none())
+          py::arg("uvs") = py::none(), py::arg("role") = "object", py::arg("transform") = py::none(),
+          py::arg("crease_angle") = kDefaultCreaseAngle)
       .def(
           "add_mesh_file",
           [role](Scene& s, const std::string& path, const Material& material, const std::string& r,
-                 const py::object& t) { return s.add_mesh_file(path, material, role(r), transform(t)); },
-          py::arg("path"), py::arg("material"), py::arg("role") = "object", py::arg("transform") = py::none())
+                 const py::object& t, float crease_angle) {
+            return s.add_mesh_file(path, material, role(r), transform(t), crease_angle);
+          },
+          py::arg("path"), py::arg("material"), py::arg("role") = "object", py::arg("transform") = py::none(),
+          py::arg("crease_angle") = kDefaultCreaseAngle)
       .def(
           "add_torus",
           [role](Scene& s, double major, double minor, const Material& material, const std::string& r,

@@ -432,6 +432,7 @@ class Scene:
         uvs: typing.Any = None,
         role: str = "object",
         transform: typing.Any = None,
+        crease_angle: typing.SupportsFloat | typing.SupportsIndex = 60.0,
     ) -> int: ...
     def add_mesh_file(
         self,
@@ -439,6 +440,7 @@ class Scene:
         material: Mirror | Glass | Phong | Diffuse | Emissive,
         role: str = "object",
         transform: typing.Any = None,
+        crease_angle: typing.SupportsFloat | typing.SupportsIndex = 60.0,
     ) -> int: ...
     def add_plane(
         self,

@@ -153,14 +153,16 @@ class Scene:
         *,
         uvs: ArrayLike | None = None,
         role: str = "object",
+        crease_angle: float = 60.0,
     ) -> int:
         """Adds a triangle mesh; returns its id.
 
         Args:
             vertices: ``(N, 3)`` object-space positions.
             indices: ``(M, 3)`` integer vertex indices, counter-clockwise seen from outside.
-            normals: ``(N, 3)`` per-vertex normals for smooth shading; computed (area-weighted)
-                when ``None``.
+            normals: ``(N, 3)`` per-vertex normals for smooth shading; when ``None``, computed
+                with a crease angle: area-weighted across bends gentler than ``crease_angle``
+                degrees, split at sharper ones (0: flat facets, 180: smooth everywhere).
             uvs: ``(N, 2)`` per-vertex texture coordinates (for ``Phong(mapping="uv")``).
         """
         return self._scene.add_mesh(
@@ -171,6 +173,7 @@ class Scene:
             None if uvs is None else np.asarray(uvs, dtype=np.float32),
             role,
             transform,
+            float(crease_angle),
         )
 
     def add_mesh_file(
@@ -180,9 +183,16 @@ class Scene:
         *,
         role: str = "object",
         transform: ArrayLike | None = None,
+        crease_angle: float = 60.0,
     ) -> int:
-        """Adds the triangles of a mesh file (OBJ, PLY, STL, glTF, ...); returns its id."""
-        return self._scene.add_mesh_file(os.fspath(path), _material(material), role, transform)
+        """Adds the triangles of a mesh file (OBJ, PLY, STL, glTF, ...); returns its id.
+
+        The file's normals are kept; a file without them gets crease-angle normals
+        (``crease_angle`` degrees, as :meth:`add_mesh`).
+        """
+        return self._scene.add_mesh_file(
+            os.fspath(path), _material(material), role, transform, float(crease_angle)
+        )
 
     def add_torus(
         self,

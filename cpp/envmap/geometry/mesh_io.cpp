@@ -48,7 +48,7 @@ Mesh convert(const aiMesh& in) {
 
 }  // namespace
 
-Mesh load_mesh(const std::string& path) {
+Mesh load_mesh(const std::string& path, bool* had_normals) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw FileNotFound(concat("mesh file not found: '", path, "'"));
@@ -62,7 +62,7 @@ Mesh load_mesh(const std::string& path) {
     throw IoError(concat("cannot read mesh file '", path, "': ", importer.GetErrorString()));
   }
   Mesh mesh;
-  bool all_have_uvs = true;
+  bool all_have_uvs = true, all_have_normals = true;
   std::vector<Mesh> parts;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh& in = *scene->mMeshes[m];
@@ -70,6 +70,7 @@ Mesh load_mesh(const std::string& path) {
     Mesh part = convert(in);
     if (part.triangles.empty()) continue;
     all_have_uvs = all_have_uvs && !part.uvs.empty();
+    all_have_normals = all_have_normals && in.HasNormals();
     parts.push_back(std::move(part));
   }
   for (const Mesh& part : parts) {
@@ -81,6 +82,7 @@ Mesh load_mesh(const std::string& path) {
   }
   if (mesh.triangles.empty()) throw InvalidArgument(concat("mesh file '", path, "' contains no triangles"));
   validate(mesh, path.c_str());
+  if (had_normals) *had_normals = all_have_normals;
   return mesh;
 }
 

@@ -76,8 +76,18 @@ struct SourceMesh {
     return transformed(make_uv_sphere(s.radius, kFixedFunctionSphereSlices, kFixedFunctionSphereStacks),
                        translate(s.center));
   }
-  Mesh operator()(const MeshSource& s) const { return s.mesh; }
-  Mesh operator()(const MeshFileSource& s) const { return load_mesh(s.path); }
+  Mesh operator()(const MeshSource& s) const {
+    if (!s.mesh.normals.empty()) return s.mesh;
+    validate(s.mesh, "mesh");  // before with_crease_normals reads its indices
+    return with_crease_normals(s.mesh, s.crease_angle);
+  }
+  Mesh operator()(const MeshFileSource& s) const {
+    bool had_normals = false;
+    Mesh mesh = load_mesh(s.path, &had_normals);
+    if (had_normals) return mesh;
+    mesh.normals.clear();  // load_mesh's smooth ones
+    return with_crease_normals(mesh, s.crease_angle);
+  }
   Mesh operator()(const TorusSource& s) const {
     check_positive(s.minor_radius, "torus minor_radius");
     check_positive(s.major_radius, "torus major_radius");
@@ -177,11 +187,13 @@ std::uint32_t Scene::add_sphere(const Vec3& center, float radius, Material mater
                                 const Mat4& m) {
   return add(SphereSource{center, radius}, std::move(material), role, m);
 }
-std::uint32_t Scene::add_mesh(Mesh object_space, Material material, Role role, const Mat4& m) {
-  return add(MeshSource{std::move(object_space)}, std::move(material), role, m);
+std::uint32_t Scene::add_mesh(Mesh object_space, Material material, Role role, const Mat4& m,
+                              float crease_angle) {
+  return add(MeshSource{std::move(object_space), crease_angle}, std::move(material), role, m);
 }
-std::uint32_t Scene::add_mesh_file(const std::string& path, Material material, Role role, const Mat4& m) {
-  return add(MeshFileSource{path}, std::move(material), role, m);
+std::uint32_t Scene::add_mesh_file(const std::string& path, Material material, Role role, const Mat4& m,
+                                   float crease_angle) {
+  return add(MeshFileSource{path, crease_angle}, std::move(material), role, m);
 }
 std::uint32_t Scene::add_torus(float major_radius, float minor_radius, Material material, Role role,
                                const Mat4& m) {

@@ -32,12 +32,16 @@ struct SphereSource {
   float radius = 1.0f;
 };
 /// A mesh given inline (object space).
+/// Without normals, it gets with_crease_normals(mesh, crease_angle) (degrees; 0 = flat).
 struct MeshSource {
   Mesh mesh;
+  float crease_angle = kDefaultCreaseAngle;
 };
 /// A mesh file read by geometry/mesh_io.h (OBJ, PLY, STL, glTF); `path` as given by the caller.
+/// A file without normals gets crease-angle normals, as MeshSource.
 struct MeshFileSource {
   std::string path;
+  float crease_angle = kDefaultCreaseAngle;
 };
 /// A torus around the y axis centred at the origin, as geometry/shapes.h's make_torus.
 struct TorusSource {
@@ -119,11 +123,14 @@ class Scene {
   std::uint32_t add_sphere(const Vec3& center, float radius, Material material, Role role = Role::Object,
                            const Mat4& world_from_object = Mat4(1.0f));
   /// The mesh is validated; vertex normals are computed (area-weighted) when it has none.
+  /// A mesh without normals gets crease-angle normals (`crease_angle` degrees: 0 flat facets,
+  /// 180 smooth); InvalidArgument for a negative or non-finite angle.
   std::uint32_t add_mesh(Mesh object_space, Material material, Role role = Role::Object,
-                         const Mat4& world_from_object = Mat4(1.0f));
+                         const Mat4& world_from_object = Mat4(1.0f), float crease_angle = kDefaultCreaseAngle);
   /// Throws FileNotFound / IoError (from mesh_io) for a missing or unreadable file.
   std::uint32_t add_mesh_file(const std::string& path, Material material, Role role = Role::Object,
-                              const Mat4& world_from_object = Mat4(1.0f));
+                              const Mat4& world_from_object = Mat4(1.0f),
+                              float crease_angle = kDefaultCreaseAngle);
   std::uint32_t add_torus(float major_radius, float minor_radius, Material material, Role role = Role::Object,
                           const Mat4& world_from_object = Mat4(1.0f));
   std::uint32_t add_box(const Vec3& min, const Vec3& max, Material material, Role role = Role::Object,

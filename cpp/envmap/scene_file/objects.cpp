@@ -107,6 +107,12 @@ void write_inline_mesh(const Mesh& mesh, OutJson& j) {
   }
 }
 
+// "crease_angle" of a mesh or mesh_file: degrees in [0, 180] (default 60) for meshes without normals.
+float crease_angle(const Node& node) {
+  return node.has("crease_angle") ? float(node["crease_angle"].number(0.0, 180.0, false, "degrees in [0, 180]"))
+                                  : kDefaultCreaseAngle;
+}
+
 }  // namespace
 
 void parse_object(const Node& node, Scene& scene) {
@@ -120,8 +126,8 @@ void parse_object(const Node& node, Scene& scene) {
     required.insert(required.end(), own_required.begin(), own_required.end());
   };
   if (type == "sphere") add({"center", "radius"}, {"radius"});
-  if (type == "mesh") add({"vertices", "indices", "normals", "uvs"}, {"vertices", "indices"});
-  if (type == "mesh_file") add({"path"}, {"path"});
+  if (type == "mesh") add({"vertices", "indices", "normals", "uvs", "crease_angle"}, {"vertices", "indices"});
+  if (type == "mesh_file") add({"path", "crease_angle"}, {"path"});
   if (type == "torus") add({"major_radius", "minor_radius"}, {"major_radius", "minor_radius"});
   if (type == "box") add({"min", "max"}, {"min", "max"});
   if (type == "plane") add({"size", "divisions"}, {"size"});
@@ -135,9 +141,9 @@ void parse_object(const Node& node, Scene& scene) {
   if (type == "sphere") {
     source = SphereSource{node.has("center") ? node["center"].vec3() : Vec3(0.0f), node["radius"].positive()};
   } else if (type == "mesh") {
-    source = MeshSource{parse_inline_mesh(node)};
+    source = MeshSource{parse_inline_mesh(node), crease_angle(node)};
   } else if (type == "mesh_file") {
-    source = MeshFileSource{node["path"].existing_file()};
+    source = MeshFileSource{node["path"].existing_file(), crease_angle(node)};
   } else if (type == "torus") {
     source = TorusSource{node["major_radius"].positive(), node["minor_radius"].positive()};
   } else if (type == "box") {
@@ -161,13 +167,14 @@ OutJson object_json(const SceneObject& object, const WriteContext& context) {
       [&](const auto& s) {
         using S = std::decay_t<decltype(s)>;
         if constexpr (std::is_same_v<S, SphereSource>) j["center"] = out(s.center), j["radius"] = s.radius;
-        if constexpr (std::is_same_v<S, MeshFileSource>) j["path"] = context.relative(s.path);
+        if constexpr (std::is_same_v<S, MeshFileSource>)
+          j["path"] = context.relative(s.path), j["crease_angle"] = s.crease_angle;
         if constexpr (std::is_same_v<S, TorusSource>)
           j["major_radius"] = s.major_radius, j["minor_radius"] = s.minor_radius;
         if constexpr (std::is_same_v<S, BoxSource>) j["min"] = out(s.min), j["max"] = out(s.max);
         if constexpr (std::is_same_v<S, PlaneSource>) j["size"] = out(s.size), j["divisions"] = s.divisions;
         if constexpr (std::is_same_v<S, TeapotSource>) j["level"] = s.level;
-        if constexpr (std::is_same_v<S, MeshSource>) write_inline_mesh(s.mesh, j);
+        if constexpr (std::is_same_v<S, MeshSource>) write_inline_mesh(s.mesh, j), j["crease_angle"] = s.crease_angle;
       },
       object.source);
   j["material"] = material_json(object.material, object.id, context);
