@@ -5,12 +5,13 @@ files are decoded with the exact sRGB curve on read (unless the file declares a 
 gamma colour space); PNG, JPEG and BMP are written as 8-bit sRGB (rounded, clamped to
 [0, 1]). EXR (float32), HDR (RGBE) and TIFF (float32) hold linear values unclamped.
 Writes go to a temporary file renamed over the destination when complete, so a failed
-write never leaves a partial file. The format follows the extension:
-``.exr .hdr .png .jpg .jpeg .tif .tiff .bmp``.
+write never leaves a partial file. The written format follows the extension:
+``.exr .hdr .png .jpg .jpeg .tif .tiff .bmp``; reading goes by content, so any file
+OpenImageIO opens reads whatever its name (``maketx``'s ``.tx``, a renamed TIFF).
 
 Errors: :class:`envmap.EnvmapFileNotFoundError` for a missing file,
 :class:`envmap.EnvmapIOError` for an unreadable, corrupt or unwritable one (naming the file
-and OpenImageIO's reason), :class:`envmap.InvalidInputError` for an unsupported extension,
+and OpenImageIO's reason), :class:`envmap.InvalidInputError` for an unsupported extension to write,
 array or channel count.
 """
 

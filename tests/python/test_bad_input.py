@@ -211,8 +211,8 @@ for _ext in FORMATS:
 
 CASES += [
     # -- other image-file problems --
-    Case("imread-unsupported-extension", lambda f: envmap.imread(f / "ok.gif"),
-         InvalidInputError, r"ok\.gif: unsupported image file extension '\.gif'"),
+    Case("imwrite-unsupported-extension", lambda f: envmap.imwrite(f / "new.gif", _image()),
+         InvalidInputError, r"new\.gif: unsupported image file extension '\.gif'"),
     Case("imread-nul-in-path", lambda f: envmap.imread(f"{f}/ok.exr\0.exr"),
          InvalidInputError, r"ok\.exr\\0\.\.\.': a file path cannot contain a NUL character"),
     Case("imwrite-nul-in-path", lambda f: envmap.imwrite(f"{f}/new\0.exr", _image()),

@@ -230,7 +230,7 @@ def test_errors_map_to_envmap_types(tmp_path: Path) -> None:
     with pytest.raises(envmap.EnvmapIOError, match=re.escape("cut.png")):
         envmap.imread(tmp_path / "cut.png")
     with pytest.raises(envmap.InvalidInputError, match=r"supported: \.exr"):
-        envmap.imread(tmp_path / "a.gif")
+        envmap.imwrite(tmp_path / "a.gif", smooth())  # reading goes by content
     with pytest.raises(envmap.EnvmapIOError, match="does not exist"):
         envmap.imwrite(tmp_path / "no" / "a.exr", smooth())
     assert isinstance(envmap.EnvmapFileNotFoundError("x"), FileNotFoundError)

@@ -51,11 +51,16 @@ std::string lower(std::string s) {
 
 std::string extension_of(const std::string& path) { return lower(fs::path(path).extension().string()); }
 
-Format format_of(const std::string& path) {
+void check_no_nul(const std::string& path) {
   // The C string OpenImageIO gets would end at the NUL: it would read or write another file.
   if (const std::size_t nul = path.find('\0'); nul != std::string::npos) {
     throw InvalidArgument(concat("'", path.substr(0, nul), "\\0...': a file path cannot contain a NUL character"));
   }
+}
+
+// Writing chooses the format by extension.
+Format format_of(const std::string& path) {
+  check_no_nul(path);
   const std::string ext = extension_of(path);
   if (!kExtensions.contains(ext)) {
     throw InvalidArgument(concat(path, ": unsupported image file extension '", ext, "'; supported: ",
@@ -193,7 +198,8 @@ void read_integer(OIIO::ImageInput& in, OIIO::TypeDesc type, const Decoding& d, 
 Image read_image(const std::string& path) { return read_image_with_names(path).image; }
 
 NamedImage read_image_with_names(const std::string& path) {
-  format_of(path);  // reject unsupported extensions before touching the file
+  // Reading goes by content: any file OpenImageIO opens (maketx's .tx, a TIFF by any name).
+  check_no_nul(path);
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) throw FileNotFound(concat(path, ": no such file"));

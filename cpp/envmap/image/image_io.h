@@ -35,7 +35,8 @@
 
 namespace envmap {
 
-/// Reads an image file. Throws InvalidArgument for an unsupported extension, FileNotFound if the
+/// Reads an image file, by its content: any file OpenImageIO opens, whatever its extension
+/// (maketx's .tx among them; writing alone chooses by extension). Throws FileNotFound if the
 /// file does not exist, IoError (naming the file and OpenImageIO's reason) if it cannot be
 /// decoded (empty, truncated, corrupt, or more than 2^31 values).
 Image read_image(const std::string& path);

@@ -348,7 +348,7 @@ TEST_F(ImageIoTest, UnsupportedExtensionListsTheSupportedOnes) {
     const std::string msg = message_of([&] { write_image(path(name), image); });
     EXPECT_NE(msg.find(".exr, .hdr, .png, .jpg, .jpeg, .tif, .tiff, .bmp"), std::string::npos) << msg;
     EXPECT_THROW(write_image(path(name), image), InvalidArgument);
-    EXPECT_THROW(read_image(path(name)), InvalidArgument);
+    EXPECT_THROW(read_image(path(name)), FileNotFound);  // reading goes by content, not by extension
   }
   EXPECT_THROW(is_linear_format("a.gif"), InvalidArgument);
   EXPECT_TRUE(listing().empty());
