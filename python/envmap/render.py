@@ -17,7 +17,8 @@ The output is bit-identical for every ``threads``.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -79,20 +80,34 @@ class RenderResult:
         height, width = self.image.shape[:2]
         return f"RenderResult(image={width}x{height}x{self.image.shape[2]}, aovs={list(self.aovs)})"
 
+    def save(
+        self, path: str | os.PathLike[str], *, exposure: float | str = 0.0, tonemap: str = "clip"
+    ) -> list[str]:
+        """Writes the render as ``envmap render -o path`` does: the image at ``path`` (8-bit
+        formats tone-mapped by ``exposure`` and ``tonemap``, as :func:`envmap.imwrite`; EXR
+        linear), and the AOVs, if any, beside it in ``<path without extension>.aovs.exr`` in
+        their order (:func:`envmap.read_aovs` reads both back). Returns the paths written."""
+        written = _core.write_render(
+            os.fspath(path), self.image, self.aovs, exposure=exposure, tonemap=tonemap
+        )
+        return [str(p) for p in written]
+
 
 def render(
     scene: Scene,
     camera: _core.Camera,
-    options: RenderOptions | None = None,
+    options: RenderOptions | Mapping[str, Any] | None = None,
     *,
     progress: Callable[[float], object] | None = None,
     **kwargs: Any,
 ) -> RenderResult:
     """Renders ``scene`` through ``camera``.
 
-    The options are ``options`` (a :class:`RenderOptions`; None: the defaults) with the
-    keyword arguments, its fields, set over them: ``render(scene, camera, mode="raytrace")``,
-    ``render(scene, camera, RenderOptions(spp=4), threads=1)``.
+    The options are ``options`` (a :class:`RenderOptions`, or a mapping of its fields such as
+    the options :func:`envmap.load_scene` returns; None: the defaults) with the keyword
+    arguments, its fields, set over them: ``render(scene, camera, mode="raytrace")``,
+    ``render(scene, camera, RenderOptions(spp=4), threads=1)``, ``render(scene, camera,
+    options, aovs=["depth"])`` with a scene file's options.
 
     Args:
         mode: ``"envmap"`` (default), ``"fixed-function"`` or ``"raytrace"``.
@@ -130,5 +145,8 @@ def render(
         raise InvalidInputError(f"camera: expected an envmap.Camera, got {type(camera).__name__}")
     if progress is not None and not callable(progress):
         raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
+    if isinstance(options, Mapping):  # a scene file's options: the same fields as keywords
+        kwargs = {**options, **kwargs}
+        options = None
     image, arrays = _core.render(scene._scene, camera, options, progress, **kwargs)
     return RenderResult(image=image, aovs=dict(arrays))

@@ -236,3 +236,18 @@ def test_capture_and_convert_tone_flags(scene_file: Path, tmp_path: Path) -> Non
     assert "l.exr is a linear format" in out.stderr
     latlong = envmap.imread(folder / "l.exr")
     png_matches(folder / "l.png", latlong, envmap.auto_exposure(latlong), "reinhard")
+
+
+def test_a_render_result_saves_as_the_cli_writes(tmp_path: Path) -> None:
+    scene, camera, options = envmap.load_scene(
+        Path(__file__).resolve().parents[2] / "examples" / "glass_sphere.json"
+    )
+    camera = envmap.Camera.look_at(camera.eye, camera.target, camera.up, camera.fov_y, 16, 12)
+    result = envmap.render(scene, camera, options, aovs=["object_id", "depth"])
+    written = result.save(tmp_path / "out.exr")
+    assert written == [str(tmp_path / "out.exr"), str(tmp_path / "out.aovs.exr")]
+    back = envmap.read_aovs(tmp_path / "out.exr")
+    assert list(back) == ["image", *result.aovs]  # the result's AOVs, in its order
+    assert np.array_equal(back["image"], result.image)
+    assert np.array_equal(back["object_id"], result.aovs["object_id"].astype(np.int32))
+    assert np.array_equal(back["depth"], result.aovs["depth"])

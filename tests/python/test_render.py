@@ -318,7 +318,12 @@ def test_options_class_and_keywords_agree(env: envmap.LatLongMap) -> None:
     with pytest.raises(
         envmap.InvalidInputError, match=r"options: expected an envmap\.RenderOptions"
     ):
-        envmap.render(scene, _camera(), {"mode": "envmap"})  # type: ignore[arg-type]
+        envmap.render(scene, _camera(), ["envmap"])  # type: ignore[arg-type]
+    # A mapping of the fields (a scene file's options) is taken as those keywords.
+    as_mapping = envmap.render(scene, _camera(), {"mode": "raytrace", "spp": 2}, aovs=["depth"])
+    as_keywords = envmap.render(scene, _camera(), mode="raytrace", spp=2, aovs=["depth"])
+    assert np.array_equal(as_mapping.image, as_keywords.image)
+    assert np.array_equal(as_mapping["depth"], as_keywords["depth"])
     with pytest.raises(TypeError, match="unexpected keyword argument 'samples'"):
         envmap.render(scene, _camera(), samples=4)
     assert "raytrace" in repr(options) and "depth" in repr(options)

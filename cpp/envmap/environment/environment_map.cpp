@@ -6,7 +6,7 @@
 
 #include "envmap/core/error.h"
 #include "envmap/environment/lat_long_map.h"
-#include "envmap/environment/sphere_map.h"
+#include "envmap/environment/flat_map.h"
 
 namespace envmap {
 

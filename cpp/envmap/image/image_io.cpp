@@ -55,11 +55,16 @@ std::string lower(std::string s) {
 
 std::string extension_of(const std::string& path) { return lower(fs::path(path).extension().string()); }
 
-Format format_of(const std::string& path) {
+void check_no_nul(const std::string& path) {
   // The C string OpenImageIO gets would end at the NUL: it would read or write another file.
   if (const std::size_t nul = path.find('\0'); nul != std::string::npos) {
     throw InvalidArgument(concat("'", path.substr(0, nul), "\\0...': a file path cannot contain a NUL character"));
   }
+}
+
+// Writing chooses the format by extension.
+Format format_of(const std::string& path) {
+  check_no_nul(path);
   const std::string ext = extension_of(path);
   if (!kExtensions.contains(ext)) {
     throw InvalidArgument(concat(path, ": unsupported image file extension '", ext, "'; supported: ",
@@ -197,7 +202,8 @@ void read_integer(OIIO::ImageInput& in, OIIO::TypeDesc type, const Decoding& d, 
 Image read_image(const std::string& path) { return read_image_with_names(path).image; }
 
 NamedImage read_image_with_names(const std::string& path) {
-  format_of(path);  // reject unsupported extensions before touching the file
+  // Reading goes by content: any file OpenImageIO opens (maketx's .tx, a TIFF by any name).
+  check_no_nul(path);
   std::error_code ec;
   const fs::file_status status = fs::status(path, ec);
   if (!fs::exists(status)) throw FileNotFound(concat(path, ": no such file"));
@@ -230,7 +236,7 @@ NamedImage read_image_with_names(const std::string& path) {
     read_integer<std::uint8_t>(*in, OIIO::TypeDesc::UINT8, decoding, path, image);
   } else if (base == OIIO::TypeDesc::UINT16) {
     read_integer<std::uint16_t>(*in, OIIO::TypeDesc::UINT16, decoding, path, image);
-  } else if (format_of(path) == Format::Exr) {
+  } else if (std::string(in->format_name()) == "openexr") {  // by content, not by the name
     // Float channels as stored; 32-bit integer (UINT) channels as the int32 their bits hold.
     // All channels in one read (one decode); the integer ones are then read again on their own.
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.data())) {

@@ -16,7 +16,7 @@
 #include "envmap/environment/cube_map.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
-#include "envmap/environment/sphere_map.h"
+#include "envmap/environment/flat_map.h"
 
 namespace envmap {
 namespace {
