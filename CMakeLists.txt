@@ -71,5 +71,7 @@ if(ENVMAP_BUILD_TESTS)
   target_link_libraries(envmap_tests PRIVATE envmap_core envmap_warnings GTest::gtest_main
     envmap::embree OpenImageIO::OpenImageIO TBB::tbb nlohmann_json::nlohmann_json)
   target_compile_definitions(envmap_tests PRIVATE ENVMAP_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+  # Test-only references (closed forms written once): #include "reference/<name>.h".
+  target_include_directories(envmap_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/cpp)
   gtest_discover_tests(envmap_tests DISCOVERY_TIMEOUT 60)
 endif()

@@ -22,6 +22,7 @@
 #include "envmap/core/memory_budget.h"
 #include "envmap/core/name_table.h"
 #include "envmap/image/srgb.h"
+#include "envmap/image/srgb_codes.h"
 
 namespace envmap {
 namespace {
@@ -82,45 +83,6 @@ std::string one_line(std::string message) {
   return message.empty() ? std::string("unknown OpenImageIO error") : message;
 }
 
-// ---- sRGB quantisation ----
-
-// 8-bit code -> linear, exact curve evaluated once in double.
-const std::array<float, 256>& decode_table_8() {
-  static const std::array<float, 256> table = [] {
-    std::array<float, 256> t{};
-    for (int k = 0; k < 256; ++k) t[std::size_t(k)] = float(srgb_to_linear(k / 255.0));
-    return t;
-  }();
-  return table;
-}
-
-const std::vector<float>& decode_table_16() {
-  static const std::vector<float> table = [] {
-    std::vector<float> t(65536);
-    for (int k = 0; k < 65536; ++k) t[std::size_t(k)] = float(srgb_to_linear(k / 65535.0));
-    return t;
-  }();
-  return table;
-}
-
-// Code k is the nearest 8-bit sRGB value to linear v exactly when v lies between the linear
-// values of the midpoints (k - 0.5)/255 and (k + 0.5)/255, so a binary search over those 255
-// midpoints gives round(255 * encode(v)) without evaluating pow per value.
-std::uint8_t encode_srgb_8(float v) {
-  static const std::array<double, 255> midpoints = [] {
-    std::array<double, 255> m{};
-    for (int k = 0; k < 255; ++k) m[std::size_t(k)] = srgb_to_linear((k + 0.5) / 255.0);
-    return m;
-  }();
-  if (!(v > 0.0f)) return 0;  // also NaN
-  return std::uint8_t(std::upper_bound(midpoints.begin(), midpoints.end(), double(v)) - midpoints.begin());
-}
-
-std::uint8_t encode_linear_8(float v) {
-  if (!(v > 0.0f)) return 0;
-  return v >= 1.0f ? 255 : std::uint8_t(std::lround(double(v) * 255.0));
-}
-
 // ---- reading ----
 
 enum class Transfer { Linear, Srgb, Gamma };
@@ -178,9 +140,9 @@ std::vector<float> build_table(const Decoding& d) {
   const std::size_t n = std::size_t(1) << (8 * sizeof(T));
   if (d.transfer == Transfer::Srgb) {
     if constexpr (sizeof(T) == 1)
-      return {decode_table_8().begin(), decode_table_8().end()};
+      return {srgb_decode_table_8().begin(), srgb_decode_table_8().end()};
     else
-      return decode_table_16();
+      return srgb_decode_table_16();
   }
   std::vector<float> t(n);
   for (std::size_t k = 0; k < n; ++k) t[k] = float(decode_value(double(k) / double(n - 1), d));

@@ -15,6 +15,8 @@
 
 #include "envmap/core/error.h"
 
+#include "reference/optics_reference.h"
+
 namespace envmap {
 namespace {
 
@@ -37,16 +39,7 @@ void random_pair(std::mt19937_64& rng, DVec3& i, DVec3& n) {
 // The incident direction at angle theta to -n, in the x-y plane, for n = +y.
 DVec3 incident_at(double theta) { return {std::sin(theta), -std::cos(theta), 0.0}; }
 
-// Fresnel in the sine/tangent form (Hecht, Optics, eq. 4.42-4.43), from the angles themselves.
-double textbook_fresnel(double theta_i, double n1, double n2) {
-  const double s = n1 / n2 * std::sin(theta_i);
-  if (s > 1) return 1.0;
-  if (theta_i == 0) return std::pow((n1 - n2) / (n1 + n2), 2);
-  const double theta_t = std::asin(s);
-  const double rs = std::sin(theta_i - theta_t) / std::sin(theta_i + theta_t);
-  const double rp = std::tan(theta_i - theta_t) / std::tan(theta_i + theta_t);
-  return 0.5 * (rs * rs + rp * rp);
-}
+using reference::textbook_fresnel;
 
 constexpr int kSamples = 20000;
 constexpr double kPiHalf = 0.5 * kPiD;

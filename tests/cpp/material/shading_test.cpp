@@ -11,6 +11,8 @@
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
 
+#include "reference/optics_reference.h"
+
 namespace envmap {
 namespace {
 
@@ -19,16 +21,7 @@ constexpr float kTol = 2e-6f;  // float rounding of a few operations on unit vec
 // The incident direction at angle theta to -n for n = +y, in the x-y plane.
 Vec3 incident_at(double theta) { return Vec3(float(std::sin(theta)), float(-std::cos(theta)), 0.0f); }
 
-// Hecht, Optics, eq. 4.42-4.43: unpolarised reflectance from the angles themselves.
-double textbook_fresnel(double theta_i, double n1, double n2) {
-  const double s = n1 / n2 * std::sin(theta_i);
-  if (s > 1) return 1.0;
-  if (theta_i == 0) return std::pow((n1 - n2) / (n1 + n2), 2);
-  const double theta_t = std::asin(s);
-  const double rs = std::sin(theta_i - theta_t) / std::sin(theta_i + theta_t);
-  const double rp = std::tan(theta_i - theta_t) / std::tan(theta_i + theta_t);
-  return 0.5 * (rs * rs + rp * rp);
-}
+using reference::textbook_fresnel;
 
 void expect_vec_near(const Vec3& a, const Vec3& b, float tol, const char* what) {
   EXPECT_NEAR(a.x, b.x, tol) << what;
