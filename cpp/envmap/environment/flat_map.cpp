@@ -97,7 +97,7 @@ FlatMap::FlatMap(Image image, const FlatProjection& projection) : m_projection(p
   }
   if (projection.kind == Layout::Sphere) check_rotation(projection.eye_from_world, "sphere map view");
   require_finite(image, concat(what, " map"));
-  m_texels = std::make_shared<const Texels>(std::move(image));
+  m_texels = std::make_shared<const FlatTexels>(std::move(image));
 }
 
 template <int C>

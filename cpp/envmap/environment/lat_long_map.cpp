@@ -17,7 +17,7 @@ LatLongMap::LatLongMap(Image image) {
                                  image.channels()));
   }
   require_finite(image, "lat-long map");
-  m_texels = std::make_shared<const Texels>(std::move(image));
+  m_texels = std::make_shared<const FlatTexels>(std::move(image));
 }
 
 template <int C>

@@ -62,13 +62,7 @@ class LatLongMap final : public EnvironmentMap {
   template <int C>
   void sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const;
 
-  /// The image and its pyramid, shared by every transformed view of the map.
-  struct Texels {
-    explicit Texels(Image level0) : image(std::move(level0)) {}
-    Image image;
-    FlatPyramid pyramid{image};
-  };
-  std::shared_ptr<const Texels> m_texels;
+  std::shared_ptr<const FlatTexels> m_texels;  ///< shared by every transformed view
 };
 
 }  // namespace envmap

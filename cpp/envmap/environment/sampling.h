@@ -30,6 +30,7 @@
 #include <cstddef>
 #include <mutex>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "envmap/image/image.h"
@@ -225,6 +226,14 @@ class FlatPyramid {
   mutable std::atomic<bool> m_built{false};
   mutable std::vector<Image> m_mips;
   mutable std::array<FlatLevel, 32> m_view{};
+};
+
+/// A flat image and its pyramid: what the flat maps (lat-long, flat_map.h's projections) hold
+/// through a shared_ptr, so every transformed view of a map shares the texels and their mips.
+struct FlatTexels {
+  explicit FlatTexels(Image level0) : image(std::move(level0)) {}
+  Image image;
+  FlatPyramid pyramid{image};
 };
 
 /// One mip level of a cube map: six n x n faces (face-major, rows top-down, interleaved
