@@ -65,7 +65,7 @@ __all__ = [
     "spheremap_uv",
 ]
 
-#: The base class of the three map kinds. Methods shared by all:
+#: The base class of every map kind (lat-long, cube and the flat projections). Methods shared by all:
 #: ``sample(dirs, filter="bilinear", lod=None, cone_angle=None)`` ((..., 3) -> (..., C) float32),
 #: ``to_latlong(width, progress=None)``, ``to_cube(size, progress=None)``,
 #: ``to_sphere(size, view=None, progress=None)``, ``to_angular(size, progress=None)``,
