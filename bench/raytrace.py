@@ -4,15 +4,15 @@ Scenes (envmap.builtin_comparisons): ``glass_teapot`` (ior 1.5, Newell's teapot 
 normals) and ``two_mirror_spheres``, and, as a control for the glass, ``glass_sphere_true``, in
 the built-in sky (a 1024 x 512 lat-long map). Speed: 512 x 512, 1 sample per pixel, depth 8.
 
-Translation to Mitsuba (variant ``scalar_rgb``, and ``llvm_ad_rgb`` where it runs): the same
-look-at camera (``perspective``, ``fov_axis="y"``, box pixel filter), the same lat-long EXR as an
-``envmap`` emitter (Mitsuba reads lat-long maps in our orientation; it puts texel rows at
-j / (H - 1) instead of (j + 0.5) / H, a sub-texel shift), spheres as ``sphere`` shapes with a
-perfect mirror (``conductor``, material ``none``), the teapot as a PLY of the very triangles and
-vertex normals envmap renders, placed by the same matrix, with a ``dielectric`` BSDF of the same
+Translation to Mitsuba (variant ``scalar_rgb``, and ``llvm_ad_rgb`` where it runs): envmap.to_mitsuba
+(docs/mitsuba.md): the same look-at camera (``perspective``, ``fov_axis="y"``, box pixel filter),
+the lat-long map as an ``envmap`` emitter (Mitsuba reads lat-long maps in our orientation; it
+puts texel rows at j / (H - 1) instead of (j + 0.5) / H, a sub-texel shift), spheres as
+``sphere`` shapes with a perfect mirror (``conductor``, material ``none``), the teapot as the very
+world-space triangles and vertex normals envmap renders, with a ``dielectric`` BSDF of the same
 ior. Depth: envmap's max_depth counts surface interactions (8), a path then reads the map;
 Mitsuba's ``path`` integrator counts path segments, so it runs with max_depth = 9 and Russian
-roulette disabled (rr_depth above it). Mitsuba's dielectric picks reflection or refraction at
+roulette disabled. Mitsuba's dielectric picks reflection or refraction at
 random where envmap's Whitted tracer follows both: the images agree in expectation only. And
 a path cut by max_depth reads the map in envmap (energy is conserved) but ends black in Mitsuba,
 which differs visibly in the teapot's long internal-reflection chains at depth 8, hence the
@@ -39,10 +39,8 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
 import envmap
@@ -65,68 +63,12 @@ def _best(run: Callable[[], Any], repeats: int = 3) -> float:
     return min(times)
 
 
-def _write_ply(path: Path, vertices: np.ndarray, normals: np.ndarray, faces: np.ndarray) -> None:
-    """A binary little-endian PLY with per-vertex normals."""
-    header = (
-        "ply\nformat binary_little_endian 1.0\n"
-        f"element vertex {len(vertices)}\n"
-        + "".join(f"property float {c}\n" for c in ("x", "y", "z", "nx", "ny", "nz"))
-        + f"element face {len(faces)}\nproperty list uchar int vertex_indices\nend_header\n"
-    )
-    vertex = np.hstack([vertices, normals]).astype("<f4")
-    face = np.zeros(len(faces), dtype=[("n", "u1"), ("v", "<i4", (3,))])
-    face["n"], face["v"] = 3, faces
-    with open(path, "wb") as f:
-        f.write(header.encode("ascii"))
-        f.write(vertex.tobytes())
-        f.write(face.tobytes())
-
-
-def _mitsuba_scene(mi: Any, name: str, size: int, folder: Path, depth: int) -> dict[str, Any]:
-    """The Mitsuba scene dict of comparison scene `name` (see the module docstring)."""
-    description = builtin_comparisons.scene_description(name, size, size, ENV_WIDTH)
-    scene = builtin_comparisons.build(name, size, size, ENV_WIDTH)[0]
-    env_path = folder / f"{name}_env.exr"
-    envmap.imwrite(env_path, np.asarray(scene.environment.data))
-    t = mi.ScalarTransform4f
-    c = description["camera"]
-    out: dict[str, Any] = {
-        "type": "scene",
-        "integrator": {"type": "path", "max_depth": depth + 1, "rr_depth": depth + 10},
-        "sensor": {
-            "type": "perspective",
-            "fov_axis": "y",
-            "fov": c["fov_y"],
-            "to_world": t().look_at(origin=c["eye"], target=c["target"], up=c["up"]),
-            "film": {
-                "type": "hdrfilm",
-                "width": size,
-                "height": size,
-                "rfilter": {"type": "box"},
-                "pixel_format": "rgb",
-            },
-            "sampler": {"type": "independent", "sample_count": 1},
-        },
-        "environment": {"type": "envmap", "filename": str(env_path)},
-    }
-    for k, obj in enumerate(description["objects"]):
-        kind = obj["material"]["type"]
-        bsdf = (
-            {"type": "conductor", "material": "none"}
-            if kind == "mirror"
-            else {"type": "dielectric", "int_ior": obj["material"]["ior"], "ext_ior": 1.0}
-        )
-        if obj["type"] == "sphere":
-            out[f"shape{k}"] = {"type": "sphere", "center": obj["center"],
-                                "radius": obj["radius"], "bsdf": bsdf}  # fmt: skip
-        else:
-            mesh = envmap.geometry.teapot_mesh(obj["level"])
-            ply = folder / f"{name}_{k}.ply"
-            _write_ply(ply, mesh.vertices, mesh.normals, mesh.indices)
-            matrix = scene.transform(k)
-            out[f"shape{k}"] = {"type": "ply", "filename": str(ply), "bsdf": bsdf,
-                                "to_world": t(matrix.tolist()), "face_normals": False}  # fmt: skip
-    return out
+def _mitsuba_scene(name: str, size: int, depth: int) -> dict[str, Any]:
+    """The Mitsuba scene dict of comparison scene `name`: envmap.to_mitsuba, the one place that
+    translates our scenes (camera, map, shapes, materials, depth; docs/mitsuba.md)."""
+    scene, camera, options, _ = builtin_comparisons.build(name, size, size, ENV_WIDTH)
+    options = {**options, "mode": "raytrace", "filter": "bilinear", "spp": 1, "max_depth": depth}
+    return envmap.to_mitsuba(scene, camera, options)
 
 
 class _Geometry:
@@ -266,9 +208,9 @@ def _ours(name: str, size: int, spp: int, depth: int) -> tuple[Callable[[], np.n
     return run, size * size * spp
 
 
-def _agreement(mi: Any, name: str, folder: Path) -> tuple[bool, str]:
+def _agreement(mi: Any, name: str) -> tuple[bool, str]:
     ours = _ours(name, CHECK_SIZE, 256, CHECK_DEPTH)[0]().astype(np.float64)
-    scene = mi.load_dict(_mitsuba_scene(mi, name, CHECK_SIZE, folder, CHECK_DEPTH))
+    scene = mi.load_dict(_mitsuba_scene(name, CHECK_SIZE, CHECK_DEPTH))
     spp = 256
     while True:
         a, b = _mitsuba_render(mi, scene, spp, seed=1), _mitsuba_render(mi, scene, spp, seed=2)
@@ -314,45 +256,39 @@ def main() -> None:
     print(f"machine: {describe()}")
     print(f"envmap {envmap.__version__}, Mitsuba {mi.__version__}; "
           f"{SPEED_SIZE}x{SPEED_SIZE}, 1 spp, depth {DEPTH}")  # fmt: skip
-    with tempfile.TemporaryDirectory() as tmp:
-        folder = Path(tmp)
-        for name in SCENES:
-            print(f"\n{name}")
-            run, paths = _ours(name, SPEED_SIZE, 1, DEPTH)
-            ours = _best(run)
-            eye, dirs = _pixel_rays(name, SPEED_SIZE)
-            our_rays, their_rays = (_count_rays(name, dirs, eye, w) for w in (True, False))
-            print(f"  rays per pixel (counted in numpy/embreex): envmap {our_rays / paths:.2f}, "
-                  f"Mitsuba {their_rays / paths:.2f}")  # fmt: skip
-            print(f"  envmap raytrace      {ours * 1e3:8.1f} ms  {paths / ours / 1e6:6.2f} M paths/s"
-                  f"  {our_rays / ours / 1e6:6.2f} M rays/s")  # fmt: skip
-            fastest = None
-            for variant in variants:
-                try:
-                    mi.set_variant(variant)
-                    scene = mi.load_dict(_mitsuba_scene(mi, name, SPEED_SIZE, folder, DEPTH))
-                    theirs = _best(lambda scene=scene: _mitsuba_render(mi, scene, 1))
-                except Exception as exc:  # a variant that cannot run here
-                    print(f"  mitsuba {variant:<12} unavailable: {exc}")
-                    continue
-                fastest = theirs if fastest is None else min(fastest, theirs)
-                rate = (our_rays / ours) / (their_rays / theirs)
-                print(f"  mitsuba {variant:<12} {theirs * 1e3:8.1f} ms  {paths / theirs / 1e6:6.2f} "
-                      f"M paths/s  {their_rays / theirs / 1e6:6.2f} M rays/s   envmap: "
-                      f"{theirs / ours:.2f}x the paths/s, {rate:.2f}x the rays/s")  # fmt: skip
-            if fastest is None:
+    for name in SCENES:
+        print(f"\n{name}")
+        run, paths = _ours(name, SPEED_SIZE, 1, DEPTH)
+        ours = _best(run)
+        eye, dirs = _pixel_rays(name, SPEED_SIZE)
+        our_rays, their_rays = (_count_rays(name, dirs, eye, w) for w in (True, False))
+        print(f"  rays per pixel (counted in numpy/embreex): envmap {our_rays / paths:.2f}, "
+              f"Mitsuba {their_rays / paths:.2f}")  # fmt: skip
+        print(f"  envmap raytrace      {ours * 1e3:8.1f} ms  {paths / ours / 1e6:6.2f} M paths/s"
+              f"  {our_rays / ours / 1e6:6.2f} M rays/s")  # fmt: skip
+        fastest = None
+        for variant in variants:
+            try:
+                mi.set_variant(variant)
+                scene = mi.load_dict(_mitsuba_scene(name, SPEED_SIZE, DEPTH))
+                theirs = _best(lambda scene=scene: _mitsuba_render(mi, scene, 1))
+            except Exception as exc:  # a variant that cannot run here
+                print(f"  mitsuba {variant:<12} unavailable: {exc}")
                 continue
-            mi.set_variant(variants[-1])  # the agreement check needs many samples: the fastest
-            agree, line = _agreement(mi, name, folder)
-            print(line)
-            if agree:
-                print(
-                    f"  envmap vs Mitsuba's fastest CPU variant: {fastest / ours:.2f}x the paths/s"
-                )
-            else:
-                print(
-                    "  the images do not agree within Mitsuba's noise: the speed comparison is void"
-                )
+            fastest = theirs if fastest is None else min(fastest, theirs)
+            rate = (our_rays / ours) / (their_rays / theirs)
+            print(f"  mitsuba {variant:<12} {theirs * 1e3:8.1f} ms  {paths / theirs / 1e6:6.2f} "
+                  f"M paths/s  {their_rays / theirs / 1e6:6.2f} M rays/s   envmap: "
+                  f"{theirs / ours:.2f}x the paths/s, {rate:.2f}x the rays/s")  # fmt: skip
+        if fastest is None:
+            continue
+        mi.set_variant(variants[-1])  # the agreement check needs many samples: the fastest
+        agree, line = _agreement(mi, name)
+        print(line)
+        if agree:
+            print(f"  envmap vs Mitsuba's fastest CPU variant: {fastest / ours:.2f}x the paths/s")
+        else:
+            print("  the images do not agree within Mitsuba's noise: the speed comparison is void")
 
 
 if __name__ == "__main__":

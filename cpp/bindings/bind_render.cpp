@@ -268,6 +268,19 @@ void bind_scene(py::module_& m) {
           "transform",
           [](const Scene& s, std::uint32_t id) { return array_from_matrix(s.object(id).world_from_object); },
           py::arg("id"))
+      .def(
+          "world_mesh", [](const Scene& s, std::uint32_t id) { return arrays_from_mesh(s.object(id).mesh); },
+          py::arg("id"),
+          "(vertices, indices, normals, uvs) of object id in world space, as the renderers intersect "
+          "them (a sphere: its fixed-function tessellation).")
+      .def(
+          "sphere",
+          [](const Scene& s, std::uint32_t id) -> py::object {
+            const SceneObject& object = s.object(id);
+            if (!object.is_sphere) return py::none();
+            return py::make_tuple(tuple3(object.center), object.radius);
+          },
+          py::arg("id"), "(world-space centre, radius) of sphere id; None for other objects.")
       .def_property("light", &Scene::light, &Scene::set_light)
       .def_property(
           "environment",

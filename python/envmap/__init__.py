@@ -42,6 +42,7 @@ from envmap.environment_maps import (
     spheremap_uv,
 )
 from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read_aovs, tonemap
+from envmap.mitsuba_export import MitsubaExportWarning, export_mitsuba, to_mitsuba
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
 from envmap.render import RenderOptions, RenderResult, render
@@ -71,6 +72,7 @@ __all__ = [
     "LatLongMap",
     "Light",
     "Mirror",
+    "MitsubaExportWarning",
     "Phong",
     "Probe",
     "RenderOptions",
@@ -85,6 +87,7 @@ __all__ = [
     "cube_face_uv",
     "environment_maps",
     "environments",
+    "export_mitsuba",
     "fresnel",
     "geometry",
     "imread",
@@ -105,6 +108,7 @@ __all__ = [
     "schlick",
     "spheremap_dir",
     "spheremap_uv",
+    "to_mitsuba",
     "tonemap",
     "transform",
 ]

@@ -516,9 +516,17 @@ class Scene:
         id: typing.SupportsInt | typing.SupportsIndex,
         material: Mirror | Glass | Phong | Diffuse | Emissive,
     ) -> None: ...
+    def sphere(self, id: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
+        """
+        (world-space centre, radius) of sphere id; None for other objects.
+        """
     def transform(
         self, id: typing.SupportsInt | typing.SupportsIndex
     ) -> numpy.typing.NDArray[numpy.float64]: ...
+    def world_mesh(self, id: typing.SupportsInt | typing.SupportsIndex) -> tuple:
+        """
+        (vertices, indices, normals, uvs) of object id in world space, as the renderers intersect them (a sphere: its fixed-function tessellation).
+        """
 
 class RenderOptions:
     """

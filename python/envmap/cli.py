@@ -40,6 +40,7 @@ def _parser() -> argparse.ArgumentParser:
     _add_demo_command(sub)
     _add_compare_command(sub)
     _add_capture_command(sub)
+    _add_export_command(sub)
     return parser
 
 
@@ -718,6 +719,48 @@ def _run_capture(args: argparse.Namespace) -> int:
         )
     _save_map(cube, args, layout)
     print(f"{args.output}: cube map (6x{args.size}x{args.size}x3, {layout})")
+    return 0
+
+
+# ---- export (to another renderer) ----
+
+_EXPORT_TARGETS = ("mitsuba",)
+
+
+def _add_export_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "export",
+        help="export a scene file to another renderer (Mitsuba 3 XML)",
+        description="Write a scene file as Mitsuba 3's XML (envmap.export_mitsuba, "
+        "docs/mitsuba.md): raytrace-mode semantics, meshes as PLY and the environment as EXR "
+        "beside OUT. What has no Mitsuba equivalent is listed in a warning on stderr.",
+    )
+    p.add_argument("scene", metavar="SCENE.json")
+    p.add_argument("--to", required=True, metavar="RENDERER", help="mitsuba")
+    p.add_argument("-o", "--output", required=True, metavar="OUT", help="the .xml to write")
+    _add_trace_options(p)
+    p.set_defaults(run=_run_export)
+
+
+def _run_export(args: argparse.Namespace) -> int:
+    import warnings
+
+    from envmap.errors import InvalidInputError
+    from envmap.mitsuba_export import MitsubaExportWarning, export_mitsuba
+    from envmap.scene_io import load_scene
+
+    if args.to not in _EXPORT_TARGETS:
+        listed = ", ".join(f'"{t}"' for t in _EXPORT_TARGETS)
+        raise InvalidInputError(f'--to: unknown renderer "{args.to}"; expected one of {listed}')
+    scene, camera, settings = load_scene(args.scene)
+    camera, options = _overridden(settings, camera, args)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", MitsubaExportWarning)
+        paths = export_mitsuba(args.output, scene, camera, options)
+    for warning in caught:
+        print(f"envmap: warning: {args.scene}: {warning.message}", file=sys.stderr)
+    for path in paths:
+        print(path)
     return 0
 
 

@@ -286,5 +286,16 @@ class Scene:
         """The 4 x 4 world-from-object matrix of object ``id``."""
         return self._scene.transform(id)
 
+    def world_mesh(self, id: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(vertices (N, 3) float32, indices (M, 3) int32, normals (N, 3) float32)`` of object
+        ``id`` in world space: the triangles and unit vertex normals the renderers intersect
+        and shade (for a sphere, its fixed-function tessellation)."""
+        vertices, indices, normals, _uvs = self._scene.world_mesh(id)
+        return vertices, indices, normals
+
+    def sphere(self, id: int) -> tuple[tuple[float, float, float], float] | None:
+        """``(world-space centre, radius)`` of sphere ``id``; ``None`` for other objects."""
+        return self._scene.sphere(id)
+
     def __repr__(self) -> str:
         return f"Scene({len(self)} objects, environment={self._environment!r})"

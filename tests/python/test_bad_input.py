@@ -518,6 +518,12 @@ CLI_CASES: list[tuple[str, list[str], str]] = [
      r"nowhere/o\.exr: cannot write"),
     ("cli-render-over-budget", ["render", "{f}/ok.json", "-o", "{o}/o.exr", "--width", "2048", "--height", "2048"],
      r"a 2048x2048 render .* would need 48\.0 MiB"),
+    ("cli-export-unknown-target", ["export", "{f}/ok.json", "--to", "blender", "-o", "{o}/s.xml"],
+     r'--to: unknown renderer "blender"; expected one of "mitsuba"'),
+    ("cli-export-not-xml", ["export", "{f}/ok.json", "--to", "mitsuba", "-o", "{o}/s.obj"],
+     r"s\.obj: a Mitsuba scene is an \.xml file"),
+    ("cli-export-missing-folder", ["export", "{f}/ok.json", "--to", "mitsuba", "-o", "{o}/nowhere/s.xml"],
+     r"nowhere/s\.xml: cannot write: folder"),
 ]  # fmt: skip
 
 
