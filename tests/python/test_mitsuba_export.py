@@ -106,6 +106,14 @@ def test_depth_counts_segments() -> None:
     )
     assert document["integrator"]["max_depth"] == 6
     assert document["integrator"]["rr_depth"] >= 6  # no Russian roulette: the depth is exact
+    # The control: Mitsuba given our count unchanged (1) shows the mirror sphere black.
+    scene, camera = _scene(envmap.Mirror(), "sphere"), _camera(16, 16)
+    options = envmap.RenderOptions(mode="raytrace", max_depth=1)
+    document = envmap.to_mitsuba(scene, camera, options)
+    document["integrator"] = {"type": "path", "max_depth": 1}
+    (unshifted,) = _renders(document, 4, seeds=(1,))
+    ours = _ours(scene, camera, options)
+    assert np.abs(unshifted - ours).mean() > 0.3 * ours.mean()
 
 
 def _axes_scene(to_world: object) -> envmap.Scene:
