@@ -27,7 +27,7 @@ import warnings
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Union
+from typing import Any
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
@@ -81,9 +81,6 @@ class Plugin:
     texels: np.ndarray | None = None  # an envmap's H x W x 3 float32 lat-long image
 
 
-Value = Union[bool, int, float, str, RGB, Point, Transform, Plugin]
-
-
 def _rgb(color: Any) -> RGB:
     return RGB(tuple(float(c) for c in color))  # type: ignore[arg-type]
 
@@ -123,7 +120,7 @@ def _glass(m: Any, notes: list[str]) -> ShapeLook:
     interior = None
     if any(a > 0 for a in m.absorption):  # Beer-Lambert: a purely absorbing medium inside
         # volpath samples distances per channel and turns NaN for a channel of 0; 1e-6 per
-        # unit length attenuates by less than float precision over any sensible path
+        # unit length stands in for it (a 1e-6 relative loss per unit travelled)
         sigma_t = np.maximum(np.asarray(m.absorption, dtype=np.float64), _MIN_ABSORPTION)
         interior = Plugin("medium", "homogeneous", {"sigma_t": _rgb(sigma_t), "albedo": 0.0})
     return ShapeLook(Plugin("bsdf", "dielectric", params), interior=interior)
