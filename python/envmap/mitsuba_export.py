@@ -419,6 +419,8 @@ def _xml(node: Plugin, attribute: str, indent: str, files: Mapping[int, str]) ->
             else:
                 text = _number(value) if isinstance(value, float) else str(value)
             lines.append(f"{inner}<{_TAGS[type(value)]} name={label} value={quoteattr(text)}/>")
+    if len(lines) == 1:  # no parameters: one empty element
+        return [lines[0][:-1] + "/>"]
     lines.append(f"{indent}</{node.category}>")
     return lines
 
