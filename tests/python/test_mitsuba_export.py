@@ -154,19 +154,23 @@ def _mixed_scene() -> envmap.Scene:
     sky = _sky().transformed(to_world=[{"rotate": [30, 0, 1, 0]}], scale=1.5)
     scene = envmap.Scene(sky)
     scene.add_sphere((-1.2, 0, 0), 0.8, envmap.Mirror(tint=(0.9, 0.8, 0.7)))
+    scene.add_sphere((0, 1.2, -1), 0.4, envmap.Emissive((3.0, 2.0, 1.0)))  # an area emitter
+    scene.add_sphere((0.3, -0.2, 1.2), 0.3, envmap.Glass(1.4, absorption=(1, 0.5, 0)))  # a medium
     scene.add_teapot(envmap.Glass(1.5), level=4,
                      transform=envmap.transform.translate((0.8, -0.8, 0)) @ envmap.transform.scale((0.5, 0.5, 0.5)))  # fmt: skip
     return scene
 
 
 def test_xml_file_and_dict_render_the_same_image(tmp_path: Path) -> None:
+    """Every kind of plugin the export writes (twosided conductor, dielectric, area emitter,
+    interior medium with volpath, ply, sphere, transformed envmap) reads back identically."""
     scene, camera = _mixed_scene(), _camera(32, 24)
     options = envmap.RenderOptions(mode="raytrace", spp=4, seed=3)
     paths = envmap.export_mitsuba(tmp_path / "mixed.xml", scene, camera, options)
-    assert [p.name for p in paths] == ["mixed.xml", "mixed.environment.exr", "mixed.object1.ply"]
+    assert [p.name for p in paths] == ["mixed.xml", "mixed.environment.exr", "mixed.object3.ply"]
     from_file = np.asarray(mi.render(mi.load_file(str(paths[0]))))
     from_dict = np.asarray(mi.render(mi.load_dict(envmap.to_mitsuba(scene, camera, options))))
-    assert from_file.shape == (24, 32, 3)
+    assert from_file.shape == (24, 32, 3) and from_file.mean() > 0.1
     np.testing.assert_array_equal(from_file, from_dict)
     assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]
 
