@@ -58,7 +58,7 @@ void bind_compare(py::module_& m) {
             run_job([&](Progress& p) { return render(scene, camera, envmap_options, &p); }, half(0.0));
         RenderResult second =
             run_job([&](Progress& p) { return render(scene, camera, raytrace_options, &p); }, half(0.5));
-        Comparison c = compare_renders(std::move(first), std::move(second));
+        Comparison c = compare_renders(std::move(first), std::move(second), scene, camera, options);
         py::dict stats;
         for (int code = 0; code < kLabelCount; ++code) {
           const LabelStats& s = c.stats[std::size_t(code)];

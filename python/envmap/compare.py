@@ -6,7 +6,8 @@ the same environment filter in both, so the difference measures the approximatio
 aliasing. Per pixel it reports:
 
 - ``error``: the mean over R, G, B of ``|envmap - raytrace|`` (linear radiance);
-- ``label``: the first assumption of environment mapping the true path breaks (:class:`Label`);
+- ``label``: the first assumption of environment mapping the true path breaks (:class:`Label`;
+  ``PROXY`` where a parallax-corrected probe's proxy disagrees with the scene);
 - ``flags``: a bit mask, bit ``1 << label``, of every assumption broken anywhere along the true
   path (branches of weight below 1e-3 ignored);
 
@@ -49,7 +50,8 @@ class _LabelCode(IntEnum):
 
 
 # The members come from the core's path-label table (cpp/envmap/render/path_label.h), in code
-# order, upper-cased: BACKGROUND = 0, AGREE, SELF, INTER, PARALLAX, REFRACTION, TIR, DEPTH = 7.
+# order, upper-cased: BACKGROUND = 0, AGREE, SELF, INTER, PARALLAX, REFRACTION, TIR, DEPTH,
+# PROXY = 8.
 Label = _LabelCode("Label", [(name.upper(), code) for code, name in enumerate(names("label"))])
 Label.__doc__ = (
     "Per-pixel label codes: the first assumption of environment mapping the true path breaks."
@@ -67,6 +69,8 @@ LABEL_MEANINGS: dict[Label, str] = {
     Label.REFRACTION: "the transmitted ray meets a second interface the map ignores",
     Label.TIR: "total internal reflection inside the object",
     Label.DEPTH: "the true path was cut by max_depth",
+    Label.PROXY: "the probe's parallax proxy disagrees with the scene along the reflected ray: "
+    "the lookup reads the wrong texels",
 }
 """What each label means (docs/compare.md)."""
 

@@ -51,8 +51,9 @@ LABEL_COLORS: tuple[tuple[int, int, int], ...] = (
     (110, 215, 230),  # REFRACTION: cyan
     (250, 215, 50),  # TIR: yellow
     (240, 240, 240),  # DEPTH: white
+    (150, 40, 45),  # PROXY: dark red
 )
-"""8-bit sRGB display colour of each label code 0..7 (BACKGROUND ... DEPTH)."""
+"""8-bit sRGB display colour of each label code 0..8 (BACKGROUND ... PROXY)."""
 
 
 def srgb_encode(linear: np.ndarray) -> np.ndarray:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "envmap/compare/proxy_check.h"
 #include "envmap/core/error.h"
 
 namespace envmap {
@@ -40,12 +41,16 @@ std::pair<RenderOptions, RenderOptions> comparison_options(const RenderOptions& 
   raytrace.mode = Mode::Raytrace;
   raytrace.aovs = AovSet().add(Aov::Label).add(Aov::Flags);
   raytrace.probe = nullptr;
+  if (options.probe && options.probe->parallax() != Parallax::None) {
+    raytrace.aovs.add(Aov::Position).add(Aov::Normal).add(Aov::ObjectId).add(Aov::Depth);
+  }
   validate(envmap);
   validate(raytrace);
   return {std::move(envmap), std::move(raytrace)};
 }
 
-Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace) {
+Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace, const Scene& scene,
+                           const Camera& camera, const RenderOptions& options) {
   const Image* label = raytrace.aov(Aov::Label);
   const Image* flags = raytrace.aov(Aov::Flags);
   if (!label || !flags)
@@ -58,7 +63,7 @@ Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace) {
   }
   Comparison out;
   out.envmap = std::move(envmap.image);
-  out.raytrace = std::move(raytrace.image);
+  out.raytrace = std::move(raytrace.image);  // its AOVs stay, for label_proxy_errors below
   const std::size_t n = out.envmap.pixel_count();
   const float* a = out.envmap.data();
   const float* b = out.raytrace.data();
@@ -69,10 +74,12 @@ Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace) {
     const float* x = a + 3 * p;
     const float* y = b + 3 * p;
     error[p] = (std::abs(x[0] - y[0]) + std::abs(x[1] - y[1]) + std::abs(x[2] - y[2])) / 3.0f;
-    // The AOVs hold small integers, exactly representable as floats (labels < 8, flags < 2^8).
+    // The AOVs hold small integers, exactly representable as floats (labels < 9, flags < 2^9).
     out.labels[p] = std::uint8_t(label->data()[p]);
     out.flags[p] = std::uint32_t(flags->data()[p]);
   }
+  if (options.probe)
+    label_proxy_errors(scene, camera, *options.probe, raytrace, options.threads, out.labels, out.flags);
   out.error = Image(w, h, 1);
   std::copy(error.begin(), error.end(), out.error.data());
   out.stats = label_stats(error, out.labels);
@@ -85,7 +92,8 @@ Comparison compare(const Scene& scene, const Camera& camera, const RenderOptions
   // Both validated before the first render starts, so bad options cost no rendering.
   const auto [envmap, raytrace] = comparison_options(options);
   RenderResult first = render(scene, camera, envmap, progress);
-  return compare_renders(std::move(first), render(scene, camera, raytrace, progress));
+  return compare_renders(std::move(first), render(scene, camera, raytrace, progress), scene, camera,
+                         options);
 }
 
 }  // namespace envmap

@@ -8,7 +8,9 @@
 ///   error  = (|dR| + |dG| + |dB|) / 3 of envmap - raytrace, linear radiance;
 ///   label  = the raytrace render's path label (path_label.h: the first assumption of
 ///            environment mapping the pixel-centre path breaks);
-///   flags  = the raytrace render's path flags (bit 1 << code of every broken assumption).
+///   flags  = the raytrace render's path flags (bit 1 << code of every broken assumption);
+///   with a probe of box or sphere parallax, both then get the PROXY test of proxy_check.h
+///   (PROXY replaces AGREE and PARALLAX where the probe's proxy disagrees with the scene).
 /// Per label code: pixel count; fraction of object pixels (those labelled other than
 /// Background; the fraction is 0 for Background itself and every fraction is 0 when there
 /// are no object pixels, else the object labels' fractions sum to 1); mean and max error over
@@ -59,13 +61,17 @@ Comparison compare(const Scene& scene, const Camera& camera, const RenderOptions
                    Progress* progress = nullptr);
 
 /// The two renders' options that compare() uses: {envmap, raytrace} (the raytrace one asks for
-/// the label and flags AOVs). Both validated (throws InvalidArgument naming the field).
+/// the label and flags AOVs, and with a probe of box or sphere parallax also for those the
+/// proxy test needs: position, normal, object_id, depth). Both validated (throws
+/// InvalidArgument naming the field).
 std::pair<RenderOptions, RenderOptions> comparison_options(const RenderOptions& options);
 
-/// The comparison of two finished renders made with comparison_options() (front ends that
-/// report the two renders' progress separately call this). Throws InvalidArgument unless the
-/// images have the same size and `raytrace` holds the label and flags AOVs.
-Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace);
+/// The comparison of two finished renders of `scene` through `camera` made with
+/// comparison_options(options) (front ends that report the two renders' progress separately
+/// call this). Throws InvalidArgument unless the images have the same size and `raytrace`
+/// holds the AOVs comparison_options() asks for.
+Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace, const Scene& scene,
+                           const Camera& camera, const RenderOptions& options);
 
 /// The statistics of the arrays (error: one float per pixel), as compare() computes them.
 /// Throws InvalidArgument unless both have the same length and every label is < kLabelCount.

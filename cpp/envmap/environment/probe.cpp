@@ -44,35 +44,38 @@ Probe::Probe(std::shared_ptr<const EnvironmentMap> map, const Vec3& at, const Sp
   m_sphere = sphere;
 }
 
-Vec3 Probe::lookup_direction(const Vec3& point, const Vec3& dir) const {
-  Vec3 exit_point(0.0f);
+std::optional<Vec3> Probe::proxy_exit(const Vec3& point, const Vec3& dir) const {
   switch (m_parallax) {
     case Parallax::None:
-      return dir;
+      return std::nullopt;
     case Parallax::Box: {
       float t = std::numeric_limits<float>::infinity();
       for (int a = 0; a < 3; ++a) {
-        if (!(point[a] >= m_box.min[a] && point[a] <= m_box.max[a])) return dir;  // outside (or NaN)
+        if (!(point[a] >= m_box.min[a] && point[a] <= m_box.max[a])) return std::nullopt;  // outside (or NaN)
         if (dir[a] == 0.0f) continue;
         t = std::min(t, ((dir[a] > 0.0f ? m_box.max[a] : m_box.min[a]) - point[a]) / dir[a]);
       }
-      if (!std::isfinite(t)) return dir;  // dir = 0
-      exit_point = point + t * dir;
-      break;
+      if (!std::isfinite(t)) return std::nullopt;  // dir = 0
+      return point + t * dir;
     }
     case Parallax::Sphere: {
       const Vec3 d = glm::normalize(dir);
       const Vec3 pc = point - m_sphere.center;
       const float c = glm::dot(pc, pc) - m_sphere.radius * m_sphere.radius;
-      if (!(c <= 0.0f)) return dir;  // outside (or NaN)
+      if (!(c <= 0.0f)) return std::nullopt;  // outside (or NaN)
       // The root >= 0 of t^2 + 2 b t + c: -b + sqrt(b^2 - c), as -c / (b + sqrt) when b > 0 so
       // that it does not cancel.
       const float b = glm::dot(d, pc), root = std::sqrt(b * b - c);
-      exit_point = point + (b > 0.0f ? -c / (b + root) : root - b) * d;
-      break;
+      return point + (b > 0.0f ? -c / (b + root) : root - b) * d;
     }
   }
-  const Vec3 corrected = exit_point - m_at;
+  return std::nullopt;
+}
+
+Vec3 Probe::lookup_direction(const Vec3& point, const Vec3& dir) const {
+  const std::optional<Vec3> exit_point = proxy_exit(point, dir);
+  if (!exit_point) return dir;
+  const Vec3 corrected = *exit_point - m_at;
   return corrected == Vec3(0.0f) ? dir : corrected;
 }
 

@@ -85,6 +85,10 @@ class Probe {
     m_declaration = std::move(declaration);
   }
 
+  /// The exit point of the ray point + t dir (t >= 0) from the proxy, as lookup_direction uses
+  /// it (see the top of the file); nullopt without parallax, where `point` is outside the
+  /// proxy, or `dir` is zero — where the lookup treats the map as infinitely far.
+  std::optional<Vec3> proxy_exit(const Vec3& point, const Vec3& dir) const;
   /// See the top of the file. `dir` non-zero, finite.
   Vec3 lookup_direction(const Vec3& point, const Vec3& dir) const;
   /// map().sample(lookup_direction(point, dir), filter, cone_angle). Thread-safe.

@@ -41,7 +41,7 @@ inline const char* mode_name(Mode mode) { return kModeNames.name(mode); }
 ///   mode the interpolated (unnormalised) vector; 0 where nothing is looked up.
 /// - Uv (2): the texture coordinates (s, t) of a textured Phong material (surface mapping or
 ///   sphere-map texgen; interpolated per vertex in fixed-function mode); 0 elsewhere.
-/// - Label (1): raytrace mode only: the path label code (path_label.h, 0..7) as float.
+/// - Label (1): raytrace mode only: the path label code (path_label.h, 0..7: never Proxy) as float.
 /// - Flags (1): raytrace mode only: the path flag bits (path_label.h) as float (exact: < 2^24).
 enum class Aov : std::uint32_t { Depth, Normal, Position, ObjectId, Direction, Uv, Label, Flags };
 constexpr int kAovCount = 8;

@@ -31,12 +31,17 @@
 ///     child of larger weight, ties to the reflected one), AGREE if it has none.
 ///   - FLAGS: bit (1 << code) of every event on every branch of weight >= 1e-3, at any depth
 ///     (so light that leaves a glass sphere and then hits a wall sets REFRACTION | PARALLAX).
-///     Only the bits of SELF..DEPTH are ever set. BACKGROUND pixels and non-specular object
+///     Only the bits of SELF..DEPTH are ever set by the raytrace renderer. BACKGROUND pixels and non-specular object
 ///     pixels have flags 0; an AGREE label may carry flags of non-dominant branches (a glass
 ///     seen at grazing incidence: the reflection dominates and escapes, the transmitted part
 ///     sets REFRACTION).
 /// TIR is only an event at an interface left from the inside; TIR at the primary hit (glass of
 /// ior < 1 seen from outside) is what the envmap mode does too (all reflected).
+///
+/// PROXY is never set by the raytrace renderer: the comparison sets it (compare/proxy_check.h)
+/// where the envmap mode reads a parallax-corrected probe whose proxy disagrees with the
+/// scene along the primary hit's reflected ray. It replaces AGREE and PARALLAX labels, and
+/// its bit is added to the flags of every pixel it concerns.
 
 #include <cstdint>
 #include <string>
@@ -55,8 +60,9 @@ enum class Label : std::uint8_t {
   Refraction = 5,  ///< a transmitted ray meets a second interface
   Tir = 6,         ///< total internal reflection at a second interface
   Depth = 7,       ///< the true path was cut by max_depth
+  Proxy = 8,       ///< a probe lookup's parallax proxy disagrees with the scene (compare/proxy_check.h)
 };
-constexpr int kLabelCount = 8;
+constexpr int kLabelCount = 9;
 /// Names in code order (Python's envmap.Label and stats.json use them, upper-cased there).
 inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
                                                            {{{"background", Label::Background},
@@ -66,7 +72,8 @@ inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
                                                              {"parallax", Label::Parallax},
                                                              {"refraction", Label::Refraction},
                                                              {"tir", Label::Tir},
-                                                             {"depth", Label::Depth}}}};
+                                                             {"depth", Label::Depth},
+                                                             {"proxy", Label::Proxy}}}};
 
 /// The flag bit of a label: 1 << code.
 constexpr std::uint32_t label_bit(Label label) { return 1u << unsigned(label); }

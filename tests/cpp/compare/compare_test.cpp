@@ -43,7 +43,7 @@ TEST(CompareStats, MatchHandComputedValues) {
   EXPECT_EQ(stats[2].pixels, 0u);
   EXPECT_EQ(stats[2].mean_error, 0.0);
   EXPECT_THROW(label_stats({0.0f}, {0, 1}), InvalidArgument);
-  EXPECT_THROW(label_stats({0.0f}, {8}), InvalidArgument);
+  EXPECT_THROW(label_stats({0.0f}, {std::uint8_t(kLabelCount)}), InvalidArgument);
 }
 
 TEST(CompareOptions, SetModesAndAovsAndDropTheProbeForTheRaytracer) {
@@ -64,7 +64,10 @@ TEST(CompareOptions, SetModesAndAovsAndDropTheProbeForTheRaytracer) {
   EXPECT_EQ(raytrace.max_depth, 5);
   options.max_depth = 0;
   EXPECT_THROW(comparison_options(options), InvalidArgument);
-  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}}, RenderResult{Image(2, 2, 3), {}}),
+  const Scene scene(ramp_map());
+  const Camera camera = Camera::look_at(Vec3(0, 0, 5), Vec3(0.0f), Vec3(0, 1, 0), 40.0f, 2, 2);
+  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}}, RenderResult{Image(2, 2, 3), {}}, scene,
+                               camera, RenderOptions{}),
                InvalidArgument);
 }
 
