@@ -8,7 +8,11 @@ the ``envmap`` mode reads:
 - ``room_probe`` and ``room_probe_box``: a mirror sphere off-centre in an open box room (floor
   and three walls of emissive tiles, ``role="environment"``, so they look the same from
   everywhere), lit in ``envmap`` mode by a probe captured at the room's centre, without and with
-  box parallax correction (PARALLAX, and how much of it the correction removes).
+  box parallax correction (PARALLAX, and how much of it the correction removes). At the demo's
+  320 x 320 with a 128-texel probe, box correction takes the PARALLAX pixels (the reflections
+  that meet a wall) from a mean error of 0.31 to 0.0041; the reflections that leave through the
+  open top are PROXY with it (mean 0.136, max 41: the proxy box has a ceiling the room lacks;
+  docs/compare.md).
 - ``glass_sphere_true`` and ``glass_teapot``: glass (ior 1.5) with both interfaces (REFRACTION;
   TIR inside the teapot).
 
@@ -44,7 +48,7 @@ TITLES: dict[str, str] = {
     "two_mirror_spheres": "two mirror spheres reflecting each other (INTER)",
     "mirror_teapot_self": "mirror teapot: spout, handle and lid reflected in the body (SELF)",
     "room_probe": "mirror sphere in a room, probe at the centre, no parallax correction",
-    "room_probe_box": "the same with box parallax correction",
+    "room_probe_box": "the same with box parallax correction (PROXY: out of the open top)",
     "glass_sphere_true": "glass sphere (ior 1.5): the second interface (REFRACTION)",
     "glass_teapot": "glass teapot (ior 1.5): REFRACTION and TIR",
 }
