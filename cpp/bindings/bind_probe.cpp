@@ -1,4 +1,4 @@
-// Bindings of environment/probe.h, probe/capture.h and the path labels of render/path_label.h
+// Bindings of environment/probe.h, probe/capture.h, probe/proxy_fit.h and the path labels of render/path_label.h
 // (the C++ side of python/envmap/probe.py).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -13,6 +13,7 @@
 #include "render_options_args.h"
 #include "envmap/core/error.h"
 #include "envmap/probe/capture.h"
+#include "envmap/probe/proxy_fit.h"
 #include "envmap/render/path_label.h"
 #include "envmap/environment/probe.h"
 #include "envmap/scene_file/scene_file.h"
@@ -119,6 +120,21 @@ void bind_capture(py::module_& m) {
       py::arg("filter") = "bilinear", py::arg("max_depth") = 8, py::arg("spp") = 1, py::arg("threads") = 0,
       py::arg("progress") = py::none(), py::arg("fresnel") = "split", py::arg("seed") = 0,
       "A size x size x 6 cube map of the scene raytraced from `at`.");
+  m.def(
+      "fit_box_proxy",
+      [](const Scene& scene, const py::object& at, int size, int threads) {
+        const Vec3 point = vec3(at, "at", Finite::Unchecked);
+        BoxProxyFit fit;
+        {
+          const Scene::InUse in_use(scene);  // with the GIL held, as render()
+          py::gil_scoped_release release;
+          fit = fit_box_proxy(scene, point, size, threads);
+        }
+        return py::make_tuple(tuple3(fit.box.min), tuple3(fit.box.max), fit.open_fraction);
+      },
+      py::arg("scene"), py::arg("at"), py::arg("size") = 64, py::arg("threads") = 0,
+      "(min, max, open_fraction): the box the environment surfaces visible from `at` bound, and "
+      "the fraction of the sphere of directions that sees none (probe/proxy_fit.h).");
 }
 
 }  // namespace envmap::bindings

@@ -44,6 +44,7 @@ from envmap.environment_maps import (
 from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read_aovs, tonemap
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
+from envmap.proxy_fit import ProxyFit, ProxyOpeningWarning, fit_box_proxy
 from envmap.render import RenderOptions, RenderResult, render
 from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
 from envmap.scene_io import load_scene, save_scene
@@ -73,6 +74,8 @@ __all__ = [
     "Mirror",
     "Phong",
     "Probe",
+    "ProxyFit",
+    "ProxyOpeningWarning",
     "RenderOptions",
     "RenderResult",
     "Scene",
@@ -85,6 +88,7 @@ __all__ = [
     "cube_face_uv",
     "environment_maps",
     "environments",
+    "fit_box_proxy",
     "fresnel",
     "geometry",
     "imread",

@@ -34,7 +34,8 @@ PARALLAX: tuple[str, ...] = names("parallax")
 
 LABELS: tuple[str, ...] = names("label")
 """Path label names in code order (``cpp/envmap/render/path_label.h``): background, agree, self,
-inter, parallax, refraction, tir, depth; the raytrace mode's ``label`` AOV holds the codes."""
+inter, parallax, refraction, tir, depth, proxy; the raytrace mode's ``label`` AOV holds the codes
+(all but proxy, which only :func:`envmap.compare` sets)."""
 
 Point = tuple[float, float, float]
 

@@ -220,3 +220,84 @@ def test_open_room_agree_is_filtering_level_again() -> None:
     plain = builtin_comparisons.build("room_probe", 96, 96, 128, 64)
     unproxied = envmap.compare(plain[0], plain[1], probe=plain[3], **plain[2])
     assert unproxied.stats["PROXY"]["pixels"] == 0
+
+
+# ---- envmap.fit_box_proxy: the box the visible room bounds, and its openings ----
+
+
+def rectangle_solid_angle(x0: float, x1: float, y0: float, y1: float, d: float) -> float:
+    """Solid angle of the rectangle [x0, x1] x [y0, y1] on a plane at distance d, seen from the
+    foot point's normal line (the textbook atan form, signed corners)."""
+
+    def f(x: float, y: float) -> float:
+        return float(np.arctan(x * y / (d * np.sqrt(x * x + y * y + d * d))))
+
+    return f(x1, y1) - f(x0, y1) - f(x1, y0) + f(x0, y0)
+
+
+def open_room_fit(size: int) -> envmap.ProxyFit:
+    scene, _, _ = load_scene(room_scene("open"), name="<proxy fit room>")
+    with pytest.warns(envmap.ProxyOpeningWarning, match="open"):
+        return envmap.fit_box_proxy(scene, tuple(CENTRE), size)
+
+
+@pytest.mark.parametrize("size", [32, 128])
+def test_fit_of_the_open_room_bounds_it_and_measures_its_openings(size: int) -> None:
+    fit = open_room_fit(size)
+    # The ceiling (plane y = 3, 2 above the centre) and the front (z = 3, 3 in front of it).
+    lo, hi = ROOM_MIN - CENTRE, ROOM_MAX - CENTRE
+    top = rectangle_solid_angle(lo[0], hi[0], lo[2], hi[2], hi[1])
+    front = rectangle_solid_angle(lo[0], hi[0], lo[1], hi[1], hi[2])
+    exact = (top + front) / (4 * np.pi)
+    # Only texels straddling an opening's edge can be wrong: O(size) texels of O(1 / size^2)
+    # of the sphere each (measured: 0.1 / size).
+    assert abs(fit.open_fraction - exact) < 0.25 / size, (fit.open_fraction, exact)
+    # Inside the room's bound, short of it by at most a texel's footprint at the corners.
+    reach = np.linalg.norm(ROOM_MAX - CENTRE) * 2 / size
+    short = np.concatenate([np.array(fit.min) - ROOM_MIN, ROOM_MAX - np.array(fit.max)])
+    assert np.all(short >= -1e-5) and np.all(short <= reach), short
+    # The closed walls are met head-on: exact there.
+    assert np.allclose(fit.min, ROOM_MIN, atol=1e-5) and np.isclose(fit.max[0], ROOM_MAX[0], atol=1e-5)
+
+
+def test_fit_converges_to_the_closed_form() -> None:
+    coarse, fine = open_room_fit(16), open_room_fit(128)
+    lo, hi = ROOM_MIN - CENTRE, ROOM_MAX - CENTRE
+    exact = (rectangle_solid_angle(lo[0], hi[0], lo[2], hi[2], hi[1])
+             + rectangle_solid_angle(lo[0], hi[0], lo[1], hi[1], hi[2])) / (4 * np.pi)  # fmt: skip
+    assert abs(fine.open_fraction - exact) < abs(coarse.open_fraction - exact)
+    assert fine.max[1] > coarse.max[1] and fine.max[2] > coarse.max[2]
+
+
+@pytest.mark.parametrize("room", ["closed", "sphere"])
+def test_fit_of_a_closed_room_has_no_opening_and_no_warning(room: str) -> None:
+    import warnings
+
+    description = room_scene(room)
+    # A role=object sphere around the probe point: every ray meets it first and must pass on.
+    description["objects"].append({"type": "sphere", "center": CENTRE.tolist(), "radius": 0.5,
+                                   "material": {"type": "mirror"}})  # fmt: skip
+    scene, _, _ = load_scene(description, name="<proxy fit room>")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        fit = envmap.fit_box_proxy(scene, tuple(CENTRE), 64)
+    assert fit.open_fraction == 0.0
+    want_lo, want_hi = (ROOM_MIN, ROOM_MAX) if room == "closed" else (
+        CENTRE - ROOM_RADIUS, CENTRE + ROOM_RADIUS)  # fmt: skip
+    reach = np.linalg.norm(want_hi - CENTRE) * 2 / 64
+    short = np.concatenate([np.array(fit.min) - want_lo, want_hi - np.array(fit.max)])
+    assert np.all(short >= -1e-4) and np.all(short <= reach), short
+    assert fit.proxy == (fit.min, fit.max)
+
+
+def test_fit_rejects_bad_input() -> None:
+    scene, _, _ = load_scene(room_scene("closed"), name="<proxy fit room>")
+    with pytest.raises(envmap.InvalidInputError, match="at"):
+        envmap.fit_box_proxy(scene, (0.0, float("nan"), 0.0))
+    with pytest.raises(envmap.InvalidInputError, match="size"):
+        envmap.fit_box_proxy(scene, tuple(CENTRE), 0)
+    with pytest.raises(envmap.InvalidInputError, match="max_open"):
+        envmap.fit_box_proxy(scene, tuple(CENTRE), max_open=2.0)
+    bare = load_scene({**room_scene("closed"), "objects": room_scene("closed")["objects"][-1:]})
+    with pytest.raises(envmap.InvalidInputError, match="bound no box"):
+        envmap.fit_box_proxy(bare.scene, tuple(CENTRE))
