@@ -45,6 +45,7 @@ __all__: list[str] = [
     "cubic_uv",
     "cylindrical_uv",
     "detect_layout",
+    "fit_box_proxy",
     "fresnel",
     "hardware_threads",
     "intersect",
@@ -723,6 +724,16 @@ def detect_layout(
     The layout an image of this size holds: latlong, cross, vcross or strip.
     """
 
+def fit_box_proxy(
+    scene: Scene,
+    at: typing.Any,
+    size: typing.SupportsInt | typing.SupportsIndex = 64,
+    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> tuple[tuple, tuple, float]:
+    """
+    (min, max, open_fraction): the box the environment surfaces visible from `at` bound, and the fraction of the sphere of directions that sees none (probe/proxy_fit.h).
+    """
+
 @typing.overload
 def fresnel(
     cos_i: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
@@ -1015,7 +1026,17 @@ NAMES: dict = {
     ),
     "filter": ("nearest", "bilinear", "trilinear"),
     "fresnel": ("split", "sample"),
-    "label": ("background", "agree", "self", "inter", "parallax", "refraction", "tir", "depth"),
+    "label": (
+        "background",
+        "agree",
+        "self",
+        "inter",
+        "parallax",
+        "refraction",
+        "tir",
+        "depth",
+        "proxy",
+    ),
     "map_layout": ("latlong", "cube", "sphere", "angular", "fisheye", "dual-fisheye"),
     "material": ("mirror", "glass", "phong", "diffuse", "emissive"),
     "mode": ("envmap", "fixed-function", "raytrace", "compare"),
