@@ -317,8 +317,11 @@ def test_room_parallax_labels_and_box_correction(latlong) -> None:
     wall = hit & np.isfinite(np.min([_box_t(p, r, lo, hi) for lo, hi, _ in panels], axis=0))
     want = np.where(hit, np.where(wall, envmap.Label.PARALLAX, envmap.Label.AGREE), 0)
     assert 0.2 * hit.sum() < wall.sum() < 0.95 * hit.sum(), "both labels must occur"
-    for result in (plain, corrected):
-        _assert_labels(result.labels, want, "room")
+    _assert_labels(plain.labels, want, "room")
+    # With the room's box as proxy, what escapes through the open top reads a wall the box
+    # invents there: PROXY (docs/compare.md); the panels lie on the box, so PARALLAX stays.
+    escapes = want == envmap.Label.AGREE
+    _assert_labels(corrected.labels, np.where(escapes, envmap.Label.PROXY, want), "room, box proxy")
     parallax = (want == envmap.Label.PARALLAX) & (plain.labels == envmap.Label.PARALLAX)
     before, after = plain.error[parallax].mean(), corrected.error[parallax].mean()
     assert after * 10 <= before, (
