@@ -301,3 +301,11 @@ def test_fit_rejects_bad_input() -> None:
     bare = load_scene({**room_scene("closed"), "objects": room_scene("closed")["objects"][-1:]})
     with pytest.raises(envmap.InvalidInputError, match="bound no box"):
         envmap.fit_box_proxy(bare.scene, tuple(CENTRE))
+
+
+def test_proxy_labels_do_not_depend_on_threads() -> None:
+    scene, camera, _ = load_scene(room_scene("open"), name="<proxy test room>")
+    probe = envmap.Probe(envmap.capture(scene, tuple(CENTRE), 16), tuple(CENTRE), *scaled_box(1.0))
+    one, two = (envmap.compare(scene, camera, probe=probe, threads=t) for t in (1, 2))
+    assert np.count_nonzero(one.labels == Label.PROXY) > 100
+    assert np.array_equal(one.labels, two.labels) and np.array_equal(one.flags, two.flags)
