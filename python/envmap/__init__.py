@@ -45,6 +45,7 @@ from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read
 from envmap.mitsuba_export import MitsubaExportWarning, export_mitsuba, to_mitsuba
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
+from envmap.proxy_fit import ProxyFit, ProxyOpeningWarning, fit_box_proxy
 from envmap.render import RenderOptions, RenderResult, render
 from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
 from envmap.scene_io import load_scene, save_scene
@@ -75,6 +76,8 @@ __all__ = [
     "MitsubaExportWarning",
     "Phong",
     "Probe",
+    "ProxyFit",
+    "ProxyOpeningWarning",
     "RenderOptions",
     "RenderResult",
     "Scene",
@@ -88,6 +91,7 @@ __all__ = [
     "environment_maps",
     "environments",
     "export_mitsuba",
+    "fit_box_proxy",
     "fresnel",
     "geometry",
     "imread",
