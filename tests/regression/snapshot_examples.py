@@ -38,7 +38,8 @@ def _arrays(result: Any, prefix: str, aovs: list[str]) -> dict[str, np.ndarray]:
 
 def snapshot(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     """The arrays and statistics of one scene file."""
-    scene, camera, options = envmap.load_scene(path)
+    scene_file = envmap.load_scene(path)
+    scene, camera, options = scene_file
     arrays: dict[str, np.ndarray] = {}
     asked = dict(options)
     asked["aovs"] = list(asked.get("aovs", ()))
@@ -47,7 +48,8 @@ def snapshot(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     for mode, aovs in AOVS.items():
         result = envmap.render(scene, camera, mode=mode, aovs=aovs, **common)
         arrays.update(_arrays(result, mode, aovs))
-    probe = options.get("probe")
+    # The declared probe whatever the file's mode (options holds it only in envmap mode).
+    probe = scene_file.probe.probe if scene_file.probe is not None else None
     comparison = envmap.compare(scene, camera, probe=probe, **common)
     for name in ("envmap", "raytrace", "error", "labels", "flags"):
         arrays[f"compare/{name}"] = np.asarray(getattr(comparison, name))
