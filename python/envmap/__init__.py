@@ -47,6 +47,7 @@ from envmap.probe import Probe, capture
 from envmap.render import RenderOptions, RenderResult, render
 from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
 from envmap.scene_io import load_scene, save_scene
+from envmap.sweep import Sweep, sweep
 
 maps = environment_maps
 """The former name of :mod:`envmap.environment_maps` (kept so that ``envmap.maps`` works)."""
@@ -77,6 +78,7 @@ __all__ = [
     "RenderResult",
     "Scene",
     "SphereMap",
+    "Sweep",
     "__version__",
     "auto_exposure",
     "capture",
@@ -105,6 +107,7 @@ __all__ = [
     "schlick",
     "spheremap_dir",
     "spheremap_uv",
+    "sweep",
     "tonemap",
     "transform",
 ]

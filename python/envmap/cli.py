@@ -40,6 +40,7 @@ def _parser() -> argparse.ArgumentParser:
     _add_demo_command(sub)
     _add_compare_command(sub)
     _add_capture_command(sub)
+    _add_sweep_command(sub)
     return parser
 
 
@@ -718,6 +719,92 @@ def _run_capture(args: argparse.Namespace) -> int:
         )
     _save_map(cube, args, layout)
     print(f"{args.output}: cube map (6x{args.size}x{args.size}x3, {layout})")
+    return 0
+
+
+# ---- sweep (a scene compared at every point of a grid of its fields) ----
+
+
+def _add_sweep_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="compare a scene file at every point of a grid of its fields, on Dask",
+        description="Compare (or render) the scene of SWEEP.json at every point of its grid of "
+        "JSON pointers (docs/sweep.md) and write DIR/results.jsonl (a row as each point "
+        'finishes), results.csv (grid order), plot.png and, with "keep_images": true, each '
+        "point's report in DIR/points/<index>/.",
+    )
+    p.add_argument("sweep", metavar="SWEEP.json")
+    p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
+    p.add_argument(
+        "--executor",
+        choices=("dask", "serial"),
+        default="dask",
+        help="dask: a local cluster of --workers processes (default); serial: this process",
+    )
+    p.add_argument(
+        "--workers",
+        type=_at_least_one("worker"),
+        help="local cluster processes (default: one per core)",
+    )
+    p.add_argument(
+        "--scheduler", metavar="ADDRESS", help="an existing Dask scheduler (tcp://host:8786)"
+    )
+    p.add_argument(
+        "--resume",
+        action="store_true",
+        help="keep the rows DIR/results.jsonl holds and compute only the missing points",
+    )
+    p.set_defaults(run=_run_sweep)
+
+
+def _run_sweep(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from envmap.compare import _write_atomic
+    from envmap.errors import EnvmapIOError, InvalidInputError
+    from envmap.sweep import read_sweep_file, sweep
+
+    if args.scheduler is not None and args.executor != "dask":
+        raise InvalidInputError("--scheduler goes with --executor dask")
+    spec = read_sweep_file(args.sweep)
+    out = Path(args.output)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise EnvmapIOError(f"{out}: cannot create the output folder: {exc.strerror}") from None
+    results = out / "results.jsonl"
+    plot = spec.pop("plot", {})
+    keep = spec.pop("keep_images", False)
+    result = sweep(
+        spec.pop("scene"),
+        spec.pop("grid"),
+        executor=args.executor,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        results=None if args.resume else results,
+        resume=results if args.resume else None,
+        report_dir=out / "points" if keep else None,
+        progress=True,
+        **spec,
+    )
+    written = [results, result.to_csv(out / "results.csv")]
+    try:
+        figure = result.plot(**plot)
+    except InvalidInputError as exc:
+        print(f"envmap: note: no plot.png: {exc}", file=sys.stderr)
+    else:
+        written.append(_write_atomic(out / "plot.png", figure, dpi=100))
+    for path in written:
+        print(path)
+    reused = len(result) - result.computed
+    print(
+        f"{len(result)} points: {result.computed} computed"
+        + (f", {reused} from {results}" if reused else "")
+        + f", {len(result.errors)} failed"
+    )
+    for row in result.errors:
+        print(f"point {row['index']}: {row['error']}", file=sys.stderr)
     return 0
 
 
