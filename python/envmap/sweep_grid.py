@@ -16,7 +16,6 @@ holding the reader's message.
 
 from __future__ import annotations
 
-import copy
 import difflib
 import itertools
 import json
@@ -225,11 +224,32 @@ class Grid:
                     raise InvalidInputError(f"grid: {pointer}: {json.dumps(value)}: {problem}")
 
     def document(self, base: Mapping[str, Any], point: Sequence[Any]) -> dict[str, Any]:
-        """``base`` with one point's values written at their pointers (a new document)."""
-        document = copy.deepcopy(dict(base))
+        """``base`` with one point's values written at their pointers: a new document that
+        copies only the objects and arrays on the pointers' paths and shares the rest with
+        ``base`` (neither is changed afterwards; the reader only reads)."""
+        document = dict(base)
         for pointer, value in zip(self.pointers, point):
-            set_pointer(document, pointer, copy.deepcopy(value))
+            _write_copying(document, parse_pointer(pointer), value)
         return document
+
+
+def _write_copying(document: dict[str, Any], tokens: list[str], value: Any) -> None:
+    """``set_pointer`` on a document whose containers on the path are copied first."""
+    container: Any = document
+    for token in tokens[:-1]:
+        child = _child(container, token)
+        if child is _MISSING:
+            if not isinstance(container, dict):
+                raise KeyError("/" + "/".join(tokens))
+            child = {}
+        else:
+            child = dict(child) if isinstance(child, dict) else list(child)
+        container[token if isinstance(container, dict) else int(token)] = child
+        container = child
+    if isinstance(container, dict):
+        container[tokens[-1]] = value
+    else:
+        container[int(tokens[-1])] = value
 
 
 def _reference(document: Mapping[str, Any], canonical: Mapping[str, Any], pointer: str) -> Any:

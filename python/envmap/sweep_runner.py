@@ -26,8 +26,10 @@ __all__ = ["EXECUTORS", "TASK_SECONDS", "run_points"]
 EXECUTORS = ("dask", "serial")
 """The executors named by a string; any ``concurrent.futures.Executor`` is accepted too."""
 
-TASK_SECONDS = 0.1
-"""The work a task is made to hold: Dask spends about a millisecond on each task."""
+TASK_SECONDS = 0.2
+"""The work a task is made to hold: Dask spends about a millisecond on each task, and between
+two tasks a worker waits for a round trip to the scheduler (tens of milliseconds on a busy
+machine)."""
 
 
 def cores() -> int:
@@ -104,14 +106,20 @@ def _dask(workers: int | None, scheduler: str | None) -> Iterator[tuple[cf.Execu
             threads = 0
         else:
             count = workers or cores()
-            cluster = stack.enter_context(
-                distributed.LocalCluster(
-                    n_workers=count,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
+            import dask
+
+            # Send each worker its tasks as they are submitted (not one at a time, which
+            # leaves it idle for a round trip between two of them): a sweep's tasks are few
+            # and of equal priority.
+            with dask.config.set({"distributed.scheduler.worker-saturation": float("inf")}):
+                cluster = stack.enter_context(
+                    distributed.LocalCluster(
+                        n_workers=count,
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=None,
+                    )
                 )
-            )
             client = stack.enter_context(distributed.Client(cluster))
             threads = max(1, cores() // count)  # the renderer's threads, not more than the cores
         yield client.get_executor(pure=False), count, threads

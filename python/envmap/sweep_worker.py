@@ -30,7 +30,7 @@ from pathlib import Path
 from typing import Any
 
 from envmap.errors import EnvmapError
-from envmap.sweep_grid import Grid
+from envmap.sweep_grid import Grid, parse_pointer
 
 __all__ = ["PointResult", "Task", "load_point", "run_batch"]
 
@@ -140,13 +140,44 @@ def _probe_key(document: Mapping[str, Any], base_dir: str, environment_key: str)
                    os.path.abspath(base_dir))  # fmt: skip
 
 
-def load_point(document: Mapping[str, Any], base_dir: str, name: str = "<dict>") -> Any:
-    """The :class:`envmap.scene_io.SceneFile` of ``document``, through this process's cache."""
-    from envmap.scene_io import SceneFile, load_scene
-
+def _keys(document: Mapping[str, Any], base_dir: str) -> tuple[str, str]:
+    """The cache keys of a document's environment and probe ("" without a probe)."""
     environment_key = _environment_key(document, base_dir)
     has_probe = "probe" in document
-    probe_key = _probe_key(document, base_dir, environment_key) if has_probe else ""
+    return environment_key, _probe_key(document, base_dir, environment_key) if has_probe else ""
+
+
+def _changes_key(pointer: str, document: Mapping[str, Any]) -> tuple[bool, bool]:
+    """Whether a value at ``pointer`` can change the environment's key, the probe's key."""
+    tokens = parse_pointer(pointer)
+    if tokens[0] == "environment":
+        return True, True
+    if tokens[0] in ("probe", "light"):
+        return False, True
+    if tokens[0] != "objects":
+        return False, False
+    if len(tokens) < 3 or tokens[2] == "role":
+        return False, True
+    probe, objects = document.get("probe"), document.get("objects")
+    if not isinstance(probe, dict) or probe.get("exclude_objects", True) is not True:
+        return False, True
+    target = objects[int(tokens[1])] if isinstance(objects, list) and tokens[1].isdigit() else None
+    seen = not isinstance(target, dict) or target.get("role", "object") != "object"
+    return False, seen  # the capture sees only role "environment" objects
+
+
+def load_point(
+    document: Mapping[str, Any],
+    base_dir: str,
+    name: str = "<dict>",
+    keys: tuple[str, str] | None = None,
+) -> Any:
+    """The :class:`envmap.scene_io.SceneFile` of ``document``, through this process's cache
+    (``keys``: its :func:`_keys`, if known)."""
+    from envmap.scene_io import SceneFile, load_scene
+
+    environment_key, probe_key = _keys(document, base_dir) if keys is None else keys
+    has_probe = "probe" in document
     environment = _ENVIRONMENTS.get(environment_key)
     probe = _PROBES.get(probe_key) if has_probe else None
     if environment is None or (has_probe and probe is None):
@@ -166,13 +197,30 @@ def load_point(document: Mapping[str, Any], base_dir: str, name: str = "<dict>")
     return SceneFile(scene, camera, options, probe)
 
 
-def _compute(task: Task, index: int, point: tuple[Any, ...]) -> tuple[dict[str, Any], Any]:
+def _point_keys(task: Task, document: Mapping[str, Any], base: tuple[str, str]) -> tuple[str, str]:
+    """A point's cache keys: the base document's where its values cannot change them (the
+    hashing of every environment object's JSON at every point costs as much as the read)."""
+    environment, probe = False, False
+    for pointer in task.grid.pointers:
+        e, p = _changes_key(pointer, document)
+        environment, probe = environment or e, probe or p
+    if environment:
+        return _keys(document, task.base_dir)
+    if probe and "probe" in document:
+        return base[0], _probe_key(document, task.base_dir, base[0])
+    return base[0], base[1] if "probe" in document else ""
+
+
+def _compute(
+    task: Task, index: int, point: tuple[Any, ...], base_keys: tuple[str, str]
+) -> tuple[dict[str, Any], Any]:
     """One point's stats and its Comparison or RenderResult (errors propagate)."""
     from envmap.compare import compare
     from envmap.render import render
 
     document = task.grid.document(task.document, point)
-    loaded = load_point(document, task.base_dir, task.name)
+    keys = _point_keys(task, document, base_keys)
+    loaded = load_point(document, task.base_dir, task.name, keys)
     scene, camera, options = loaded
     options = {k: v for k, v in options.items() if k != "probe"}
     options["threads"] = task.threads
@@ -234,6 +282,7 @@ def run_batch(task: Task, indices: list[int]) -> list[PointResult]:
     """Computes the points ``indices`` (grid order indices) of ``task``; a point whose scene,
     values or render fail becomes a row holding the error message."""
     results = []
+    base_keys = _keys(task.document, task.base_dir)
     for index in indices:
         point = task.grid.point(index)
         row: dict[str, Any] = {"index": index}
@@ -241,7 +290,7 @@ def run_batch(task: Task, indices: list[int]) -> list[PointResult]:
         start = time.perf_counter()
         image = None
         try:
-            row["stats"], image = _compute(task, index, point)
+            row["stats"], image = _compute(task, index, point, base_keys)
         except (EnvmapError, ValueError) as exc:
             row["error"] = str(exc)
         results.append(PointResult(index, row, image, time.perf_counter() - start))

@@ -22,7 +22,8 @@ from envmap.render import AOVS, MODES
 from envmap.scene_io import SceneFile, load_scene, make_environment, save_scene
 
 ROOT = Path(__file__).resolve().parents[2]
-EXAMPLES = sorted((ROOT / "examples").glob("*.json"))
+# Every scene file of examples/ (sweep_*.json are sweep files, docs/sweep.md, not scenes).
+EXAMPLES = sorted(p for p in (ROOT / "examples").glob("*.json") if not p.name.startswith("sweep_"))
 SCHEMA = json.loads((ROOT / "docs" / "scene.schema.json").read_text())
 VALIDATOR = jsonschema.Draft202012Validator(SCHEMA)
 

@@ -54,9 +54,14 @@ def snapshot(path: Path) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
     return arrays, comparison.stats
 
 
+def _scene_files() -> list[Path]:
+    """The scene files of examples/ (sweep_*.json are sweep files: docs/sweep.md)."""
+    return sorted(p for p in EXAMPLES.glob("*.json") if not p.name.startswith("sweep_"))
+
+
 def record(folder: Path) -> None:
     folder.mkdir(parents=True, exist_ok=True)
-    for path in sorted(EXAMPLES.glob("*.json")):
+    for path in _scene_files():
         arrays, stats = snapshot(path)
         np.savez_compressed(folder / f"{path.stem}.npz", **arrays)
         (folder / f"{path.stem}.stats.json").write_text(json.dumps(stats, indent=1, sort_keys=True))
@@ -65,7 +70,7 @@ def record(folder: Path) -> None:
 
 def check(folder: Path, tolerance: float) -> int:
     failures = 0
-    for path in sorted(EXAMPLES.glob("*.json")):
+    for path in _scene_files():
         arrays, stats = snapshot(path)
         with np.load(folder / f"{path.stem}.npz") as before:
             if sorted(before.files) != sorted(arrays):
