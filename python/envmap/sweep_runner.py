@@ -55,6 +55,10 @@ def run_points(
     threads."""
     if scheduler is not None and executor != "dask":
         raise InvalidInputError(f"scheduler={scheduler!r} goes with executor='dask'")
+    if scheduler is not None and workers is not None:
+        raise InvalidInputError(
+            f"workers={workers} is the size of a local cluster; scheduler={scheduler!r} has its own"
+        )
     if workers is not None and (
         isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
     ):

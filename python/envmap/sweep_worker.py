@@ -22,6 +22,7 @@ import copy
 import hashlib
 import json
 import os
+import threading
 import time
 from collections import OrderedDict
 from collections.abc import Mapping
@@ -81,23 +82,27 @@ class PointResult:
 
 
 class _Cache:
-    """A small least-recently-used map."""
+    """A small least-recently-used map, safe to share between threads (a thread pool runs
+    several batches in one process; the values themselves are only read)."""
 
     def __init__(self, size: int) -> None:
         self._size = size
         self._items: OrderedDict[str, Any] = OrderedDict()
+        self._lock = threading.Lock()
 
     def get(self, key: str) -> Any:
-        value = self._items.get(key)
-        if value is not None:
-            self._items.move_to_end(key)
-        return value
+        with self._lock:
+            value = self._items.get(key)
+            if value is not None:
+                self._items.move_to_end(key)
+            return value
 
     def put(self, key: str, value: Any) -> None:
-        self._items[key] = value
-        self._items.move_to_end(key)
-        while len(self._items) > self._size:
-            self._items.popitem(last=False)
+        with self._lock:
+            self._items[key] = value
+            self._items.move_to_end(key)
+            while len(self._items) > self._size:
+                self._items.popitem(last=False)
 
 
 _ENVIRONMENTS = _Cache(4)

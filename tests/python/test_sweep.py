@@ -191,6 +191,7 @@ def test_a_bad_grid_is_one_error_naming_the_pointer_before_any_work(
         ({"executor": "threads"}, "executor: expected"),
         ({"workers": 0, "executor": "dask"}, "workers: expected a whole number >= 1"),
         ({"scheduler": "tcp://x:1", "executor": "serial"}, "goes with executor='dask'"),
+        ({"scheduler": "tcp://x:1", "workers": 2}, "workers=2 is the size of a local cluster"),
     ],
 )
 def test_bad_options_are_refused(kwargs, message) -> None:

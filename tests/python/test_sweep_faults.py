@@ -58,3 +58,23 @@ def test_killing_a_worker_mid_sweep_loses_and_duplicates_no_point(tmp_path) -> N
     lines = [json.loads(line) for line in results.read_text().splitlines()]
     assert sorted(row["index"] for row in lines) == list(range(12))  # each point once
     assert sorted(lines, key=lambda row: row["index"]) == serial.rows
+
+
+def test_ctrl_c_closes_the_local_cluster_and_keeps_the_finished_rows(tmp_path) -> None:
+    import multiprocessing
+
+    before = set(multiprocessing.active_children())
+    results = tmp_path / "results.jsonl"
+
+    def interrupt(row: dict) -> None:
+        raise KeyboardInterrupt  # Ctrl-C as the first point finishes
+
+    with pytest.raises(KeyboardInterrupt):
+        envmap.sweep(ROOM, GRID, workers=2, results=results, on_row=interrupt, **SIZE)
+    assert set(multiprocessing.active_children()) <= before  # its worker processes are gone
+    kept = [json.loads(line) for line in results.read_text().splitlines()]
+    assert len(kept) == 1
+    serial = envmap.sweep(ROOM, GRID, executor="serial", **SIZE)
+    assert kept[0] == serial.rows[kept[0]["index"]]
+    resumed = envmap.sweep(ROOM, GRID, executor="serial", resume=results, **SIZE)
+    assert resumed.computed == len(serial) - 1 and resumed.rows == serial.rows
