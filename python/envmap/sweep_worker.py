@@ -14,6 +14,11 @@ A point whose environment (and probe) are cached is read with a placeholder envi
 probe, which costs well under a millisecond, and then given the cached ones: the same map and
 probe objects the full read made, so its pixels are those of a full read (the tests compare
 every row with a direct :func:`envmap.compare` of the edited file).
+
+Each thread also keeps the last scene it compared, keyed by its geometry (the objects without
+their materials): when a sweep's pointers leave the geometry alone (an IOR, a tint, the camera,
+the probe, the light), the next point takes that scene, with the point's materials and light
+set on it, and its Embree scenes, already built, are not built again.
 """
 
 from __future__ import annotations
@@ -105,9 +110,10 @@ class _Cache:
                 self._items.popitem(last=False)
 
 
+_THREAD = threading.local()  # .scene: (geometry key, Scene): mutated, so one per thread
 _ENVIRONMENTS = _Cache(4)
 _PROBES = _Cache(16)
-STATS = {"full_reads": 0, "cached_reads": 0}
+STATS = {"full_reads": 0, "cached_reads": 0, "scene_reuses": 0}
 """How this process read its points: in full, or from its cache (for the tests and bench)."""
 
 
@@ -152,23 +158,54 @@ def _keys(document: Mapping[str, Any], base_dir: str) -> tuple[str, str]:
     return environment_key, _probe_key(document, base_dir, environment_key) if has_probe else ""
 
 
-def _changes_key(pointer: str, document: Mapping[str, Any]) -> tuple[bool, bool]:
-    """Whether a value at ``pointer`` can change the environment's key, the probe's key."""
+def _changes_key(pointer: str, document: Mapping[str, Any]) -> tuple[bool, bool, bool]:
+    """Whether a value at ``pointer`` can change the environment's key, the probe's key, the
+    geometry (the objects without their materials)."""
     tokens = parse_pointer(pointer)
     if tokens[0] == "environment":
-        return True, True
+        return True, True, False
     if tokens[0] in ("probe", "light"):
-        return False, True
+        return False, True, False
     if tokens[0] != "objects":
-        return False, False
+        return False, False, False
+    geometry = len(tokens) < 3 or tokens[2] != "material"
     if len(tokens) < 3 or tokens[2] == "role":
-        return False, True
+        return False, True, geometry
     probe, objects = document.get("probe"), document.get("objects")
     if not isinstance(probe, dict) or probe.get("exclude_objects", True) is not True:
-        return False, True
+        return False, True, geometry
     target = objects[int(tokens[1])] if isinstance(objects, list) and tokens[1].isdigit() else None
     seen = not isinstance(target, dict) or target.get("role", "object") != "object"
-    return False, seen  # the capture sees only role "environment" objects
+    return False, seen, geometry  # the capture sees only role "environment" objects
+
+
+def _geometry_key(document: Mapping[str, Any], base_dir: str) -> str:
+    objects = document.get("objects")
+    if isinstance(objects, list):
+        objects = [
+            {k: v for k, v in o.items() if k != "material"} if isinstance(o, dict) else o
+            for o in objects
+        ]
+    return _digest("geometry", objects, os.path.abspath(base_dir))
+
+
+def _reuse_geometry(scene: Any, geometry_key: str | None) -> Any:
+    """This thread's last scene if it has ``geometry_key``'s geometry, with ``scene``'s
+    materials, light and environment set on it (its Embree scenes kept); else ``scene``,
+    remembered for the next point."""
+    if geometry_key is None:
+        return scene
+    last = getattr(_THREAD, "scene", None)
+    if last is not None and last[0] == geometry_key and len(last[1]) == len(scene):
+        reused = last[1]
+        for id in range(len(scene)):
+            reused.set_material(id, scene.material(id))
+        reused.light = scene.light
+        reused.environment = scene.environment
+        STATS["scene_reuses"] += 1
+        return reused
+    _THREAD.scene = (geometry_key, scene)
+    return scene
 
 
 def load_point(
@@ -176,9 +213,11 @@ def load_point(
     base_dir: str,
     name: str = "<dict>",
     keys: tuple[str, str] | None = None,
+    geometry_key: str | None = None,
 ) -> Any:
     """The :class:`envmap.scene_io.SceneFile` of ``document``, through this process's cache
-    (``keys``: its :func:`_keys`, if known)."""
+    (``keys``: its :func:`_keys`, if known; ``geometry_key``: its geometry's key, to reuse this
+    thread's last scene if it has that geometry)."""
     from envmap.scene_io import SceneFile, load_scene
 
     environment_key, probe_key = _keys(document, base_dir) if keys is None else keys
@@ -191,41 +230,47 @@ def load_point(
         _ENVIRONMENTS.put(environment_key, loaded.scene.environment)
         if has_probe:
             _PROBES.put(probe_key, loaded.probe)
-        return loaded
+        scene = _reuse_geometry(loaded.scene, geometry_key)
+        return SceneFile(scene, loaded.camera, loaded.options, loaded.probe)
     STATS["cached_reads"] += 1
     stripped = {k: v for k, v in document.items() if k != "probe"}
     stripped["environment"] = _PLACEHOLDER_ENVIRONMENT
     scene, camera, options = load_scene(stripped, base_dir=base_dir, name=name)
     scene.environment = environment
+    scene = _reuse_geometry(scene, geometry_key)
     if probe is not None and options["mode"] == "envmap":
         options["probe"] = probe.probe
     return SceneFile(scene, camera, options, probe)
 
 
-def _point_keys(task: Task, document: Mapping[str, Any], base: tuple[str, str]) -> tuple[str, str]:
-    """A point's cache keys: the base document's where its values cannot change them (the
-    hashing of every environment object's JSON at every point costs as much as the read)."""
-    environment, probe = False, False
+def _point_keys(
+    task: Task, document: Mapping[str, Any], base: tuple[str, str, str]
+) -> tuple[tuple[str, str], str | None]:
+    """A point's cache keys and geometry key: the base document's where its values cannot
+    change them (hashing every object's JSON at every point costs as much as the read); no
+    geometry key where they change the geometry (each point has its own)."""
+    environment = probe = geometry = False
     for pointer in task.grid.pointers:
-        e, p = _changes_key(pointer, document)
-        environment, probe = environment or e, probe or p
+        e, p, g = _changes_key(pointer, document)
+        environment, probe, geometry = environment or e, probe or p, geometry or g
+    geometry_key = None if geometry else base[2]
     if environment:
-        return _keys(document, task.base_dir)
+        return _keys(document, task.base_dir), geometry_key
     if probe and "probe" in document:
-        return base[0], _probe_key(document, task.base_dir, base[0])
-    return base[0], base[1] if "probe" in document else ""
+        return (base[0], _probe_key(document, task.base_dir, base[0])), geometry_key
+    return (base[0], base[1] if "probe" in document else ""), geometry_key
 
 
 def _compute(
-    task: Task, index: int, point: tuple[Any, ...], base_keys: tuple[str, str]
+    task: Task, index: int, point: tuple[Any, ...], base_keys: tuple[str, str, str]
 ) -> tuple[dict[str, Any], Any]:
     """One point's stats and its Comparison or RenderResult (errors propagate)."""
     from envmap.compare import compare
     from envmap.render import render
 
     document = task.grid.document(task.document, point)
-    keys = _point_keys(task, document, base_keys)
-    loaded = load_point(document, task.base_dir, task.name, keys)
+    keys, geometry_key = _point_keys(task, document, base_keys)
+    loaded = load_point(document, task.base_dir, task.name, keys, geometry_key)
     scene, camera, options = loaded
     options = {k: v for k, v in options.items() if k != "probe"}
     options["threads"] = task.threads
@@ -287,7 +332,7 @@ def run_batch(task: Task, indices: list[int]) -> list[PointResult]:
     """Computes the points ``indices`` (grid order indices) of ``task``; a point whose scene,
     values or render fail becomes a row holding the error message."""
     results = []
-    base_keys = _keys(task.document, task.base_dir)
+    base_keys = (*_keys(task.document, task.base_dir), _geometry_key(task.document, task.base_dir))
     for index in indices:
         point = task.grid.point(index)
         row: dict[str, Any] = {"index": index}

@@ -191,7 +191,10 @@ def test_a_bad_grid_is_one_error_naming_the_pointer_before_any_work(
         ({"executor": "threads"}, "executor: expected"),
         ({"workers": 0, "executor": "dask"}, "workers: expected a whole number >= 1"),
         ({"scheduler": "tcp://x:1", "executor": "serial"}, "goes with executor='dask'"),
-        ({"scheduler": "tcp://x:1", "workers": 2}, "workers=2 is the size of a local cluster"),
+        (
+            {"scheduler": "tcp://x:1", "workers": 2, "executor": "dask"},
+            "workers=2 is the size of a local cluster",
+        ),
     ],
 )
 def test_bad_options_are_refused(kwargs, message) -> None:
@@ -347,3 +350,25 @@ def test_keep_images_and_render_mode() -> None:
     np.testing.assert_array_equal(
         rendered.rows[0]["stats"]["max"], image.reshape(-1, 3).max(axis=0)
     )
+
+
+def test_a_material_sweep_reuses_the_scene_and_equals_direct_compares() -> None:
+    # Only materials and the light change: each point takes the last point's scene (its
+    # Embree scenes built once) with the new materials set; every row must still be the
+    # direct comparison of the edited file.
+    teapot = EXAMPLES / "mirror_teapot.json"
+    materials = [{"type": "glass", "ior": 1.3}, {"type": "mirror", "tint": [1, 0.5, 0.5]},
+                 {"type": "glass", "ior": 1.5, "tint": [0.9, 1, 0.9]}]  # fmt: skip
+    lights = [[6.0, 8.0, 10.0], [-6.0, 8.0, 10.0]]
+    grid = {"/objects/0/material": materials, "/light/position": lights}
+    before = sweep_worker.STATS["scene_reuses"]
+    result = envmap.sweep(teapot, grid, executor="serial", **SIZE)
+    assert sweep_worker.STATS["scene_reuses"] - before == 5
+    for row in result.rows:
+        document = json.loads(teapot.read_text())
+        document["objects"][0]["material"] = row["/objects/0/material"]
+        document["light"]["position"] = row["/light/position"]
+        document["camera"]["width"], document["camera"]["height"] = SIZE["width"], SIZE["height"]
+        scene, camera, options = envmap.load_scene(document, base_dir=EXAMPLES)
+        assert row["stats"] == envmap.compare(scene, camera, **options).stats
+    assert len({json.dumps(row["stats"]) for row in result.rows}) == 3  # the light: no effect
