@@ -763,7 +763,8 @@ def _run_sweep(args: argparse.Namespace) -> int:
 
     from envmap.compare import _write_atomic
     from envmap.errors import EnvmapIOError, InvalidInputError
-    from envmap.sweep import read_sweep_file, sweep
+    from envmap.sweep import sweep
+    from envmap.sweep_file import read_sweep_file
 
     if args.scheduler is not None and args.executor != "dask":
         raise InvalidInputError("--scheduler goes with --executor dask")
