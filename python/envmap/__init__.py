@@ -49,6 +49,7 @@ from envmap.proxy_fit import ProxyFit, ProxyOpeningWarning, fit_box_proxy
 from envmap.render import RenderOptions, RenderResult, render
 from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
 from envmap.scene_io import load_scene, save_scene
+from envmap.sweep import Sweep, sweep
 
 maps = environment_maps
 """The former name of :mod:`envmap.environment_maps` (kept so that ``envmap.maps`` works)."""
@@ -82,6 +83,7 @@ __all__ = [
     "RenderResult",
     "Scene",
     "SphereMap",
+    "Sweep",
     "__version__",
     "auto_exposure",
     "capture",
@@ -112,6 +114,7 @@ __all__ = [
     "schlick",
     "spheremap_dir",
     "spheremap_uv",
+    "sweep",
     "to_mitsuba",
     "tonemap",
     "transform",
