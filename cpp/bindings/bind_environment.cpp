@@ -403,11 +403,7 @@ void bind_environment(py::module_& m) {
                                return read_only(view_of_image(self.cast<const LatLongMap&>().image(), self));
                              })
       .def_property_readonly(
-          "shape", [](const LatLongMap& e) { return py::make_tuple(e.height(), e.width(), e.channels()); })
-      .def("__repr__", [](const LatLongMap& e) {
-        return concat("LatLongMap(width=", e.width(), ", height=", e.height(), ", channels=", e.channels(),
-                      ")");
-      });
+          "shape", [](const LatLongMap& e) { return py::make_tuple(e.height(), e.width(), e.channels()); });
 
   cube.def(py::init([](const py::array& faces_in, const py::object& to_world, double scale) {
              if (faces_in.dtype().kind() != 'f') {
@@ -436,10 +432,7 @@ void bind_environment(py::module_& m) {
           })
       .def_property_readonly("size", &CubeMap::size)
       .def_property_readonly(
-          "shape", [](const CubeMap& e) { return py::make_tuple(6, e.size(), e.size(), e.channels()); })
-      .def("__repr__", [](const CubeMap& e) {
-        return concat("CubeMap(size=", e.size(), ", channels=", e.channels(), ")");
-      });
+          "shape", [](const CubeMap& e) { return py::make_tuple(6, e.size(), e.size(), e.channels()); });
 
   sphere.def(py::init([](const py::array& image, const py::object& view, const py::object& to_world,
                          double scale) {
@@ -455,45 +448,38 @@ void bind_environment(py::module_& m) {
       .def_property_readonly("view", [](const SphereMap& e) { return array_from_matrix(e.eye_from_world()); })
       .def_property_readonly("size", &SphereMap::size)
       .def_property_readonly(
-          "shape", [](const SphereMap& e) { return py::make_tuple(e.size(), e.size(), e.channels()); })
-      .def("__repr__", [](const SphereMap& e) {
-        return concat("SphereMap(size=", e.size(), ", channels=", e.channels(), ")");
-      });
+          "shape", [](const SphereMap& e) { return py::make_tuple(e.size(), e.size(), e.channels()); });
 
-  auto flat_common = [](auto& cls, const char* name) {
+  auto flat_common = [](auto& cls) {  // repr and _repr_png_: python/envmap/display.py
     using Map = typename std::remove_reference_t<decltype(cls)>::type;
     cls.def_property_readonly("data",
                               [](py::object self) {
                                 return read_only(view_of_image(self.cast<const Map&>().image(), self));
                               })
         .def_property_readonly("size", &Map::size)
-        .def_property_readonly("shape",
-                               [](const Map& e) {
-                                 return py::make_tuple(e.image().height(), e.image().width(), e.channels());
-                               })
-        .def("__repr__", [name](const Map& e) {
-          return concat(name, "(size=", e.size(), ", channels=", e.channels(), ")");
+        .def_property_readonly("shape", [](const Map& e) {
+          return py::make_tuple(e.image().height(), e.image().width(), e.channels());
         });
   };
   angular.def(py::init([](const py::array& image) {
     return std::make_shared<AngularMap>(image_from_array(image, "image"));
   }),
               py::arg("image"));
-  flat_common(angular, "AngularMap");
+  flat_common(angular);
   fisheye
       .def(py::init([](const py::array& image, float fov) {
              return std::make_shared<FisheyeMap>(image_from_array(image, "image"), fov * kPi / 180.0f);
            }),
            py::arg("image"), py::arg("fov") = kDefaultFisheyeFovDegrees)
       .def_property_readonly("fov", [](const FisheyeMap& e) { return e.fov() * 180.0f / kPi; });
-  flat_common(fisheye, "FisheyeMap");
+  flat_common(fisheye);
   dual_fisheye
       .def(py::init([](const py::array& image, float fov) {
              return std::make_shared<DualFisheyeMap>(image_from_array(image, "image"), fov * kPi / 180.0f);
            }),
            py::arg("image"), py::arg("fov") = kDefaultDualFisheyeFovDegrees)
       .def_property_readonly("fov", [](const DualFisheyeMap& e) { return e.fov() * 180.0f / kPi; });
-  flat_common(dual_fisheye, "DualFisheyeMap");
+  flat_common(dual_fisheye);
 
   m.def(
       "load_environment",

@@ -9,11 +9,14 @@ from __future__ import annotations
 import argparse
 import contextlib
 import math
+import os
 import sys
 from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from envmap.errors import EnvmapError
+from envmap.figure import LAYOUTS, PANELS
 from envmap.names import names
 
 if TYPE_CHECKING:
@@ -582,9 +585,11 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
         help="compare envmap mode with raytrace mode pixel by pixel, with labels and stats",
         description="Render a scene file in envmap and raytrace mode with the same samples and "
         "filter and write DIR/envmap.exr, raytrace.exr, envmap.png, raytrace.png, error.png "
-        "(log heat map, 1e-4 to 1), labels.png, stats.json and report.png; print the per-label "
-        "stats. With --probe-at, the envmap mode reads a probe captured there (optionally "
-        "parallax-corrected) instead of the scene's environment.",
+        "(log heat map, 1e-4 to 1), flip.png (HDR-FLIP), labels.png, stats.json, report.png and "
+        "report.html (interactive, self-contained); print the per-label stats. With --figure, "
+        "also write a figure of the chosen --panels (PDF, SVG or PNG). With --probe-at, the "
+        "envmap mode reads a probe captured there (optionally parallax-corrected) instead of "
+        "the scene's environment.",
     )
     p.add_argument("scene", metavar="SCENE.json")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
@@ -600,6 +605,15 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     _add_tone_options(
         p, "envmap.png, raytrace.png and the report (auto: from the raytrace render, used for both)"
     )
+    p.add_argument("--figure", metavar="FILE", help="also write a figure: .pdf, .svg or .png")
+    p.add_argument(
+        "--panels",
+        default=",".join(PANELS),
+        metavar="LIST",
+        help=f"the figure's panels, comma-separated, of {','.join(PANELS)} (default: all)",
+    )
+    p.add_argument("--layout", choices=LAYOUTS, default="row", help="the figure's layout")
+    p.add_argument("--crop", metavar="X0,Y0,X1,Y1", help="the figure shows these pixels only")
     p.set_defaults(run=_run_compare)
 
 
@@ -662,8 +676,20 @@ def _run_compare(args: argparse.Namespace) -> int:
     with _progress_bar(f"compare {args.scene}") as progress:
         result = compare(scene, camera, probe=probe, progress=progress, **options)
     title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {probe.parallax})")
+    if args.figure is not None:
+        suffix = os.path.splitext(args.figure)[1].lower()
+        if suffix not in (".pdf", ".svg", ".png"):
+            raise InvalidInputError(f"--figure {args.figure}: expected a .pdf, .svg or .png file")
+        crop = None if args.crop is None else [int(v) for v in _numbers(args.crop, 4, "--crop")]
+        tone = _tone(args)
+        figure = result.figure(title, tone["exposure"], tone["tonemap"], panels=args.panels,
+                               crop=crop, layout=args.layout)  # fmt: skip
     for path in result.save(args.output, title=title, **_tone(args)):
         print(path)
+    if args.figure is not None:
+        from envmap.compare import _write_atomic
+
+        print(_write_atomic(Path(args.figure), figure))
     print(result.table())
     return 0
 

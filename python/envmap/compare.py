@@ -6,12 +6,15 @@ the same environment filter in both, so the difference measures the approximatio
 aliasing. Per pixel it reports:
 
 - ``error``: the mean over R, G, B of ``|envmap - raytrace|`` (linear radiance);
+- ``flip``: NVIDIA's HDR-FLIP perceptual error in [0, 1] of the envmap render against the
+  raytrace render (:mod:`envmap.flip`): whether a viewer would see the difference;
 - ``label``: the first assumption of environment mapping the true path breaks (:class:`Label`);
 - ``flags``: a bit mask, bit ``1 << label``, of every assumption broken anywhere along the true
   path (branches of weight below 1e-3 ignored);
 
 and, per label, the pixel count, the fraction of object pixels (labels other than
-``BACKGROUND``; 0 for ``BACKGROUND`` itself), and the mean and max error (0 for no pixels).
+``BACKGROUND``; 0 for ``BACKGROUND`` itself), the mean and max error and the mean FLIP (0 for
+no pixels).
 
 Labels and flags are of the pixel-centre path (whatever ``spp``): with ``spp`` > 1 a silhouette
 pixel averages samples of both sides and may show error while labelled ``BACKGROUND``.
@@ -21,7 +24,7 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
 from pathlib import Path
@@ -31,6 +34,7 @@ import numpy as np
 
 from envmap import _core
 from envmap.errors import EnvmapIOError, InvalidInputError
+from envmap.figure import PANELS
 from envmap.names import check, names
 from envmap.probe import Probe
 from envmap.scene import Camera, Scene
@@ -70,12 +74,17 @@ LABEL_MEANINGS: dict[Label, str] = {
 }
 """What each label means (docs/compare.md)."""
 
-STAT_FIELDS = ("pixels", "fraction", "mean_error", "max_error")
+STAT_FIELDS = ("pixels", "fraction", "mean_error", "max_error", "mean_flip")
 """The per-label statistics, in table order."""
 
 ERROR_PNG_NOTE = (
     "error.png: mean |envmap - raytrace| over RGB (linear), log scale 1e-4 (and below, "
     "including 0: darkest) to 1 (and above: brightest), matplotlib 'inferno'"
+)
+
+FLIP_PNG_NOTE = (
+    "flip.png: HDR-FLIP of envmap against raytrace (linear renders), 0 (darkest) to 1 "
+    "(brightest), matplotlib 'magma'"
 )
 
 
@@ -87,15 +96,17 @@ class Comparison:
         envmap: H x W x 3 float32, the ``envmap``-mode render (linear RGB).
         raytrace: H x W x 3 float32, the ``raytrace``-mode render.
         error: H x W float32, mean absolute RGB difference.
+        flip: H x W float32, HDR-FLIP of ``envmap`` against ``raytrace`` (:mod:`envmap.flip`).
         labels: H x W uint8, :class:`Label` codes.
         flags: H x W uint32, bit masks ``sum(1 << label)`` of every broken assumption.
         stats: label name -> {"pixels": int, "fraction": float, "mean_error": float,
-            "max_error": float}, for every label in code order.
+            "max_error": float, "mean_flip": float}, for every label in code order.
     """
 
     envmap: np.ndarray
     raytrace: np.ndarray
     error: np.ndarray
+    flip: np.ndarray
     labels: np.ndarray
     flags: np.ndarray
     stats: dict[str, dict[str, Any]]
@@ -107,37 +118,80 @@ class Comparison:
 
     def table(self) -> str:
         """The stats as a text table (labels with no pixels left out)."""
-        lines = [f"{'label':<12}{'pixels':>10}{'of object':>11}{'mean error':>13}{'max error':>12}"]
+        lines = [
+            f"{'label':<12}{'pixels':>10}{'of object':>11}{'mean error':>13}{'max error':>12}"
+            f"{'mean FLIP':>11}"
+        ]
         for name, s in self.stats.items():
             if s["pixels"]:
                 lines.append(
                     f"{name:<12}{s['pixels']:>10d}{100 * s['fraction']:>10.2f}%"
-                    f"{s['mean_error']:>13.4g}{s['max_error']:>12.4g}"
+                    f"{s['mean_error']:>13.4g}{s['max_error']:>12.4g}{s['mean_flip']:>11.4f}"
                 )
         return "\n".join(lines)
 
     def figure(
-        self, title: str | None = None, exposure: float | str = 0.0, tonemap: str = "clip"
+        self,
+        title: str | None = None,
+        exposure: float | str = 0.0,
+        tonemap: str = "clip",
+        *,
+        panels: Sequence[str] | str = PANELS,
+        crop: Sequence[int] | None = None,
+        insets: Sequence[Sequence[int]] = (),
+        layout: str = "grid",
+        dpi: float = 100.0,
     ) -> Figure:
-        """A matplotlib figure (Agg, no display): both renders tone-mapped alike, the error
-        heat map with its colour bar, the label map with a legend, the stats table.
+        """A matplotlib figure (Agg, no display) of the chosen ``panels`` (names of
+        :data:`envmap.figure.PANELS`, or one comma-separated string), edge to edge in one
+        ``"row"`` or a ``"grid"``, each picture at an integer magnification of its pixels
+        (PDF/SVG embed them at native resolution), colour bars labelled; see
+        :mod:`envmap.figure` for ``crop`` and ``insets`` (``(x0, y0, x1, y1)`` pixel
+        rectangles, x1 and y1 exclusive). ``figure.savefig("fig.pdf")`` writes it.
 
         ``exposure`` (stops, or ``"auto"``: resolved once from the raytrace render and used
         for both) and ``tonemap`` (a tone curve) are those of :func:`envmap.tonemap`; they
-        change only how the renders are shown, never the error or the stats."""
-        from envmap.plot import report_figure
+        change only how the renders are shown, never the error, FLIP or the stats."""
+        from envmap.figure import comparison_figure
 
-        return report_figure(
-            self.envmap,
-            self.raytrace,
-            self.error,
-            self.labels,
-            self.stats,
-            tuple(label.name for label in Label),
-            title=title,
+        return comparison_figure(
+            self,
+            panels,
+            crop=crop,
+            insets=insets,
             exposure=self._exposure(exposure),
-            curve=tonemap,
+            tonemap=tonemap,
+            layout=layout,
+            title=title,
+            dpi=dpi,
         )
+
+    def ldr_flip(self, exposure: float | str = 0.0, tonemap: str = "clip") -> np.ndarray:
+        """LDR-FLIP (H x W float32) of the two renders as shown, tone-mapped by ``exposure`` and
+        ``tonemap`` and sRGB-encoded: whether a viewer of the PNGs would see the difference.
+        ``flip`` is HDR-FLIP of the linear renders."""
+        from envmap.flip import ldr_flip
+        from envmap.plot import tonemap as display
+
+        stops = self._exposure(exposure)
+        return ldr_flip(
+            display(self.raytrace, stops, tonemap), display(self.envmap, stops, tonemap)
+        )
+
+    def __repr__(self) -> str:
+        height, width = self.labels.shape
+        present = [label.name for label in Label if self.stats[label.name]["pixels"]]
+        return (
+            f"Comparison({width}x{height}, object_pixels={self.object_pixels}, "
+            f"error=[{float(self.error.min()):.3g}, {float(self.error.max()):.3g}], "
+            f"mean_flip={float(self.flip.mean()):.3g}, labels={present})"
+        )
+
+    def _repr_html_(self) -> str:
+        """Jupyter: thumbnails of both renders, error, FLIP and labels, legend, stats table."""
+        from envmap.display import comparison_html
+
+        return comparison_html(self)
 
     def _exposure(self, exposure: float | str) -> float | str:
         """``"auto"`` as the stops that auto exposure gives the raytrace render."""
@@ -156,13 +210,16 @@ class Comparison:
         """Writes into ``folder`` (created if needed) ``envmap.exr``, ``raytrace.exr`` (linear,
         as rendered), ``envmap.png``, ``raytrace.png`` (sRGB, with ``exposure`` and
         ``tonemap``: :func:`envmap.imwrite`; ``"auto"`` is resolved once from the raytrace
-        render and used for both PNGs and the report), ``error.png`` (the heat map of
-        :mod:`envmap.plot`), ``labels.png`` (:data:`envmap.plot.LABEL_COLORS`), ``stats.json``
-        and ``report.png`` (:meth:`figure`, with the same exposure and curve). Each file is
-        written whole or not at all. Returns the paths written."""
+        render and used for both PNGs and the reports), ``error.png`` (the heat map of
+        :mod:`envmap.plot`), ``flip.png`` (:func:`envmap.plot.flip_colors`), ``labels.png``
+        (:data:`envmap.plot.LABEL_COLORS`), ``stats.json``, ``report.png`` (:meth:`figure`,
+        every panel in a grid, with the same exposure and curve) and ``report.html`` (the
+        interactive, self-contained report of :mod:`envmap.report`, starting at that exposure
+        and curve). Each file is written whole or not at all. Returns the paths written."""
         from envmap.imageio import imwrite
         from envmap.names import check
-        from envmap.plot import error_colors, label_colors, srgb_decode
+        from envmap.plot import error_colors, flip_colors, label_colors, srgb_decode
+        from envmap.report import report_html
 
         check("tone_curve", tonemap, "tonemap: ")
         stops = self._exposure(exposure)
@@ -179,6 +236,7 @@ class Comparison:
         # The PNG writer sRGB-encodes linear values: hand it the decoded display colours, so
         # the file holds exactly the documented 8-bit colours.
         for name, colors in (("error.png", error_colors(self.error)),
+                             ("flip.png", flip_colors(self.flip)),
                              ("labels.png", label_colors(self.labels))):  # fmt: skip
             imwrite(out / name, srgb_decode(colors).astype(np.float32))
             paths.append(out / name)
@@ -187,10 +245,13 @@ class Comparison:
             "object_pixels": self.object_pixels,
             "stats": self.stats,
             "error_png": ERROR_PNG_NOTE,
+            "flip_png": FLIP_PNG_NOTE,
         }
         paths.append(_write_atomic(out / "stats.json", json.dumps(stats, indent=2) + "\n"))
         figure = self.figure(title=title, exposure=stops, tonemap=tonemap)
         paths.append(_write_atomic(out / "report.png", figure, dpi=100))
+        html = report_html(self, title=title, exposure=stops, tonemap=tonemap)
+        paths.append(_write_atomic(out / "report.html", html))
         return paths
 
 
@@ -270,4 +331,19 @@ def compare(
         fresnel=fresnel,
         seed=seed,
     )
-    return Comparison(**result)
+    return _with_flip(result)
+
+
+def _with_flip(arrays: dict[str, Any]) -> Comparison:
+    """The comparison of the core's arrays and stats, with the FLIP map and each label's mean."""
+    from envmap.flip import hdr_flip
+
+    flip = hdr_flip(arrays["raytrace"], arrays["envmap"])
+    labels = arrays["labels"]
+    stats = {name: dict(s) for name, s in arrays["stats"].items()}
+    for label in Label:
+        mask = labels == label
+        stats[label.name]["mean_flip"] = (
+            float(flip[mask].astype(np.float64).mean()) if mask.any() else 0.0
+        )
+    return Comparison(**{**arrays, "flip": flip, "stats": stats})

@@ -44,6 +44,7 @@ import numpy as np
 import numpy.typing as npt
 
 from envmap import _core
+from envmap import display as _display
 from envmap.errors import InvalidInputError
 
 __all__ = [
@@ -90,6 +91,9 @@ AngularMap = _core.AngularMap
 FisheyeMap = _core.FisheyeMap
 #: ``DualFisheyeMap(image, fov=190)``: an N x 2N (x C) image of two fisheye lenses.
 DualFisheyeMap = _core.DualFisheyeMap
+
+# Short reprs (kind, shape, layout, value range) and Jupyter thumbnails for every map kind.
+_display.install()
 
 ArrayLike = npt.ArrayLike
 

@@ -9,28 +9,26 @@ Every mapping here is fixed, so pictures of different scenes read the same way:
   logarithmic scale from :data:`ERROR_RANGE` ``[0]`` = 1e-4 (and below, including exactly 0:
   the darkest colour) to ``[1]`` = 1 (and above: the brightest), through matplotlib's
   ``inferno`` colour map; each decade spans a quarter of the map.
+- **FLIP** (HDR-FLIP, in [0, 1]) is shown by :func:`flip_colors` on a linear scale from 0 to 1
+  through matplotlib's ``magma``, the colour map FLIP's authors use.
 - **Labels** are shown in the fixed colours of :data:`LABEL_COLORS`.
 
-matplotlib is used with its non-interactive Agg backend only (no display needed).
+The figures themselves are drawn by :mod:`envmap.figure`, with matplotlib's non-interactive
+Agg backend only (no display needed).
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-from typing import TYPE_CHECKING, Any
-
 import numpy as np
-
-if TYPE_CHECKING:
-    from matplotlib.figure import Figure
 
 __all__ = [
     "ERROR_CMAP",
     "ERROR_RANGE",
+    "FLIP_CMAP",
     "LABEL_COLORS",
     "error_colors",
+    "flip_colors",
     "label_colors",
-    "report_figure",
     "srgb_decode",
     "srgb_encode",
     "tonemap",
@@ -41,6 +39,9 @@ ERROR_RANGE: tuple[float, float] = (1e-4, 1.0)
 
 ERROR_CMAP = "inferno"
 """The heat map's matplotlib colour map."""
+
+FLIP_CMAP = "magma"
+"""The FLIP map's matplotlib colour map (linear, 0 to 1)."""
 
 LABEL_COLORS: tuple[tuple[int, int, int], ...] = (
     (24, 24, 24),  # BACKGROUND: near black
@@ -93,99 +94,15 @@ def error_colors(error: np.ndarray) -> np.ndarray:
     return np.asarray(colormaps[ERROR_CMAP](_error_position(error))[..., :3], dtype=np.float64)
 
 
+def flip_colors(flip: np.ndarray) -> np.ndarray:
+    """H x W x 3 display colours in [0, 1] (sRGB-encoded) of an H x W FLIP array (0 to 1)."""
+    from matplotlib import colormaps
+
+    position = np.clip(np.asarray(flip, dtype=np.float64), 0.0, 1.0)
+    return np.asarray(colormaps[FLIP_CMAP](position)[..., :3], dtype=np.float64)
+
+
 def label_colors(labels: np.ndarray) -> np.ndarray:
     """H x W x 3 display colours in [0, 1] (sRGB-encoded) of an H x W label array."""
     table = np.asarray(LABEL_COLORS, dtype=np.float64) / 255.0
     return table[np.asarray(labels, dtype=np.intp)]
-
-
-def report_figure(
-    envmap_image: np.ndarray,
-    raytrace_image: np.ndarray,
-    error: np.ndarray,
-    labels: np.ndarray,
-    stats: Mapping[str, Mapping[str, float]],
-    label_names: tuple[str, ...],
-    title: str | None = None,
-    exposure: float | str = 0.0,
-    curve: str = "clip",
-) -> Figure:
-    """The comparison figure: both renders (tone-mapped alike), the error heat map with its
-    colour bar, the label map with a legend of the labels present, and the stats table.
-
-    Args:
-        exposure: stops applied to both renders (:func:`tonemap`); ``"auto"`` is resolved
-            once, from the raytrace render, and applied to both, so they stay comparable.
-        curve: the tone curve of both renders.
-        stats: label name -> {"pixels", "fraction", "mean_error", "max_error"}.
-        label_names: the name of each label code, in code order.
-    """
-    from matplotlib.colors import LogNorm
-    from matplotlib.figure import Figure
-    from matplotlib.patches import Patch
-
-    figure = Figure(figsize=(13.5, 8.6), layout="constrained")
-    grid = figure.add_gridspec(2, 3, height_ratios=(1.0, 1.0))
-    axes = [figure.add_subplot(grid[0, c]) for c in range(3)] + [figure.add_subplot(grid[1, 0])]
-    table_axes = figure.add_subplot(grid[1, 1:])
-    if exposure == "auto":
-        from envmap.imageio import auto_exposure
-
-        exposure = auto_exposure(raytrace_image)
-    pictures = [
-        ("envmap mode", tonemap(envmap_image, exposure, curve)),
-        ("raytrace mode", tonemap(raytrace_image, exposure, curve)),
-        ("error |envmap - raytrace| (mean over RGB)", None),
-        ("label: first assumption broken", label_colors(labels)),
-    ]
-    for ax, (name, picture) in zip(axes, pictures):
-        if picture is None:
-            # LogNorm masks 0: show exact zeros at the bottom of the scale, as error_colors does.
-            shown = np.maximum(np.asarray(error, dtype=np.float64), ERROR_RANGE[0])
-            heat = ax.imshow(shown, cmap=ERROR_CMAP, norm=LogNorm(*ERROR_RANGE, clip=True),
-                             interpolation="nearest")  # fmt: skip
-            figure.colorbar(heat, ax=ax, fraction=0.046, pad=0.02, label="error (linear)")
-        else:
-            ax.imshow(picture, interpolation="nearest")
-        ax.set_title(name, fontsize=10)
-        ax.set_axis_off()
-    present = np.unique(np.asarray(labels))
-    axes[3].legend(
-        handles=[
-            Patch(color=np.asarray(LABEL_COLORS[int(code)]) / 255.0, label=label_names[int(code)])
-            for code in present
-        ],
-        loc="upper center",
-        bbox_to_anchor=(0.5, 0.0),
-        ncol=4,
-        fontsize=8,
-        frameon=False,
-    )
-    _stats_table(table_axes, stats)
-    if title:
-        figure.suptitle(title)
-    return figure
-
-
-def _stats_table(ax: Any, stats: Mapping[str, Mapping[str, float]]) -> None:
-    ax.set_axis_off()
-    rows = [
-        [
-            name,
-            f"{s['pixels']:d}",
-            f"{100 * s['fraction']:.2f}%",
-            f"{s['mean_error']:.3g}",
-            f"{s['max_error']:.3g}",
-        ]
-        for name, s in stats.items()
-        if s["pixels"] > 0
-    ]
-    table = ax.table(
-        cellText=rows or [["(no pixels)", "", "", "", ""]],
-        colLabels=["label", "pixels", "of object", "mean error", "max error"],
-        loc="center",
-        cellLoc="right",
-    )
-    table.auto_set_font_size(False)
-    table.set_fontsize(9)
-    table.scale(1.0, 1.3)

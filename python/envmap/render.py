@@ -78,7 +78,18 @@ class RenderResult:
 
     def __repr__(self) -> str:
         height, width = self.image.shape[:2]
-        return f"RenderResult(image={width}x{height}x{self.image.shape[2]}, aovs={list(self.aovs)})"
+        finite = self.image[np.isfinite(self.image)]
+        low, high = (float(finite.min()), float(finite.max())) if finite.size else (np.nan, np.nan)
+        return (
+            f"RenderResult(image={width}x{height}x{self.image.shape[2]}, "
+            f"range=[{low:.4g}, {high:.4g}], aovs={list(self.aovs)})"
+        )
+
+    def _repr_png_(self) -> bytes:
+        """Jupyter: the image as its default PNG (0 EV, clip), at most 256 pixels wide."""
+        from envmap.display import render_png
+
+        return render_png(self)
 
     def save(
         self, path: str | os.PathLike[str], *, exposure: float | str = 0.0, tonemap: str = "clip"

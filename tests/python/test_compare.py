@@ -123,7 +123,7 @@ def test_save_writes_every_file(result: envmap.Comparison, tmp_path: Path) -> No
     folder = tmp_path / "out" / "nested"
     paths = result.save(folder, title="three spheres")
     names = ["envmap.exr", "raytrace.exr", "envmap.png", "raytrace.png", "error.png",
-             "labels.png", "stats.json", "report.png"]  # fmt: skip
+             "flip.png", "labels.png", "stats.json", "report.png", "report.html"]  # fmt: skip
     assert [p.name for p in paths] == names and all(p.is_file() for p in paths)
     assert sorted(os.listdir(folder)) == sorted(names), "no temporary files left behind"
     assert np.array_equal(wheel_read(folder / "envmap.exr"), result.envmap)
@@ -145,6 +145,12 @@ def test_save_writes_every_file(result: envmap.Comparison, tmp_path: Path) -> No
     want = np.round(colormaps["inferno"](position)[..., :3] * 255)
     heat = wheel_read(folder / "error.png", "uint8").astype(np.float64)
     assert np.abs(heat - want).max() <= 1
+    # FLIP: matplotlib's magma, linear from 0 to 1.
+    want = np.round(
+        colormaps["magma"](np.clip(result.flip.astype(np.float64), 0, 1))[..., :3] * 255
+    )
+    flip = wheel_read(folder / "flip.png", "uint8").astype(np.float64)
+    assert np.abs(flip - want).max() <= 1
     stats = json.loads((folder / "stats.json").read_text())
     assert stats["stats"] == result.stats and stats["object_pixels"] == result.object_pixels
     assert stats["labels"] == {label.name: int(label) for label in envmap.Label}

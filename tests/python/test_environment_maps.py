@@ -48,8 +48,8 @@ def test_data_is_a_read_only_view_of_the_map(rng: np.random.Generator) -> None:
     s = envmap.SphereMap(image[:, :8])
     assert s.shape == (8, 8, 3) and s.layout == "sphere"
     assert (m.layout, c.layout) == ("latlong", "cube")
-    assert repr(m) == "LatLongMap(width=16, height=8, channels=3)"
-    assert repr(c) == "CubeMap(size=5, channels=4)"
+    assert repr(m).startswith("LatLongMap(8x16x3, layout=latlong, range=[")
+    assert repr(c).startswith("CubeMap(6x5x5x4, layout=cube, range=[")
     del m
     assert a[0, 0, 0] == image[0, 0, 0]  # the view keeps the map alive
 

@@ -334,5 +334,6 @@ def test_render_result_is_its_image_to_numpy(env: envmap.LatLongMap) -> None:
     assert isinstance(result, envmap.RenderResult)
     assert np.asarray(result) is result.image
     assert np.asarray(result, dtype=np.float64).dtype == np.float64
-    assert repr(result) == "RenderResult(image=24x16x3, aovs=['normal'])"
+    assert repr(result).startswith("RenderResult(image=24x16x3, range=[")
+    assert repr(result).endswith("], aovs=['normal'])")
     assert envmap.render(_teapot_scene(env, level=2), _camera(8, 8)).aovs == {}
