@@ -258,6 +258,7 @@ def _stats_table(ax: Any, stats: dict[str, dict[str, float]]) -> None:
     table = ax.table(
         cellText=rows or [["(no pixels)", "", "", "", "", ""]],
         colLabels=["label", "pixels", "of object", "mean error", "max error", "mean FLIP"],
+        colWidths=[0.24, 0.14, 0.15, 0.16, 0.15, 0.16],
         loc="upper center",
         cellLoc="right",
     )
