@@ -139,7 +139,7 @@ class Comparison:
         panels: Sequence[str] | str = PANELS,
         crop: Sequence[int] | None = None,
         insets: Sequence[Sequence[int]] = (),
-        layout: str = "grid",
+        layout: str = "row",
         dpi: float = 100.0,
     ) -> Figure:
         """A matplotlib figure (Agg, no display) of the chosen ``panels`` (names of
@@ -248,7 +248,7 @@ class Comparison:
             "flip_png": FLIP_PNG_NOTE,
         }
         paths.append(_write_atomic(out / "stats.json", json.dumps(stats, indent=2) + "\n"))
-        figure = self.figure(title=title, exposure=stops, tonemap=tonemap)
+        figure = self.figure(title=title, exposure=stops, tonemap=tonemap, layout="grid")
         paths.append(_write_atomic(out / "report.png", figure, dpi=100))
         html = report_html(self, title=title, exposure=stops, tonemap=tonemap)
         paths.append(_write_atomic(out / "report.html", html))

@@ -114,7 +114,9 @@ def test_comparison_repr_and_html(comparison: envmap.Comparison) -> None:
             assert f"<td>{s['mean_flip']:.4f}</td>" in html
 
 
-def test_the_example_notebook_runs_in_a_kernel(tmp_path: Path) -> None:
+def test_the_example_notebook_runs_in_a_kernel(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     import nbformat
     from nbclient import NotebookClient
 
@@ -125,20 +127,12 @@ def test_the_example_notebook_runs_in_a_kernel(tmp_path: Path) -> None:
         "argv": [sys.executable, "-m", "ipykernel_launcher", "-f", "{connection_file}"],
         "display_name": "envmap test", "language": "python",
     }))  # fmt: skip
-    import os
-
-    old = os.environ.get("JUPYTER_PATH")
-    os.environ["JUPYTER_PATH"] = str(tmp_path)
-    try:
-        notebook = nbformat.read(ROOT / "examples" / "jupyter_compare.ipynb", as_version=4)
-        client = NotebookClient(notebook, kernel_name="envmap-test", timeout=600,
-                                resources={"metadata": {"path": str(tmp_path)}})  # fmt: skip
-        client.execute()
-    finally:
-        if old is None:
-            del os.environ["JUPYTER_PATH"]
-        else:
-            os.environ["JUPYTER_PATH"] = old
+    monkeypatch.setenv("JUPYTER_PATH", str(tmp_path))
+    notebook = nbformat.read(ROOT / "examples" / "jupyter_compare.ipynb", as_version=4)
+    client = NotebookClient(notebook, kernel_name="envmap-test", timeout=600,
+                            resources={"metadata": {"path": str(tmp_path)}})  # fmt: skip
+    client.execute()
+    assert (tmp_path / "figure.pdf").read_bytes().startswith(b"%PDF-")
     outputs = [o for cell in notebook.cells if cell.cell_type == "code" for o in cell.outputs]
     assert not [o for o in outputs if o.output_type == "error"]
     kinds = [set(o.get("data", {})) for o in outputs if o.output_type == "execute_result"]

@@ -61,7 +61,6 @@ def page(browser: Any, saved: tuple[envmap.Comparison, Path]) -> Iterator[Any]:
     page.on("pageerror", lambda e: errors.append(str(e)))
     page.goto(url)
     page.wait_for_function("window.envmapReport !== undefined")
-    page.requests = requests  # type: ignore[attr-defined]
     yield page
     assert errors == [], errors
     assert requests == [url], f"the page requested more than itself: {requests}"
