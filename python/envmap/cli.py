@@ -648,6 +648,15 @@ def _run_compare(args: argparse.Namespace) -> int:
         )
     if args.parallax == "none" and args.proxy is not None:
         raise InvalidInputError("--proxy needs --parallax box or sphere (the proxy's shape)")
+    crop = None
+    if args.figure is not None:  # the figure's flags are checked before anything is rendered
+        from envmap.figure import parse_panels
+
+        if os.path.splitext(args.figure)[1].lower() not in (".pdf", ".svg", ".png"):
+            raise InvalidInputError(f"--figure {args.figure}: expected a .pdf, .svg or .png file")
+        parse_panels(args.panels, "--panels: ")
+        if args.crop is not None:
+            crop = [int(v) for v in _numbers(args.crop, 4, "--crop")]
     loaded = load_scene(args.scene)
     scene, camera, settings = loaded
     declared = loaded.probe
@@ -677,10 +686,6 @@ def _run_compare(args: argparse.Namespace) -> int:
         result = compare(scene, camera, probe=probe, progress=progress, **options)
     title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {probe.parallax})")
     if args.figure is not None:
-        suffix = os.path.splitext(args.figure)[1].lower()
-        if suffix not in (".pdf", ".svg", ".png"):
-            raise InvalidInputError(f"--figure {args.figure}: expected a .pdf, .svg or .png file")
-        crop = None if args.crop is None else [int(v) for v in _numbers(args.crop, 4, "--crop")]
         tone = _tone(args)
         figure = result.figure(title, tone["exposure"], tone["tonemap"], panels=args.panels,
                                crop=crop, layout=args.layout)  # fmt: skip

@@ -30,7 +30,7 @@ if TYPE_CHECKING:
 
     from envmap.compare import Comparison
 
-__all__ = ["LAYOUTS", "MIN_PANEL_PIXELS", "PANELS", "comparison_figure"]
+__all__ = ["LAYOUTS", "MIN_PANEL_PIXELS", "PANELS", "comparison_figure", "parse_panels"]
 
 PANELS: tuple[str, ...] = ("envmap", "raytrace", "error", "labels", "flip", "stats")
 """Every panel a comparison figure can show, in the default order."""
@@ -77,6 +77,20 @@ def _rectangle(value: Any, name: str, width: int, height: int) -> tuple[int, int
     return x0, y0, x1, y1
 
 
+def parse_panels(panels: Sequence[str] | str, prefix: str = "panels: ") -> list[str]:
+    """The panel names of a sequence or one comma-separated string; InvalidInputError for an
+    empty list or a name not in :data:`PANELS`."""
+    names = [p.strip() for p in panels.split(",")] if isinstance(panels, str) else list(panels)
+    if not names:
+        raise InvalidInputError(f"{prefix}expected one or more of {', '.join(PANELS)}")
+    for p in names:
+        if p not in PANELS:
+            raise InvalidInputError(
+                f'{prefix}unknown panel "{p}"; expected one of {", ".join(PANELS)}'
+            )
+    return names
+
+
 def _pictures(
     c: Comparison, exposure: float | str, curve: str
 ) -> dict[str, Callable[[], np.ndarray]]:
@@ -117,16 +131,7 @@ def comparison_figure(
     from envmap.names import check
     from envmap.plot import ERROR_CMAP, ERROR_RANGE, FLIP_CMAP, LABEL_COLORS
 
-    if isinstance(panels, str):
-        panels = [p.strip() for p in panels.split(",")]
-    panels = list(panels)
-    if not panels:
-        raise InvalidInputError(f"panels: expected one or more of {', '.join(PANELS)}")
-    for p in panels:
-        if p not in PANELS:
-            raise InvalidInputError(
-                f'panels: unknown panel "{p}"; expected one of {", ".join(PANELS)}'
-            )
+    panels = parse_panels(panels)
     if layout not in LAYOUTS:
         raise InvalidInputError(f'layout: expected "row" or "grid", got {layout!r}')
     check("tone_curve", tonemap, "tonemap: ")

@@ -199,3 +199,7 @@ def test_cli_writes_the_figure_of_the_chosen_panels(tmp_path: Path) -> None:
     assert not (tmp_path / "f.pdf").exists()
     wrong = _cli(scene, "-o", tmp_path / "bad", "--figure", tmp_path / "f.jpg")
     assert wrong.returncode == 2 and "expected a .pdf, .svg or .png" in wrong.stderr
+    crop = _cli(scene, "-o", tmp_path / "bad", "--figure", figure, "--crop", "1,2,3")
+    assert crop.returncode == 2 and "--crop 1,2,3: expected 4" in crop.stderr
+    # The figure's flags are checked before anything is rendered or written.
+    assert not (tmp_path / "bad").exists()
