@@ -189,7 +189,9 @@ def comparison_figure(
                 ax.set_title(_PANEL_TITLES[panel], fontsize=10)
                 left += _STATS_WIDTH + _GAP
                 continue
-            picture = pictures[panel]()
+            # 8-bit codes rounded here, so the figure holds the very codes of the PNG files
+            # (matplotlib would truncate floats).
+            picture = np.round(np.clip(pictures[panel](), 0.0, 1.0) * 255).astype(np.uint8)
             ax = axes(left, y + _TITLE, pw, ph)
             extent = (x0 - 0.5, x1 - 0.5, y1 - 0.5, y0 - 0.5)
             if panel in ("error", "flip"):

@@ -30,6 +30,12 @@ def _codes(display: np.ndarray) -> np.ndarray:
     return np.round(np.clip(display, 0, 1) * 255).astype(np.int64)
 
 
+def _same(shown: np.ndarray, want: np.ndarray) -> bool:
+    """8-bit codes equal but for rounding: none off by more than 1, almost all exact."""
+    diff = np.abs(np.asarray(shown, np.float64) - want)
+    return bool(diff.max() <= 1 and np.mean(diff == 0) >= 0.99)
+
+
 @pytest.fixture(scope="module")
 def maps() -> list[object]:
     rng = np.random.default_rng(5)
@@ -62,7 +68,7 @@ def test_map_png_is_the_tone_mapped_latlong_thumbnail(maps: list[object]) -> Non
     for m in maps:
         png = m._repr_png_()  # type: ignore[attr-defined]
         latlong = np.asarray(m.to_latlong(256).data)[..., :3]  # type: ignore[attr-defined]
-        assert np.abs(_decode(png) - _codes(tonemap(latlong, "auto"))).max() <= 1, type(m)
+        assert _same(_decode(png), _codes(tonemap(latlong, "auto"))), type(m)
 
 
 @pytest.fixture(scope="module")
@@ -85,7 +91,7 @@ def test_render_result_repr_and_png() -> None:
     shown = _decode(result._repr_png_())
     # 600 wide: every 3rd pixel (the smallest stride that fits 256).
     assert shown.shape == (7, 200, 3)
-    assert np.abs(shown - _codes(tonemap(result.image[::3, ::3]))).max() <= 1
+    assert _same(shown, _codes(tonemap(result.image[::3, ::3])))
 
 
 def test_comparison_repr_and_html(comparison: envmap.Comparison) -> None:
@@ -103,7 +109,7 @@ def test_comparison_repr_and_html(comparison: envmap.Comparison) -> None:
             label_colors(c.labels)]  # fmt: skip
     assert len(pictures) == len(want)
     for png, colors in zip(pictures, want):
-        assert np.abs(_decode(png) - _codes(colors)).max() <= 1
+        assert _same(_decode(png), _codes(colors))
     for label in envmap.Label:
         s = c.stats[label.name]
         row = f"<td>{label.name}</td><td>{s['pixels']}</td>"

@@ -37,6 +37,12 @@ def _codes(display: np.ndarray) -> np.ndarray:
     return np.round(np.clip(display, 0, 1) * 255).astype(np.int64)
 
 
+def _same(shown: np.ndarray, want: np.ndarray) -> bool:
+    """8-bit codes equal but for rounding: none off by more than 1, almost all exact."""
+    diff = np.abs(np.asarray(shown, np.float64) - want)
+    return bool(diff.max() <= 1 and np.mean(diff == 0) >= 0.99)
+
+
 def _panel_pixels(figure: object, png: np.ndarray, ax: object) -> np.ndarray:
     """The pixels of the PNG under axes ``ax`` (matplotlib's window extent, origin bottom)."""
     box = ax.get_window_extent()  # type: ignore[attr-defined]
@@ -68,7 +74,7 @@ def test_png_panels_are_the_renders_at_an_integer_magnification(
         shown = _panel_pixels(figure, png, ax)
         expected = np.repeat(np.repeat(_codes(want), k, axis=0), k, axis=1)
         assert shown.shape == expected.shape
-        assert np.abs(shown - expected).max() <= 1, ax.get_title()  # type: ignore[attr-defined]
+        assert _same(shown, expected), ax.get_title()  # type: ignore[attr-defined]
     # One row: the panels side by side, the figure no taller than one panel and its labels.
     assert png.shape[0] < H * k + 120
 
@@ -98,7 +104,7 @@ def test_crop_and_insets(comparison: envmap.Comparison, tmp_path: Path) -> None:
     scale = _panel_pixels(figure, png, zoomed).shape[1] // region.shape[1]
     assert scale >= 2
     magnified = np.repeat(np.repeat(region, scale, axis=0), scale, axis=1)[2:-2, 2:-2]
-    assert np.abs(inner - magnified).max() <= 1
+    assert _same(inner, magnified)
 
 
 def _pdf_objects(data: bytes) -> list[bytes]:
@@ -141,8 +147,8 @@ def test_svg_images_decode_to_the_native_pixels(
         png = base64.b64decode(href.split(",", 1)[1])
         decoded.append(np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(np.int64))
     assert [d.shape for d in decoded] == [(H, W, 3)] * 2
-    assert np.abs(decoded[0] - _codes(tonemap(comparison.envmap))).max() <= 1
-    assert np.abs(decoded[1] - _codes(tonemap(comparison.raytrace))).max() <= 1
+    assert _same(decoded[0], _codes(tonemap(comparison.envmap)))
+    assert _same(decoded[1], _codes(tonemap(comparison.raytrace)))
 
 
 def test_layouts_and_panels(comparison: envmap.Comparison) -> None:

@@ -90,6 +90,13 @@ def _codes(image: np.ndarray, exposure: float = 0.0, curve: str = "clip") -> np.
     return np.round(display(image, exposure, curve) * 255).astype(np.int64)
 
 
+def _same(shown: np.ndarray, want: np.ndarray) -> bool:
+    """8-bit codes equal but for rounding: none off by more than 1, almost all exact (the page
+    computes in double precision, the core in float)."""
+    diff = np.abs(np.asarray(shown, np.float64) - want)
+    return bool(diff.max() <= 1 and np.mean(diff == 0) >= 0.99)
+
+
 def test_the_page_holds_everything_and_asks_for_nothing(
     page: Any, saved: tuple[envmap.Comparison, Path]
 ) -> None:
@@ -112,12 +119,12 @@ def test_slider_and_toggle_show_envmap_left_and_raytrace_right(
     for split in (20, 41):
         _set(page, "#split", split)
         shown = _canvas(page)
-        assert np.abs(shown[:, :split] - envmap_png[:, :split]).max() <= 1
-        assert np.abs(shown[:, split:] - raytrace_png[:, split:]).max() <= 1
+        assert _same(shown[:, :split], envmap_png[:, :split])
+        assert _same(shown[:, split:], raytrace_png[:, split:])
     page.check("input[name=show][value=envmap]")
-    assert np.abs(_canvas(page) - envmap_png).max() <= 1
+    assert _same(_canvas(page), envmap_png)
     page.keyboard.press("t")
-    assert np.abs(_canvas(page) - raytrace_png).max() <= 1
+    assert _same(_canvas(page), raytrace_png)
 
 
 def test_exposure_and_tone_curve(page: Any, saved: tuple[envmap.Comparison, Path]) -> None:
@@ -126,7 +133,7 @@ def test_exposure_and_tone_curve(page: Any, saved: tuple[envmap.Comparison, Path
     for exposure, curve in ((1.5, "reinhard"), (-0.7, "aces"), (2.0, "hable")):
         _set(page, "#exposure", exposure)
         page.select_option("#curve", curve)
-        assert np.abs(_canvas(page) - _codes(c.raytrace, exposure, curve)).max() <= 1, curve
+        assert _same(_canvas(page), _codes(c.raytrace, exposure, curve)), curve
 
 
 def test_overlays_and_per_label_show_hide(page: Any, saved: tuple[envmap.Comparison, Path]) -> None:
@@ -140,12 +147,12 @@ def test_overlays_and_per_label_show_hide(page: Any, saved: tuple[envmap.Compari
     page.uncheck("#show-REFRACTION")
     shown = _canvas(page)
     raytrace = _codes(c.raytrace)
-    assert np.abs(shown[refraction] - raytrace[refraction]).max() <= 1
+    assert _same(shown[refraction], raytrace[refraction])
     assert np.array_equal(shown[~refraction], np.asarray(LABEL_COLORS)[c.labels][~refraction])
     for overlay, png in (("error", "error.png"), ("flip", "flip.png")):
         page.select_option("#overlay", overlay)
         want = wheel_read(folder / png, "uint8").astype(np.int64)
-        assert np.abs(_canvas(page) - want).max() <= 1, overlay
+        assert _same(_canvas(page), want), overlay
         assert page.is_visible("#scale-bar")
     # Half opacity: the mean of render and overlay colours.
     _set(page, "#opacity", 0.5)
@@ -209,10 +216,10 @@ def test_stats_table_sorts_and_highlights_a_label(
     page.click("#stats tbody tr[data-code='5']")  # REFRACTION
     shown, full = _canvas(page), _codes(c.raytrace)
     mask = c.labels == envmap.Label.REFRACTION
-    assert np.abs(shown[mask] - full[mask]).max() <= 1
-    assert np.abs(shown[~mask] - np.round(full[~mask] * 0.25)).max() <= 1
+    assert _same(shown[mask], full[mask])
+    assert _same(shown[~mask], np.floor(full[~mask] * 0.25 + 0.5))  # rounded half up
     page.click("#stats tbody tr[data-code='5']")
-    assert np.abs(_canvas(page) - full).max() <= 1
+    assert _same(_canvas(page), full)
 
 
 def test_screenshot_at_integer_zoom_is_the_png_render(
@@ -230,7 +237,7 @@ def test_screenshot_at_integer_zoom_is_the_png_render(
         pixels = wheel_read(shot, "uint8")[..., :3].astype(np.int64)
         want = np.repeat(np.repeat(raytrace_png, zoom, axis=0), zoom, axis=1)
         assert pixels.shape == want.shape
-        assert np.abs(pixels - want).max() <= 1, zoom
+        assert _same(pixels, want), zoom
         assert Image.open(io.BytesIO(shot.read_bytes())).size == (64 * zoom, 48 * zoom)
 
 
