@@ -16,21 +16,32 @@ def _uniform_latlong(value: float = 1.0) -> envmap.LatLongMap:
     return envmap.LatLongMap(np.full((8, 16, 3), value, dtype=np.float32))
 
 
-@pytest.mark.parametrize("shape", ["sphere", "teapot"])
+@pytest.mark.parametrize("shape", ["sphere", "torus", "teapot"])
 @pytest.mark.parametrize("material", [envmap.Mirror(), envmap.Glass(1.5)])
 def test_white_furnace_renders_one(shape: str, material: object) -> None:
     scene = envmap.Scene(_uniform_latlong(1.0))
     if shape == "sphere":
         scene.add_sphere((0, 0, 0), 1.0, material)
+    elif shape == "torus":
+        scene.add_torus(1.0, 0.4, material)
     else:
         scene.add_teapot(material, level=6)
     camera = envmap.Camera.look_at((0.4, 2.0, 5.0), (0, 0.5, 0), fov_y=40, width=48, height=48)
     result = envmap.render(scene, camera, mode="raytrace", max_depth=8, aovs=("object_id",))
-    assert (result["object_id"] >= 0).sum() > 200  # the object is in view
-    # Every branch ends reading radiance 1 weighted by F and 1 - F (tints 1): only float
-    # rounding of the splits separates the sum from 1.
-    err = np.abs(result.image - 1.0).max()
-    assert err < 1e-4, f"max |pixel - 1| = {err}"
+    on = result["object_id"] >= 0
+    assert on.sum() > 200  # the object is in view
+    # Every branch ends reading radiance 1 weighted by F and 1 - F (tints 1), and the glass's
+    # radiance scales (n1/n2)^2 cancel on a path that leaves what it entered: only float
+    # rounding separates the sum from 1.
+    err = np.abs(result.image - 1.0).max(axis=-1)
+    if shape == "teapot" and isinstance(material, envmap.Glass):
+        # The teapot's spout, handle and lid end inside its body (docs/architecture.md): a path
+        # may enter glass twice and leave once, keeping a factor 1 / ior^2 (as in Mitsuba).
+        # Elsewhere the furnace holds exactly, and those paths are few.
+        assert np.mean(err[on] < 1e-4) > 2 / 3
+        assert abs(float(result.image[on].mean()) - 1.0) < 5e-3
+        return
+    assert err.max() < 1e-4, f"max |pixel - 1| = {err.max()}"
 
 
 @pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])

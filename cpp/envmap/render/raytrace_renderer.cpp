@@ -28,6 +28,26 @@ float ray_offset(const Vec3& p, const Ray& ray, float t) {
   return kRayOffset * std::max(scale, std::numeric_limits<float>::min());
 }
 
+// The frame a Glass decides entering or leaving with, as Mitsuba 3 and pbrt-v4 do: by the side
+// of the SHADING normal the ray arrives from (their cos_theta_i in the shading frame; a ray
+// exactly in the tangent plane counts as outside, like Mitsuba's fresnel()). surface_point()
+// turned the normal by the geometric side; near silhouettes of smooth meshes the two disagree.
+ShadingFrame arrival_frame(const SurfacePoint& sp, const Vec3& incident) {
+  const Vec3 outward = sp.front_face ? sp.normal : -sp.normal;
+  const bool outside = glm::dot(outward, incident) <= 0.0f;
+  return {outside ? outward : -outward, outside, sp.curvature};
+}
+
+// The factor a Glass transmission scales radiance by, (n1 / n2)^2 with shading.cpp's n1/n2 of
+// `frame` (radiance is compressed by n^2 in a denser medium; Mitsuba 3's dielectric and pbrt-v4's
+// DielectricBxDF apply the same in radiance transport). 1 for everything else.
+float transmission_scale(const Material& material, const ShadingFrame& frame) {
+  const auto* glass = std::get_if<Glass>(&material);
+  if (!glass) return 1.0f;
+  const float eta = frame.front_face ? 1.0f / glass->ior : glass->ior;
+  return eta * eta;
+}
+
 // Accumulates the classification of one path (path_label.h's rules).
 struct Classifier {
   PathLabel result;
@@ -46,6 +66,7 @@ struct RaytraceRenderer::Frame {
   Color weight{1.0f};
   float width = 0.0f;
   float spread = 0.0f;
+  float radiance_scale = 1.0f;  // product of transmission_scale() so far (1 again once back outside)
   std::uint32_t inside = kOutside;  // the glass object the ray travels in
   std::uint32_t from = kOutside;    // the object the ray leaves
   int depth = 0;                    // interactions before this ray
@@ -117,7 +138,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   Classifier classifier;
   bool classify = false;
 
-  // A child ray: traced later, or, below the weight threshold, the map now.
+  // A child ray: traced later, or, below the weight threshold, the map now. Reads of the map
+  // that stand for rays not traced (culled or cut by max_depth) leave out radiance_scale: they
+  // assume the ray escapes, which takes it back through the interfaces it is inside of.
   auto push = [&](const Frame& child) {
     if (max_component(child.weight) < kMinBranchWeight) {
       out.color += child.weight * environment(child.ray.direction, child.spread);
@@ -136,7 +159,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     }
     const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
     if (!hit) {
-      out.color += f.weight * environment(d, f.spread);
+      out.color += f.weight * f.radiance_scale * environment(d, f.spread);
       if (f.depth == 0 && primary) primary->direction = d;
       continue;
     }
@@ -171,10 +194,11 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const SurfacePoint sp = surface_point(object, f.ray, *hit, true);
     const Vec3& n = sp.normal;
     const RayCone cone{f.width + f.spread * hit->t, f.spread};  // the cone at the hit
-    const Vec3 facing_ng =
-        glm::dot(hit->geometric_normal, d) < 0.0f ? hit->geometric_normal : -hit->geometric_normal;
+    const Vec3& ng = hit->geometric_normal;  // outward (winding / sphere)
+    const Vec3 facing_ng = sp.front_face ? ng : -ng;
     const float offset = ray_offset(sp.position, f.ray, hit->t);
-    const Interaction in = interact(object.material, sp.frame(), d, cone, GlassTint::Entering);
+    const ShadingFrame frame = arrival_frame(sp, d);
+    const Interaction in = interact(object.material, frame, d, cone, GlassTint::Entering);
     if (f.depth == 0 && primary) {
       primary->depth = hit->t;
       primary->position = sp.position;
@@ -187,19 +211,28 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (event != Label::Agree) classifier.event(event, f.dominant);
 
     if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
+      const bool has_interior = std::holds_alternative<Glass>(object.material);
       std::array<Frame, 2> children;
       int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance
       for (int k = 0; k < in.lobe_count; ++k) {
         const Lobe& lobe = in.lobes[k];
-        const bool reflects = lobe.kind == LobeKind::Reflection;
         Frame& c = children[k];
-        c.ray.origin = sp.position + (reflects ? offset : -offset) * facing_ng;
+        // Glass: the origin moves to the side of the geometric surface the child leaves into
+        // (as Mitsuba's spawn_ray, pbrt's OffsetRayOrigin): a lobe about the shading normal may
+        // leave on the other side than its kind suggests. A mirror's reflection always starts
+        // on the side the ray came from (near silhouettes it may then hit the mirror: SELF).
+        const bool goes_in = has_interior ? glm::dot(ng, lobe.direction) < 0.0f : !sp.front_face;
+        c.ray.origin = sp.position + (goes_in ? -offset : offset) * ng;
         c.ray.direction = lobe.direction;
         c.weight = weight * lobe.fresnel * lobe.tint;
         c.width = cone.width;
         c.spread = lobe.spread;
-        // Transmission through a front face enters this object; through a back face, leaves it.
-        c.inside = reflects ? f.inside : sp.front_face ? id : kOutside;
+        c.radiance_scale = f.radiance_scale;
+        if (lobe.kind == LobeKind::Transmission) c.radiance_scale *= transmission_scale(object.material, frame);
+        // The medium (for absorption and labels only): a child into a glass's interior travels
+        // in it; one out of it leaves it if the ray was in it, else stays where it was. A
+        // mirror has no interior (a ray off either side stays in what it travelled in).
+        c.inside = !has_interior ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
         c.from = id;
         c.depth = f.depth + 1;
         if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
@@ -248,7 +281,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         c = texture_stage(stage, c, sample_stage(stage, uv));
       }
     }
-    out.color += weight * c;
+    out.color += weight * f.radiance_scale * c;
   }
   out.label = classifier.result;
   if (!classify) out.label.flags = 0;

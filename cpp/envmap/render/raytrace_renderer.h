@@ -5,7 +5,7 @@
 /// What a path does at a hit, by material (`weight` = product of tints and Fresnel factors so
 /// far, RGB; the ray's radiance is added to the pixel times its weight):
 ///   - Mirror: continues along reflect(d, n), weight *= tint.
-///   - Glass: eta = 1/ior entering (front face), ior leaving, the normal turned to face the ray;
+///   - Glass: eta = 1/ior entering, ior leaving, the normal turned to face the ray;
 ///     splits into the reflected branch (weight *= F, the exact unpolarised Fresnel reflectance)
 ///     and the transmitted one (weight *= 1 - F, and *= tint when ENTERING the glass: tint is
 ///     the transmittance of one passage through it, so a ray through a sphere is tinted once,
@@ -24,6 +24,28 @@
 /// the ray after the last one is still intersected, for the DEPTH classification, and reads
 /// the map in its direction. So a white furnace (Mirror/Glass of tint 1 in a uniform map of
 /// radiance 1) renders exactly 1 (up to float rounding of F + (1 - F)).
+///
+/// Inside and outside, decided as Mitsuba 3 and pbrt-v4 decide them, locally at each hit:
+///   - Entering or leaving a Glass (n1/n2, the tint on entering): the side of the SHADING normal
+///     the ray arrives from (outside iff dot(outward shading normal, d) <= 0). Near the
+///     silhouettes of smooth meshes it can differ from the geometric side.
+///   - A glass child ray's origin: moved off the GEOMETRIC surface to the side its direction
+///     leaves into (a lobe about the shading normal can leave through the other side than its
+///     kind). A mirror's reflection starts on the side the ray came from.
+///   - Radiance: scaled by (n1/n2)^2 at every glass transmission (radiance transport across a
+///     refractive interface, as both of them do; Frame::radiance_scale). It cancels on a path
+///     that leaves everything it entered; reads of the map that stand for rays not traced
+///     (culled, cut by max_depth) leave it out, as if the ray escaped.
+///   - Only what needs a history tracks the object a ray travels in (Frame::inside): Beer-Lambert
+///     absorption (the medium of the segment) and path_label.h's REFRACTION / SELF rules. A
+///     child whose direction goes into an object's interior (geometric side) travels in it; one
+///     going out of it leaves it if it travelled in it, else stays in what it travelled in
+///     (one level: a ray entering B from inside A is in B, and out of B in nothing).
+///   On a watertight mesh with consistent normals (a sphere, a torus) the decisions agree with
+///   the tracked object everywhere except at silhouettes (tests/python/test_glass_inside.py:
+///   a glass torus agrees with Mitsuba within its noise). Interpenetrating surfaces (the
+///   teapot's spout, handle and lid ends inside its body) have no well-defined inside: both
+///   renderers then refract at every surface as if each were the only one (docs/architecture.md).
 ///
 /// Sampling and filtering are the envmap mode's: the same primary rays (render.cpp's tile loop
 /// with Camera::sample_offset) and every map lookup through options.filter with the ray-cone
