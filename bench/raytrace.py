@@ -32,7 +32,12 @@ Agreement: at 128 x 128 and depth 32, Mitsuba renders two independent estimates 
 doubling n until its noise (mean |A - B| / 2 over the image, relative to the image mean) is
 below 1%; envmap renders 256 stratified samples per pixel. The images agree if the mean
 relative difference of envmap from (A + B) / 2 is within twice Mitsuba's noise; otherwise the
-script says the speed comparison is void. Run: python bench/raytrace.py
+script says the speed comparison is void.
+
+Profile: envmap's per-stage timers (``RenderResult.profile``, render.h's RenderProfile) of one
+speed run: CPU ns (summed over threads) per path for generating and intersecting the primary
+rays and for shading (here: every secondary ray, its intersection and the map lookups), and the
+shading time per counted ray. Run: python bench/raytrace.py
 """
 
 from __future__ import annotations
@@ -257,13 +262,20 @@ def _mitsuba_render(mi: Any, scene: Any, spp: int, seed: int = 0) -> np.ndarray:
 
 
 def _ours(name: str, size: int, spp: int, depth: int) -> tuple[Callable[[], np.ndarray], int]:
+    return _ours_result(name, size, spp, depth)[0], size * size * spp
+
+
+def _ours_result(
+    name: str, size: int, spp: int, depth: int
+) -> tuple[Callable[[], np.ndarray], Any]:
+    """(run() -> image, result() -> the whole RenderResult with its profile)."""
     scene, camera, options, _ = builtin_comparisons.build(name, size, size, ENV_WIDTH)
     options = {**options, "spp": spp, "max_depth": depth, "filter": "bilinear"}
 
-    def run() -> np.ndarray:
-        return envmap.render(scene, camera, mode="raytrace", **options).image
+    def result() -> Any:
+        return envmap.render(scene, camera, mode="raytrace", **options)
 
-    return run, size * size * spp
+    return (lambda: result().image), result
 
 
 def _agreement(mi: Any, name: str, folder: Path) -> tuple[bool, str]:
@@ -326,6 +338,11 @@ def main() -> None:
                   f"Mitsuba {their_rays / paths:.2f}")  # fmt: skip
             print(f"  envmap raytrace      {ours * 1e3:8.1f} ms  {paths / ours / 1e6:6.2f} M paths/s"
                   f"  {our_rays / ours / 1e6:6.2f} M rays/s")  # fmt: skip
+            p = _ours_result(name, SPEED_SIZE, 1, DEPTH)[1]().profile
+            print(f"  profile (CPU ns per path): generated {p['generate_ns'] / p['rays']:.1f}, "
+                  f"primary intersected {p['intersect_ns'] / p['rays']:.1f}, shaded "
+                  f"{p['shade_ns'] / p['rays']:.1f} (secondary rays and lookups: "
+                  f"{p['shade_ns'] / max(our_rays - paths, 1):.1f} per secondary ray)")  # fmt: skip
             fastest = None
             for variant in variants:
                 try:

@@ -12,7 +12,13 @@ A mirror Utah teapot tessellated to >= 100k triangles, 1024 x 1024 pixels, 1 spp
   ceiling Embree allows our render here.
 
 Goals (issue 3): render >= 2x embreex's bare intersection, within 25% of (b), and >= 1.8x
-from 1 to 2 threads. Mrays/s counts primary rays (one per pixel). Run: python bench/render.py
+from 1 to 2 threads. Mrays/s counts primary rays (one per pixel).
+
+Profile: the render's own per-stage timers (``RenderResult.profile``, render.h's RenderProfile:
+ns per primary ray of CPU time summed over threads) for generating, intersecting and shading
+the rays; shading includes the map lookups, which are also timed on their own: the render's
+reflected directions (its ``direction`` AOV) read by one ``LatLongMap.sample`` call (wall
+time per lookup). Run: python bench/render.py
 """
 
 from __future__ import annotations
@@ -121,6 +127,27 @@ def main() -> None:
     ]  # fmt: skip
     for name, value, goal in rows:
         print(f"{name:58}{value:>8.2f}{goal:>8}")
+    print_profile(scene, camera, threads)
+
+
+def print_profile(scene: envmap.Scene, camera: envmap.Camera, threads: int) -> None:
+    """The per-stage profile line (see the module docstring)."""
+    result = envmap.render(
+        scene, camera, mode="envmap", filter="bilinear", threads=threads, aovs=["direction"]
+    )
+    p = result.profile
+    dirs = result["direction"].reshape(-1, 3)
+    dirs = np.ascontiguousarray(dirs[np.linalg.norm(dirs, axis=1) > 0.5], dtype=np.float32)
+
+    def look_up() -> None:
+        scene.environment.sample(dirs, filter="bilinear")
+
+    lookup = best_of(look_up)
+    print()
+    print(f"profile, ns per ray (CPU, summed over {threads} threads): generated "
+          f"{p['generate_ns'] / p['rays']:.1f}, intersected {p['intersect_ns'] / p['rays']:.1f}, "
+          f"shaded {p['shade_ns'] / p['rays']:.1f} (incl. lookups); looked up alone "
+          f"{lookup / len(dirs) * 1e9:.1f} ns per lookup (wall, one batch of {len(dirs)})")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -388,12 +388,17 @@ void bind_render_function(py::module_& m) {
           if (aov_channels(Aov(a)) == 1) array = array.attr("reshape")(camera.height(), camera.width());
           arrays[aov_name(Aov(a))] = array;
         }
-        return py::make_tuple(array_from_image(std::move(result.image)), arrays);
+        py::dict profile;  // render.h's RenderProfile
+        profile["generate_ns"] = result.profile.generate_ns;
+        profile["intersect_ns"] = result.profile.intersect_ns;
+        profile["shade_ns"] = result.profile.shade_ns;
+        profile["rays"] = result.profile.rays;
+        return py::make_tuple(array_from_image(std::move(result.image)), arrays, profile);
       },
       py::arg("scene"), py::arg("camera"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
       "Renders with `options` (a RenderOptions, None = the defaults) and the keyword arguments (its "
-      "fields) over them; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while "
-      "it runs.");
+      "fields) over them; returns (image H x W x 3 float32, {aov name: array}, {stage: ns summed over "
+      "threads, and rays}: render.h's RenderProfile). The GIL is released while it runs.");
 }
 
 void bind_overrides(py::module_& m) {

@@ -847,9 +847,9 @@ def refract(
 ) -> tuple[numpy.typing.NDArray[numpy.float32], numpy.typing.NDArray[numpy.bool]]: ...
 def render(
     scene: Scene, camera: Camera, options: typing.Any = None, progress: typing.Any = None, **kwargs
-) -> tuple[numpy.ndarray, dict]:
+) -> tuple[numpy.ndarray, dict, dict]:
     """
-    Renders with `options` (a RenderOptions, None = the defaults) and the keyword arguments (its fields) over them; returns (image H x W x 3 float32, {aov name: array}). The GIL is released while it runs.
+    Renders with `options` (a RenderOptions, None = the defaults) and the keyword arguments (its fields) over them; returns (image H x W x 3 float32, {aov name: array}, {stage: ns summed over threads, and rays}: render.h's RenderProfile). The GIL is released while it runs.
     """
 
 def rotate(

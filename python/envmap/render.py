@@ -62,6 +62,10 @@ class RenderResult:
 
     image: np.ndarray
     aovs: dict[str, np.ndarray] = field(default_factory=dict)
+    profile: dict[str, float] = field(default_factory=dict)
+    """Where the time went (cpp/envmap/render/render.h, RenderProfile): ``generate_ns``,
+    ``intersect_ns``, ``shade_ns`` summed over threads, and ``rays`` (primary rays). bench/
+    prints them as ns per ray. Timing only: the image does not depend on it."""
 
     def __getitem__(self, name: str) -> np.ndarray:
         """``result["depth"]`` is ``result.aovs["depth"]``."""
@@ -148,5 +152,5 @@ def render(
     if isinstance(options, Mapping):  # a scene file's options: the same fields as keywords
         kwargs = {**options, **kwargs}
         options = None
-    image, arrays = _core.render(scene._scene, camera, options, progress, **kwargs)
-    return RenderResult(image=image, aovs=dict(arrays))
+    image, arrays, profile = _core.render(scene._scene, camera, options, progress, **kwargs)
+    return RenderResult(image=image, aovs=dict(arrays), profile=dict(profile))

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
@@ -24,6 +26,12 @@ struct Tile {
   int width() const { return x1 - x0; }
   int pixels() const { return (x1 - x0) * (y1 - y0); }
 };
+
+using Clock = std::chrono::steady_clock;
+
+double nanoseconds(Clock::time_point from, Clock::time_point to) {
+  return double(std::chrono::duration_cast<std::chrono::nanoseconds>(to - from).count());
+}
 
 void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
   auto put = [&](Aov aov, std::initializer_list<float> values) {
@@ -47,7 +55,7 @@ void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
 // allocates; every pixel's samples are summed in the same order whatever the thread count.
 template <typename Renderer>
 void render_tile(const Renderer& renderer, const Camera& camera, const RenderOptions& options, const Tile& tile,
-                 RenderResult& result) {
+                 RenderResult& result, RenderProfile& profile) {
   std::array<Ray, kTilePixels> rays;
   std::array<std::optional<Hit>, kTilePixels> hits;
   std::array<Color, kTilePixels> sum;
@@ -58,11 +66,14 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
   const int passes = options.spp + (want_aovs && options.spp > 1 ? 1 : 0);
   // Pixels are visited row by row (p = (y - y0) * width + (x - x0)) without per-pixel division.
   for (int k = 0; k < passes; ++k) {
+    const Clock::time_point start = Clock::now();
     std::size_t p = 0;
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x, ++p)
         rays[p] = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
+    const Clock::time_point generated = Clock::now();
     renderer.accel().intersect_many(rays.data(), hits.data(), std::size_t(n));
+    const Clock::time_point intersected = Clock::now();
     const bool aov_pass = want_aovs && (k == options.spp || options.spp == 1);
     p = 0;
     for (int y = tile.y0; y < tile.y1; ++y) {
@@ -74,6 +85,11 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
         if (aov_pass) write_aovs(result, x, y, s);
       }
     }
+    const Clock::time_point shaded = Clock::now();
+    profile.generate_ns += nanoseconds(start, generated);
+    profile.intersect_ns += nanoseconds(generated, intersected);
+    profile.shade_ns += nanoseconds(intersected, shaded);
+    profile.rays += double(n);
   }
   const float inverse_spp = 1.0f / float(options.spp);
   std::size_t p = 0;
@@ -87,16 +103,23 @@ void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOp
                   Progress* progress) {
   const int tiles_x = (camera.width() + kTileSize - 1) / kTileSize;
   const int tiles_y = (camera.height() + kTileSize - 1) / kTileSize;
+  std::mutex profile_mutex;  // taken once per chunk of tiles
   parallel_for(std::size_t(tiles_x) * std::size_t(tiles_y), 1, options.threads,
                [&](std::size_t begin, std::size_t end) {
+                 RenderProfile profile;
                  for (std::size_t index = begin; index < end; ++index) {
                    throw_if_cancelled(progress);
                    const int tx = int(index % std::size_t(tiles_x)), ty = int(index / std::size_t(tiles_x));
                    const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, camera.width()),
                                    std::min((ty + 1) * kTileSize, camera.height())};
-                   render_tile(renderer, camera, options, tile, result);
+                   render_tile(renderer, camera, options, tile, result, profile);
                    advance(progress, std::size_t(tile.pixels()));
                  }
+                 const std::lock_guard<std::mutex> lock(profile_mutex);
+                 result.profile.generate_ns += profile.generate_ns;
+                 result.profile.intersect_ns += profile.intersect_ns;
+                 result.profile.shade_ns += profile.shade_ns;
+                 result.profile.rays += profile.rays;
                });
 }
 

@@ -64,7 +64,7 @@ TEST(CompareOptions, SetModesAndAovsAndDropTheProbeForTheRaytracer) {
   EXPECT_EQ(raytrace.max_depth, 5);
   options.max_depth = 0;
   EXPECT_THROW(comparison_options(options), InvalidArgument);
-  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}}, RenderResult{Image(2, 2, 3), {}}),
+  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}, {}}, RenderResult{Image(2, 2, 3), {}, {}}),
                InvalidArgument);
 }
 
