@@ -17,7 +17,9 @@
 ///         object -> INTER (so A -> B -> A is INTER twice), environment geometry ->
 ///         PARALLAX; nothing -> no event (the ray escapes to the map; for A's first
 ///         reflection this is exactly what environment mapping assumes: AGREE);
-///       inside a glass object G (transmitted through G's surface):
+///       inside a glass object G (transmitted into G's interior; which object a ray travels
+///       in is tracked one level deep, as raytrace_renderer.h says: a ray that enters B
+///       from inside A travels in B, and out of B in nothing):
 ///         reaches G's surface again -> REFRACTION (the second interface the map ignores),
 ///         and if that interface totally reflects -> TIR as well (the event's code is then
 ///         TIR); hits another role=object object -> INTER, environment geometry -> PARALLAX.
