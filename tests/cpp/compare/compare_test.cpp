@@ -66,7 +66,7 @@ TEST(CompareOptions, SetModesAndAovsAndDropTheProbeForTheRaytracer) {
   EXPECT_THROW(comparison_options(options), InvalidArgument);
   const Scene scene(ramp_map());
   const Camera camera = Camera::look_at(Vec3(0, 0, 5), Vec3(0.0f), Vec3(0, 1, 0), 40.0f, 2, 2);
-  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}}, RenderResult{Image(2, 2, 3), {}}, scene,
+  EXPECT_THROW(compare_renders(RenderResult{Image(2, 2, 3), {}, {}}, RenderResult{Image(2, 2, 3), {}, {}}, scene,
                                camera, RenderOptions{}),
                InvalidArgument);
 }
