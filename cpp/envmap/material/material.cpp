@@ -40,6 +40,30 @@ struct Validator {
   }
   void operator()(const Diffuse& d) const { check_color(d.color, what, "color"); }
   void operator()(const Emissive& e) const { check_color(e.color, what, "color"); }
+  void operator()(const RoughMirror& m) const {
+    check_alpha(m.alpha);
+    check_color(m.tint, what, "tint");
+    if (!m.conductor_fresnel) return;
+    check_color(m.k, what, "k");
+    for (int c = 0; c < 3; ++c) {
+      if (!(std::isfinite(m.eta[c]) && m.eta[c] > 0.0f)) {
+        throw InvalidArgument(
+            concat(what, ".eta must be finite and > 0, got (", m.eta.r, ", ", m.eta.g, ", ", m.eta.b, ")"));
+      }
+    }
+  }
+  void operator()(const RoughGlass& g) const {
+    if (!(std::isfinite(g.ior) && g.ior > 0.0f)) {
+      throw InvalidArgument(concat(what, ".ior must be finite and > 0, got ", g.ior));
+    }
+    check_alpha(g.alpha);
+    check_color(g.tint, what, "tint");
+  }
+  void check_alpha(float alpha) const {
+    if (!(std::isfinite(alpha) && alpha >= 0.0f)) {
+      throw InvalidArgument(concat(what, ".alpha must be finite and >= 0, got ", alpha));
+    }
+  }
 };
 
 }  // namespace

@@ -10,6 +10,10 @@
 ///             surface `mapping`, or from `texgen`) is combined with the lit colour Cf by `texenv`.
 /// - Diffuse:  Phong with no specular and no texture.
 /// - Emissive: `color`, whatever the light and the environment.
+/// - RoughMirror / RoughGlass: GGX microfacet conductor / dielectric (material/rough_bsdf.h);
+///             the ray tracer samples them (docs/rough_materials.md). envmap mode, until
+///             prefiltered lookups: Mirror / Glass's lookups with the cone spread widened by
+///             the roughness (material/shading.h's rough_spread()). alpha = 0 is Mirror / Glass.
 
 #include <cstddef>
 #include <memory>
@@ -92,18 +96,47 @@ struct Emissive {
   Color color{1.0f};
 };
 
-using Material = std::variant<Mirror, Glass, Phong, Diffuse, Emissive>;
+/// A rough conductor: GGX microfacets of roughness `alpha` (GGX alpha itself, finite, >= 0;
+/// 0 is Mirror exactly), height-correlated Smith masking-shadowing; Fresnel 1, or, with
+/// `conductor_fresnel`, the conductor Fresnel of complex index eta + i k (RGB, eta > 0, k >= 0);
+/// `tint` multiplies the reflected radiance.
+struct RoughMirror {
+  float alpha = 0.1f;
+  Color tint{1.0f};
+  bool conductor_fresnel = false;
+  Color eta{1.0f};
+  Color k{0.0f};
+};
+
+/// A rough dielectric (Walter et al. 2007): GGX microfacets of roughness `alpha` (finite, >= 0;
+/// 0 is Glass exactly) on an interface of index `ior` (finite, > 0) in vacuum, reflection and
+/// transmission at both interfaces; `tint` multiplies transmitted light once, on entering.
+struct RoughGlass {
+  float ior = 1.5f;
+  float alpha = 0.1f;
+  Color tint{1.0f};
+};
+
+using Material = std::variant<Mirror, Glass, Phong, Diffuse, Emissive, RoughMirror, RoughGlass>;
 /// Material kinds by variant index (scene files' "type", Python's class names lower-cased).
-inline constexpr NameTable<std::size_t, 5> kMaterialKindNames{
-    "material type", {{{"mirror", 0}, {"glass", 1}, {"phong", 2}, {"diffuse", 3}, {"emissive", 4}}}};
+inline constexpr NameTable<std::size_t, 7> kMaterialKindNames{"material type",
+                                                              {{{"mirror", 0},
+                                                                {"glass", 1},
+                                                                {"phong", 2},
+                                                                {"diffuse", 3},
+                                                                {"emissive", 4},
+                                                                {"roughmirror", 5},
+                                                                {"roughglass", 6}}}};
 static_assert(kMaterialKindNames.size() == std::variant_size_v<Material>);
 
 /// Throws InvalidArgument naming `what` and the field unless every colour is finite and >= 0,
-/// Glass::ior is finite and > 0, Phong::shininess is finite and in [0, 128], and a Phong texture,
+/// Glass::ior and RoughGlass::ior are finite and > 0, every alpha is finite and >= 0, RoughMirror's
+/// eta (when conductor_fresnel) finite and > 0, Phong::shininess is finite and in [0, 128], and a Phong texture,
 /// if present, is non-empty with 1..4 channels.
 void validate(const Material& material, const char* what = "material");
 
-/// kMaterialKindNames' name of the material's kind: "mirror" | "glass" | "phong" | "diffuse" | "emissive".
+/// kMaterialKindNames' name of the material's kind: "mirror" | "glass" | "phong" | "diffuse" |
+/// "emissive" | "roughmirror" | "roughglass".
 inline const char* material_kind(const Material& material) { return kMaterialKindNames.name(material.index()); }
 
 /// One positional light like GL_LIGHT0 (w = 1), in world space, no attenuation; its three

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <variant>
 
+#include "envmap/material/microfacet.h"
 #include "envmap/material/optics.h"
 #include "envmap/material/texturing.h"
 
@@ -41,6 +42,42 @@ void glass(const Glass& g, const ShadingFrame& frame, const Vec3& d, const RayCo
   out.direction = refracted.direction;
 }
 
+void rough_mirror(const RoughMirror& m, const ShadingFrame& frame, const Vec3& d, const RayCone& cone,
+                  Interaction& out) {
+  mirror(Mirror{m.tint}, frame, d, cone, out);
+  if (m.conductor_fresnel) {
+    const float cos_i = std::clamp(-glm::dot(frame.normal, d), 0.0f, 1.0f);
+    out.lobes[0].tint *= fresnel_conductor(cos_i, m.eta, m.k);
+  }
+  if (m.alpha == 0.0f) return;
+  out.lobes[0].alpha = m.alpha;
+  out.lobes[0].spread = rough_spread(out.lobes[0].spread, m.alpha);
+  out.rough = true;
+  out.bsdf.kind = BsdfKind::RoughConductor;
+  out.bsdf.normal = frame.normal;
+  out.bsdf.alpha = m.alpha;
+  out.bsdf.conductor_fresnel = m.conductor_fresnel;
+  out.bsdf.eta_c = m.eta;
+  out.bsdf.k_c = m.k;
+  out.bsdf.tint = m.tint;
+}
+
+void rough_glass(const RoughGlass& g, const ShadingFrame& frame, const Vec3& d, const RayCone& cone,
+                 GlassTint glass_tint, Interaction& out) {
+  glass(Glass{g.ior, g.tint, Color(0.0f)}, frame, d, cone, glass_tint, out);
+  if (g.alpha == 0.0f) return;
+  for (int k = 0; k < out.lobe_count; ++k) {
+    out.lobes[k].alpha = g.alpha;
+    out.lobes[k].spread = rough_spread(out.lobes[k].spread, g.alpha);
+  }
+  out.rough = true;
+  out.bsdf.kind = BsdfKind::RoughDielectric;
+  out.bsdf.normal = frame.normal;
+  out.bsdf.alpha = g.alpha;
+  out.bsdf.eta = frame.front_face ? g.ior : 1.0f / g.ior;
+  out.bsdf.transmission_tint = out.transmission_tint;
+}
+
 void phong(const Phong& p, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
   out.lit = true;
   out.surface = {p.color, p.specular, p.shininess};
@@ -77,6 +114,10 @@ Interaction interact(const Material& material, const ShadingFrame& frame, const 
     out.surface = {diffuse->color, Color(0.0f), 0.0f};
   } else if (const auto* emissive = std::get_if<Emissive>(&material)) {
     out.emission = emissive->color;
+  } else if (const auto* rm = std::get_if<RoughMirror>(&material)) {
+    rough_mirror(*rm, frame, incident, cone, out);
+  } else if (const auto* rg = std::get_if<RoughGlass>(&material)) {
+    rough_glass(*rg, frame, incident, cone, glass_tint, out);
   }
   return out;
 }

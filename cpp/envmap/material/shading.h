@@ -8,14 +8,12 @@
 /// stays in render/), the fixed-function mode evaluates this per vertex in eye space and
 /// interpolates.
 ///
-/// Adding a rough (GGX microfacet) lobe: give Lobe a roughness (alpha) and the Interaction a
-/// third lobe slot if needed; interact() fills it for the new material with the sampled or
-/// prefiltered direction (e.g. the dominant direction of the GGX lobe about reflect(d, n)), its
-/// weight (split-sum / Fresnel-times-DFG in envmap mode), and a spread widened by the roughness
-/// on top of reflected_spread(). The envmap mode then reads the map at that spread (a
-/// prefiltered lookup), the ray tracer sends a child ray: neither renderer needs a new
-/// per-material branch.
-///
+/// Rough (GGX microfacet) lobes: RoughMirror and RoughGlass fill the same lobes as Mirror and
+/// Glass about the mirror / refracted direction, with the lobe's `alpha` and a spread widened
+/// by rough_spread(), and describe their BSDF in Interaction::bsdf. The envmap mode reads every
+/// lobe at its spread (the interim rule until prefiltered lookups); the ray tracer samples the
+/// BSDF instead (render/rough_sampling.h). alpha = 0 makes exactly Mirror's / Glass's lobes.
+
 /// Conventions are optics.h's: `incident` points toward the surface, the frame's normal faces
 /// against it (dot <= 0; the fixed-function mode, one-sided like OpenGL, passes its
 /// unflipped vertex normals and so relies on reflect() not caring about the sign).
@@ -28,6 +26,7 @@
 #include "envmap/image/image.h"
 #include "envmap/material/lighting.h"
 #include "envmap/material/material.h"
+#include "envmap/material/rough_bsdf.h"
 
 namespace envmap {
 
@@ -61,6 +60,12 @@ inline float refracted_spread(const RayCone& cone, float eta, float curvature) {
   return cone.spread + std::abs(1.0f - eta) * curvature * cone.width;
 }
 
+/// The interim envmap-mode rule for a rough lobe of GGX `alpha`: the smooth lobe's spread plus
+/// 4 atan(alpha), the apex of the cone of mirror directions about the lobe's centre that a
+/// microfacet normal tilted by the distribution's characteristic angle atan(alpha) reaches
+/// (a reflection turns by twice the normal's tilt). 0 for alpha = 0.
+inline float rough_spread(float smooth_spread, float alpha) { return smooth_spread + 4.0f * std::atan(alpha); }
+
 enum class LobeKind { Reflection, Transmission };
 
 /// One direction light arrives along, and what it is multiplied by. The weight is kept as
@@ -72,6 +77,7 @@ struct Lobe {
   Color tint{1.0f};
   float spread = 0.0f;   ///< the cone spread of the lookup / child ray along `direction`
   LobeKind kind = LobeKind::Reflection;
+  float alpha = 0.0f;    ///< GGX roughness of the lobe; 0 = a perfectly specular (delta) lobe
 
   /// fresnel * tint: what the radiance along `direction` is multiplied by.
   Color weight() const { return fresnel * tint; }
@@ -113,12 +119,16 @@ struct Interaction {
   bool lit = false;          ///< Phong / Diffuse: lit by the scene's light with `surface`
   LitSurface surface;        ///< the lighting equation's reflectances (lighting.h)
   TextureStage texture;      ///< Phong: applied to the lit colour by texture_stage()
+  bool rough = false;        ///< RoughMirror / RoughGlass with alpha > 0: `bsdf` describes them
+  RoughBsdf bsdf;            ///< rough: the BSDF the ray tracer samples (about frame.normal)
 };
 
 /// The interaction of a ray travelling along `incident` (unit) with `material` at `frame`,
 /// its cone `cone` at the point. Glass: n1/n2 = 1/ior on a front face, ior/1 on a back face;
 /// lobes[0] the reflection (weight F, exact Fresnel), lobes[1] the transmission (1 - F, tinted
-/// per `glass_tint`); under TIR only lobes[0], weight 1.
+/// per `glass_tint`); under TIR only lobes[0], weight 1. RoughMirror: Mirror's lobe times the
+/// conductor Fresnel at the hit (if any); RoughGlass: Glass's lobes; both with alpha and
+/// rough_spread().
 Interaction interact(const Material& material, const ShadingFrame& frame, const Vec3& incident,
                      const RayCone& cone, GlassTint glass_tint = GlassTint::EveryInterface);
 

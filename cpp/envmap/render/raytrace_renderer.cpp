@@ -7,6 +7,7 @@
 
 #include "envmap/material/lighting.h"
 #include "envmap/material/shading.h"
+#include "envmap/render/rough_sampling.h"
 #include "envmap/scene/surface.h"
 
 namespace envmap {
@@ -15,6 +16,13 @@ namespace {
 constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 
 float max_component(const Color& c) { return std::max({c.r, c.g, c.b}); }
+
+// Sampled by rough_sampling.h (alpha 0 is the smooth material's delta lobes).
+bool is_rough(const Material& m) {
+  if (const auto* r = std::get_if<RoughMirror>(&m)) return r->alpha > 0.0f;
+  if (const auto* r = std::get_if<RoughGlass>(&m)) return r->alpha > 0.0f;
+  return false;
+}
 
 bool is_specular(const Material& m) {
   return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m);
@@ -50,6 +58,7 @@ struct RaytraceRenderer::Frame {
   std::uint32_t from = kOutside;    // the object the ray leaves
   int depth = 0;                    // interactions before this ray
   bool dominant = true;
+  float bsdf_pdf = 0.0f;            // sampled from a rough BSDF with this density (0: not), for MIS
 };
 
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
@@ -61,6 +70,9 @@ RaytraceRenderer::RaytraceRenderer(const Scene& scene, const RenderOptions& opti
                                    bool exclude_objects)
     : m_scene(scene), m_options(options), m_spread(primary_spread) {
   validate(options);
+  for (const SceneObject& object : scene.objects()) {
+    if (is_rough(object.material) && scene.environment()) m_env_sampler = environment_sampler(scene.environment());
+  }
   if (!exclude_objects && !scene.objects().empty()) {
     m_accel = &scene.embree_scene(false);
     return;
@@ -117,10 +129,15 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   Classifier classifier;
   bool classify = false;
 
+  // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it).
+  auto escape = [&](const Frame& fr) {
+    const Color l = fr.weight * environment(fr.ray.direction, fr.spread);
+    return fr.bsdf_pdf > 0.0f ? l * escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : l;
+  };
   // A child ray: traced later, or, below the weight threshold, the map now.
   auto push = [&](const Frame& child) {
     if (max_component(child.weight) < kMinBranchWeight) {
-      out.color += child.weight * environment(child.ray.direction, child.spread);
+      out.color += escape(child);
     } else {
       stack[top++] = child;
     }
@@ -131,12 +148,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == max_depth && !classify) {
-      out.color += f.weight * environment(d, f.spread);
+      out.color += escape(f);
       continue;
     }
     const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
     if (!hit) {
-      out.color += f.weight * environment(d, f.spread);
+      out.color += escape(f);
       if (f.depth == 0 && primary) primary->direction = d;
       continue;
     }
@@ -164,7 +181,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
       if (event != Label::Agree) classifier.event(event, f.dominant);
       classifier.event(Label::Depth, f.dominant);
-      out.color += f.weight * environment(d, f.spread);  // as the unclassified cut above
+      out.color += escape(f);  // as the unclassified cut above
       continue;
     }
 
@@ -186,6 +203,24 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (event == Label::Refraction && in.tir) event = Label::Tir;
     if (event != Label::Agree) classifier.event(event, f.dominant);
 
+    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
+      const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, f.depth, f.spread, key);
+      out.color += weight * next.direct;
+      if (next.continues) {
+        Frame child;
+        child.ray = next.ray;
+        child.weight = weight * next.weight;
+        child.width = cone.width;
+        child.spread = f.spread;
+        child.inside = !next.transmitted ? f.inside : sp.front_face ? id : kOutside;
+        child.from = id;
+        child.depth = f.depth + 1;
+        child.dominant = f.dominant;
+        child.bsdf_pdf = next.pdf;
+        push(child);
+      }
+      continue;
+    }
     if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
       std::array<Frame, 2> children;
       int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance

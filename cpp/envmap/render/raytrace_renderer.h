@@ -48,6 +48,8 @@
 
 #include "envmap/accel/embree_scene.h"
 #include "envmap/core/rng.h"
+#include "envmap/environment/importance.h"
+#include "envmap/material/rough_bsdf.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/render/path_label.h"
@@ -98,6 +100,18 @@ class RaytraceRenderer {
   struct Frame;
   TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
                         const SampleKey& key) const;
+  // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate and the
+  // BSDF-sampled child ray, if any (its weight and density, for MIS where it escapes).
+  struct RoughChild {
+    Color direct{0.0f};
+    bool continues = false;
+    Ray ray;
+    Color weight{0.0f};
+    float pdf = 0.0f;
+    bool transmitted = false;
+  };
+  RoughChild rough_hit(const RoughBsdf& bsdf, const Vec3& wo, const Vec3& position, const Vec3& facing_ng,
+                       float offset, int depth, float spread, const SampleKey& key) const;
   std::optional<Hit> intersect(const Ray& ray) const;
   Color environment(const Vec3& direction, float cone_angle) const;
 
@@ -108,6 +122,7 @@ class RaytraceRenderer {
   std::unique_ptr<EmbreeScene> m_own_accel;         // exclude_objects / empty scenes
   std::vector<std::uint32_t> m_object_of_geometry;  // Embree id -> object id (empty: the same)
   const EmbreeScene* m_accel = nullptr;
+  std::shared_ptr<const EnvironmentSampler> m_env_sampler;  // scenes with rough materials
 };
 
 }  // namespace envmap

@@ -141,7 +141,7 @@ TEST(SceneFileErrors, UnknownNameSuggestsTheNearestOne) {
   EXPECT_EQ(
       error_of<InvalidArgument>(
           with_object(R"({"type": "sphere", "radius": 1, "material": {"type": "mirorr"}})")),
-      R"(scene.json: /objects/2/material/type: unknown material type "mirorr" (did you mean "mirror"?); expected one of "mirror", "glass", "phong", "diffuse", "emissive")");
+      R"(scene.json: /objects/2/material/type: unknown material type "mirorr" (did you mean "mirror"?); expected one of "mirror", "glass", "phong", "diffuse", "emissive", "roughmirror", "roughglass")");
 }
 
 TEST(SceneFileErrors, MissingRequiredField) {

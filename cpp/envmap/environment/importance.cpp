@@ -1,0 +1,139 @@
+#include "envmap/environment/importance.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <mutex>
+#include <utility>
+
+#include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/mapping.h"
+
+namespace envmap {
+namespace {
+
+float luminance(const Color& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
+
+// The index k with cdf[k] <= u < cdf[k + 1] among cdf[0 .. n], skipping empty intervals.
+int find_interval(const float* cdf, int n, float u) {
+  const float* it = std::upper_bound(cdf + 1, cdf + n + 1, u);
+  return std::clamp(int(it - cdf) - 1, 0, n - 1);
+}
+
+// A CDF of `weights` into cdf[0 .. n] (cdf[n] = 1); their sum (double) is returned.
+double build_cdf(const double* weights, int n, float* cdf) {
+  double sum = 0.0;
+  for (int k = 0; k < n; ++k) sum += weights[k];
+  double running = 0.0;
+  cdf[0] = 0.0f;
+  for (int k = 0; k < n; ++k) {
+    running += weights[k];
+    cdf[k + 1] = sum > 0.0 ? float(running / sum) : float(k + 1) / float(n);
+  }
+  cdf[n] = 1.0f;
+  return sum;
+}
+
+}  // namespace
+
+EnvironmentSampler::EnvironmentSampler(const EnvironmentMap& map)
+    : m_to_world(map.to_world()), m_map_from_world(map.map_from_world()) {
+  const LatLongMap* lat_long = map.as_lat_long();
+  Filter filter = Filter::Nearest;
+  if (lat_long) {
+    m_width = lat_long->width();
+    m_height = lat_long->height();
+  } else {
+    m_height = std::clamp(int(std::lround(kPi / map.texel_angle())), 16, 1024);
+    m_width = 2 * m_height;
+    filter = Filter::Bilinear;
+  }
+  const int w = m_width, h = m_height;
+  // Luminance at the cell centres (in map space: a world lookup of the rotated direction).
+  std::vector<float> y(std::size_t(w) * h);
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      const Vec3 d = latlong_dir(Vec2((float(i) + 0.5f) / float(w), (float(j) + 0.5f) / float(h)));
+      y[std::size_t(j) * w + i] = std::max(0.0f, luminance(map.sample(m_to_world * d, filter)));
+    }
+  }
+  m_cos_edge.resize(std::size_t(h) + 1);
+  for (int j = 0; j <= h; ++j) m_cos_edge[j] = float(std::cos(double(kPi) * j / h));
+  m_cos_edge[0] = 1.0f;
+  m_cos_edge[h] = -1.0f;
+
+  std::vector<double> cell(w), row_weight(h);
+  m_column_cdf.resize(std::size_t(h) * (w + 1));
+  for (int j = 0; j < h; ++j) {
+    const double omega = (double(m_cos_edge[j]) - double(m_cos_edge[j + 1])) * 2.0 * double(kPi) / w;
+    for (int i = 0; i < w; ++i) {
+      float m = 0.0f;  // the 3 x 3 neighbourhood's largest luminance (u wraps, v clamps)
+      for (int dj = -1; dj <= 1; ++dj) {
+        const int jj = std::clamp(j + dj, 0, h - 1);
+        for (int di = -1; di <= 1; ++di) m = std::max(m, y[std::size_t(jj) * w + (i + di + w) % w]);
+      }
+      cell[i] = double(m) * omega;
+    }
+    row_weight[j] = build_cdf(cell.data(), w, &m_column_cdf[std::size_t(j) * (w + 1)]);
+  }
+  double total = 0.0;
+  for (double r : row_weight) total += r;
+  if (!(total > 0.0)) {  // black: uniform over the sphere (every cell weighted by its solid angle)
+    for (int j = 0; j < h; ++j) {
+      row_weight[j] = double(m_cos_edge[j]) - double(m_cos_edge[j + 1]);
+      for (int i = 0; i <= w; ++i) m_column_cdf[std::size_t(j) * (w + 1) + i] = float(i) / float(w);
+    }
+  }
+  m_row_cdf.resize(std::size_t(h) + 1);
+  const double sum = build_cdf(row_weight.data(), h, m_row_cdf.data());
+  m_row_probability.resize(h);
+  for (int j = 0; j < h; ++j) m_row_probability[j] = float(row_weight[j] / sum);
+}
+
+float EnvironmentSampler::cell_probability(int i, int j) const {
+  const float* cdf = &m_column_cdf[std::size_t(j) * (m_width + 1)];
+  return m_row_probability[j] * (cdf[i + 1] - cdf[i]);
+}
+
+EnvironmentSampler::Sample EnvironmentSampler::sample(float u1, float u2) const {
+  const int j = find_interval(m_row_cdf.data(), m_height, u1);
+  const float* cdf = &m_column_cdf[std::size_t(j) * (m_width + 1)];
+  const int i = find_interval(cdf, m_width, u2);
+  // The remainders of u1, u2 within their intervals place the point in the cell.
+  const float row_width = m_row_cdf[j + 1] - m_row_cdf[j], column_width = cdf[i + 1] - cdf[i];
+  const float s = row_width > 0.0f ? std::clamp((u1 - m_row_cdf[j]) / row_width, 0.0f, 1.0f) : 0.5f;
+  const float t = column_width > 0.0f ? std::clamp((u2 - cdf[i]) / column_width, 0.0f, 1.0f) : 0.5f;
+  const float cos_theta = m_cos_edge[j] + s * (m_cos_edge[j + 1] - m_cos_edge[j]);
+  const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta));
+  const float phi = 2.0f * kPi * (float(i) + t) / float(m_width);
+  const Vec3 d(std::sin(phi) * sin_theta, cos_theta, -std::cos(phi) * sin_theta);
+  Sample out;
+  out.direction = m_to_world * d;
+  const double omega = (double(m_cos_edge[j]) - double(m_cos_edge[j + 1])) * 2.0 * double(kPi) / m_width;
+  out.pdf = float(double(m_row_probability[j]) * double(column_width) / omega);
+  return out;
+}
+
+float EnvironmentSampler::pdf(const Vec3& direction) const {
+  const Vec2 uv = latlong_uv(m_map_from_world * direction);
+  const int i = std::clamp(int(uv.x * float(m_width)), 0, m_width - 1);
+  const int j = std::clamp(int(uv.y * float(m_height)), 0, m_height - 1);
+  const double omega = (double(m_cos_edge[j]) - double(m_cos_edge[j + 1])) * 2.0 * double(kPi) / m_width;
+  return float(double(cell_probability(i, j)) / omega);
+}
+
+std::shared_ptr<const EnvironmentSampler> environment_sampler(const std::shared_ptr<const EnvironmentMap>& map) {
+  static std::mutex mutex;
+  static std::vector<std::pair<std::weak_ptr<const EnvironmentMap>, std::shared_ptr<const EnvironmentSampler>>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
+              cache.end());
+  for (const auto& entry : cache) {
+    if (entry.first.lock() == map) return entry.second;
+  }
+  auto sampler = std::make_shared<const EnvironmentSampler>(*map);
+  cache.emplace_back(map, sampler);
+  return sampler;
+}
+
+}  // namespace envmap

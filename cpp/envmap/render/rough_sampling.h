@@ -1,0 +1,72 @@
+#pragma once
+/// One step of a path at a rough surface in the ray tracer: direct light from the environment
+/// by next-event estimation, combined with BSDF sampling by multiple importance sampling
+/// (Veach 1997, the power heuristic), and the BSDF-sampled direction the path goes on along.
+///
+///   direct = f |cos| L(w_l) / p_l(w_l) * w_l,    w_l = p_l^2 / (p_l^2 + p_b^2) at w_l,
+///   w_l drawn from the environment sampler (environment/importance.h), L(w_l) counted only if
+///   a shadow ray finds it unoccluded (`visible`); the continuation w_b is drawn from the BSDF
+///   (material/rough_bsdf.h) and, if it escapes to the map, counts L(w_b) times
+///   w_b = p_b^2 / (p_b^2 + p_l^2) (escape_weight()). The two weights sum to 1 wherever both
+///   densities are > 0 and the one technique with density > 0 gets weight 1, so the sum is
+///   unbiased. The Bsdf and Environment strategies (tests) use one technique alone.
+///
+/// Random numbers (core/rng.h) at the step's bounce: dimensions 1, 2, 3 the BSDF sample
+/// (dimension 0 is fresnel="sample"'s lobe choice), 4, 5 the environment sample.
+
+#include <cstdint>
+
+#include "envmap/core/rng.h"
+#include "envmap/core/types.h"
+#include "envmap/environment/importance.h"
+#include "envmap/material/rough_bsdf.h"
+
+namespace envmap {
+
+enum class LightStrategy { Mis, Bsdf, Environment };
+
+/// a^2 / (a^2 + b^2); 1 when a is infinite (a delta), 0 when a is 0.
+inline float power_heuristic(float a, float b) {
+  if (!(a < INFINITY)) return 1.0f;
+  if (!(a > 0.0f)) return 0.0f;
+  const float a2 = a * a, b2 = b * b;
+  return a2 / (a2 + b2);
+}
+
+struct RoughStep {
+  Color direct{0.0f};     ///< the next-event estimate (already weighted)
+  bool continues = false;  ///< the BSDF sample survived
+  BsdfSample next;        ///< the continuation; its `pdf` feeds escape_weight()
+};
+
+/// The weight of the map's radiance along a BSDF-sampled direction `d` that escaped, drawn with
+/// density `bsdf_pdf` (0: not BSDF-sampled at a rough vertex, weight 1).
+inline float escape_weight(const EnvironmentSampler* env, float bsdf_pdf, const Vec3& d,
+                           LightStrategy strategy = LightStrategy::Mis) {
+  if (!(bsdf_pdf > 0.0f) || !env || strategy == LightStrategy::Bsdf) return 1.0f;
+  if (strategy == LightStrategy::Environment) return 0.0f;
+  return power_heuristic(bsdf_pdf, env->pdf(d));
+}
+
+/// The step at a rough surface seen from `wo` (unit, away from the surface). `visible(w)`:
+/// whether the environment is unoccluded along w (a shadow ray); `radiance(w)`: the map's
+/// radiance along w. `env` may be null (no next-event estimation: BSDF sampling alone).
+template <typename Visible, typename Radiance>
+RoughStep rough_step(const RoughBsdf& bsdf, const Vec3& wo, const EnvironmentSampler* env, const SampleKey& key,
+                     std::uint32_t bounce, Visible&& visible, Radiance&& radiance,
+                     LightStrategy strategy = LightStrategy::Mis) {
+  RoughStep out;
+  if (env && strategy != LightStrategy::Bsdf) {
+    const EnvironmentSampler::Sample light = env->sample(uniform_float(key, bounce, 4), uniform_float(key, bounce, 5));
+    const BsdfValue f = evaluate(bsdf, wo, light.direction);
+    if ((f.value.r > 0.0f || f.value.g > 0.0f || f.value.b > 0.0f) && visible(light.direction)) {
+      const float w = strategy == LightStrategy::Mis ? power_heuristic(light.pdf, f.pdf) : 1.0f;
+      out.direct = f.value * radiance(light.direction) * (w / light.pdf);
+    }
+  }
+  out.continues = sample(bsdf, wo, uniform_float(key, bounce, 1), uniform_float(key, bounce, 2),
+                         uniform_float(key, bounce, 3), out.next);
+  return out;
+}
+
+}  // namespace envmap
