@@ -73,6 +73,60 @@ void bind_materials(py::module_& m) {
         return concat("Glass(ior=", x.ior, ", tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, "))");
       });
 
+  py::class_<RoughMirror>(m, "RoughMirror",
+                          "A rough conductor: GGX microfacets of roughness alpha (GGX alpha; 0 = Mirror), "
+                          "Fresnel 1, or the conductor Fresnel of the complex index eta + i k (RGB).")
+      .def(py::init([](double alpha, const py::object& tint, const py::object& eta, const py::object& k) {
+             RoughMirror r;
+             r.alpha = float(alpha);
+             r.tint = color(tint, "RoughMirror tint");
+             if (!k.is_none() && eta.is_none()) throw InvalidArgument("RoughMirror.k needs eta too (eta + i k)");
+             if (!eta.is_none()) {
+               r.conductor_fresnel = true;
+               r.eta = color(eta, "RoughMirror eta");
+               if (!k.is_none()) r.k = color(k, "RoughMirror k");
+             }
+             validate(Material(r), "RoughMirror");
+             return r;
+           }),
+           py::arg("alpha"), py::arg("tint") = py::make_tuple(1.0, 1.0, 1.0), py::arg("eta") = py::none(),
+           py::arg("k") = py::none())
+      .def_property_readonly("alpha", [](const RoughMirror& x) { return x.alpha; })
+      .def_property_readonly("tint", [](const RoughMirror& x) { return tuple3(x.tint); })
+      .def_property_readonly("eta",
+                             [](const RoughMirror& x) -> py::object {
+                               return x.conductor_fresnel ? py::object(tuple3(x.eta)) : py::object(py::none());
+                             })
+      .def_property_readonly("k",
+                             [](const RoughMirror& x) -> py::object {
+                               return x.conductor_fresnel ? py::object(tuple3(x.k)) : py::object(py::none());
+                             })
+      .def("__repr__", [](const RoughMirror& x) {
+        std::string fresnel;
+        if (x.conductor_fresnel) {
+          fresnel = concat(", eta=(", x.eta.r, ", ", x.eta.g, ", ", x.eta.b, "), k=(", x.k.r, ", ", x.k.g, ", ",
+                           x.k.b, ")");
+        }
+        return concat("RoughMirror(alpha=", x.alpha, ", tint=(", x.tint.r, ", ", x.tint.g, ", ", x.tint.b, ")",
+                      fresnel, ")");
+      });
+
+  py::class_<RoughGlass>(m, "RoughGlass",
+                         "A rough dielectric (Walter et al. 2007, GGX alpha; 0 = Glass) of index ior in vacuum.")
+      .def(py::init([](double ior, double alpha, const py::object& tint) {
+             RoughGlass g{float(ior), float(alpha), color(tint, "RoughGlass tint")};
+             validate(Material(g), "RoughGlass");
+             return g;
+           }),
+           py::arg("ior"), py::arg("alpha"), py::arg("tint") = py::make_tuple(1.0, 1.0, 1.0))
+      .def_property_readonly("ior", [](const RoughGlass& x) { return x.ior; })
+      .def_property_readonly("alpha", [](const RoughGlass& x) { return x.alpha; })
+      .def_property_readonly("tint", [](const RoughGlass& x) { return tuple3(x.tint); })
+      .def("__repr__", [](const RoughGlass& x) {
+        return concat("RoughGlass(ior=", x.ior, ", alpha=", x.alpha, ", tint=(", x.tint.r, ", ", x.tint.g, ", ",
+                      x.tint.b, "))");
+      });
+
   py::class_<Phong>(m, "Phong",
                     "OpenGL fixed-function material, optionally textured (see material/material.h).")
       .def(py::init([](const py::object& c, const py::object& specular, double shininess,

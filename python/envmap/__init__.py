@@ -45,7 +45,18 @@ from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
 from envmap.render import RenderOptions, RenderResult, render
-from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
+from envmap.scene import (
+    Camera,
+    Diffuse,
+    Emissive,
+    Glass,
+    Light,
+    Mirror,
+    Phong,
+    RoughGlass,
+    RoughMirror,
+    Scene,
+)
 from envmap.scene_io import load_scene, save_scene
 
 maps = environment_maps
@@ -75,6 +86,8 @@ __all__ = [
     "Probe",
     "RenderOptions",
     "RenderResult",
+    "RoughGlass",
+    "RoughMirror",
     "Scene",
     "SphereMap",
     "__version__",

@@ -459,7 +459,11 @@ def _add_trace_options(p: argparse.ArgumentParser, *, image_size: bool = True) -
         help="raytrace mode, glass: split (both lobes, deterministic; default) or sample (one, "
         "with probability F, as Mitsuba and pbrt)",
     )
-    p.add_argument("--seed", type=int, help="raytrace mode with --fresnel sample: the random seed")
+    p.add_argument(
+        "--seed",
+        type=int,
+        help="raytrace mode with --fresnel sample or rough materials: the random seed",
+    )
 
 
 def _overridden(

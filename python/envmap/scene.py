@@ -17,7 +17,11 @@ be ``envmap.IOR["glass"]``), :class:`Phong` ``(color, specular, shininess, textu
 mapping="uv", texenv="modulate", texgen=None, blend_color=(0, 0, 0))`` with ``mapping`` one of
 ``"uv" | "cylindrical" | "spherical" | "cubic"``, ``texenv`` ``"modulate" | "decal" | "blend"``
 and ``texgen`` ``None | "sphere" | "reflection"``, :class:`Diffuse` ``(color)``,
-:class:`Emissive` ``(color)``. The exact semantics are in ``cpp/envmap/material/material.h``.
+:class:`Emissive` ``(color)``, :class:`RoughMirror` ``(alpha, tint=(1, 1, 1), eta=None, k=None)``
+(GGX rough conductor; ``alpha`` is GGX alpha itself, 0 is :class:`Mirror`; Fresnel 1, or the
+conductor Fresnel of the complex index ``eta + i k`` when ``eta`` is given), :class:`RoughGlass`
+``(ior, alpha, tint=(1, 1, 1))`` (rough dielectric, Walter et al. 2007; 0 is :class:`Glass`);
+see docs/rough-materials.md. The exact semantics are in ``cpp/envmap/material/material.h``.
 
 :class:`Camera` ``.look_at(eye, target, up, fov_y, width, height)``: ``fov_y`` is the full
 vertical angle in degrees (as ``gluPerspective``); the ray of pixel ``(i, j)`` passes through
@@ -48,6 +52,8 @@ __all__ = [
     "Material",
     "Mirror",
     "Phong",
+    "RoughGlass",
+    "RoughMirror",
     "Scene",
 ]
 
@@ -56,13 +62,31 @@ Glass = _core.Glass
 Phong = _core.Phong
 Diffuse = _core.Diffuse
 Emissive = _core.Emissive
+RoughMirror = _core.RoughMirror
+RoughGlass = _core.RoughGlass
 Light = _core.Light
 Camera = _core.Camera
 
-Material = Union[_core.Mirror, _core.Glass, _core.Phong, _core.Diffuse, _core.Emissive]
-"""Any of the five material classes."""
+Material = Union[
+    _core.Mirror,
+    _core.Glass,
+    _core.Phong,
+    _core.Diffuse,
+    _core.Emissive,
+    _core.RoughMirror,
+    _core.RoughGlass,
+]
+"""Any of the seven material classes."""
 
-_MATERIALS = (_core.Mirror, _core.Glass, _core.Phong, _core.Diffuse, _core.Emissive)
+_MATERIALS = (
+    _core.Mirror,
+    _core.Glass,
+    _core.Phong,
+    _core.Diffuse,
+    _core.Emissive,
+    _core.RoughMirror,
+    _core.RoughGlass,
+)
 
 
 def _as_environment(environment: Any) -> Any:
@@ -97,7 +121,7 @@ def _core_environment(environment: Any) -> Any:
 def _material(material: Any) -> Material:
     if not isinstance(material, _MATERIALS):
         raise InvalidInputError(
-            "material: expected Mirror, Glass, Phong, Diffuse or Emissive, "
+            "material: expected Mirror, Glass, Phong, Diffuse, Emissive, RoughMirror or RoughGlass, "
             f"got {type(material).__name__}"
         )
     return material

@@ -1,5 +1,6 @@
 // Materials: parse and write (parts.h). A Phong texture is an image source (sources.h).
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <variant>
 
@@ -32,6 +33,26 @@ Phong parse_phong(const Node& node) {
   return m;
 }
 
+float alpha(const Node& node) {
+  return float(node.number(0.0, std::numeric_limits<double>::infinity(), false, "a number >= 0 (GGX alpha)"));
+}
+
+// eta and k: the conductor's complex index (RGB); k without eta is an error, eta alone has k = 0.
+RoughMirror parse_rough_mirror(const Node& node) {
+  node.object({"type", "alpha", "tint", "eta", "k"});
+  RoughMirror m;
+  if (node.has("alpha")) m.alpha = alpha(node["alpha"]);
+  if (node.has("tint")) m.tint = node["tint"].color();
+  if (node.has("k") && !node.has("eta")) node["k"].fail("needs \"eta\" too (the complex index eta + i k)");
+  if (node.has("eta")) {
+    m.conductor_fresnel = true;
+    m.eta = node["eta"].color();
+    if (!(m.eta.r > 0.0f && m.eta.g > 0.0f && m.eta.b > 0.0f)) node["eta"].expected("an RGB colour > 0");
+    if (node.has("k")) m.k = node["k"].color();
+  }
+  return m;
+}
+
 }  // namespace
 
 Material parse_material(const Node& node) {
@@ -52,6 +73,15 @@ Material parse_material(const Node& node) {
     return m;
   }
   if (type == "phong") return parse_phong(node);
+  if (type == "roughmirror") return parse_rough_mirror(node);
+  if (type == "roughglass") {
+    node.object({"type", "ior", "alpha", "tint"});
+    RoughGlass m;
+    if (node.has("ior")) m.ior = node["ior"].positive();
+    if (node.has("alpha")) m.alpha = alpha(node["alpha"]);
+    if (node.has("tint")) m.tint = node["tint"].color();
+    return m;
+  }
   node.object({"type", "color"});
   const Color color = node.has("color") ? node["color"].color() : Color(type == "diffuse" ? 0.8f : 1.0f);
   if (type == "diffuse") return Diffuse{color};
@@ -65,6 +95,11 @@ OutJson material_json(const Material& material, std::uint32_t id, const WriteCon
     j["ior"] = m->ior, j["tint"] = out(m->tint), j["absorption"] = out(m->absorption);
   if (auto* m = std::get_if<Diffuse>(&material)) j["color"] = out(m->color);
   if (auto* m = std::get_if<Emissive>(&material)) j["color"] = out(m->color);
+  if (auto* m = std::get_if<RoughMirror>(&material)) {
+    j["alpha"] = m->alpha, j["tint"] = out(m->tint);
+    if (m->conductor_fresnel) j["eta"] = out(m->eta), j["k"] = out(m->k);
+  }
+  if (auto* m = std::get_if<RoughGlass>(&material)) j["ior"] = m->ior, j["alpha"] = m->alpha, j["tint"] = out(m->tint);
   if (auto* m = std::get_if<Phong>(&material)) {
     j["color"] = out(m->color), j["specular"] = out(m->specular), j["shininess"] = m->shininess;
     if (m->texture) j["texture"] = texture_json(*m->texture, id, context);
