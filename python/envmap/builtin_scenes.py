@@ -12,6 +12,8 @@ keeps them equal). All use the built-in ``sky`` environment:
   interface refraction weighted by Fresnel) with a *cube* map made from the sky.
 - ``mirror_torus``: a mirror torus after Haeberli & Segal (1993), in the lat-long sky (a sphere
   map would show its singular rim through the hole, where the background looks straight ahead).
+- ``rough_spheres``: six rough mirrors (GGX alpha 0.02, 0.05, 0.1, 0.2, 0.4, 0.8, left to right
+  and top to bottom) ray traced in the lat-long sky (docs/rough-materials.md).
 """
 
 from __future__ import annotations
@@ -25,6 +27,7 @@ from envmap.scene_io import load_scene
 
 __all__ = [
     "NAMES",
+    "ROUGH_SPHERE_ALPHAS",
     "TITLES",
     "build",
     "glass_sphere",
@@ -50,11 +53,15 @@ TITLES: dict[str, str] = {
     "mirror_teapot": "mirror teapot, cube map",
     "glass_sphere": "glass sphere (ior 1.5), cube map",
     "mirror_torus": "mirror torus (after Haeberli & Segal)",
+    "rough_spheres": "rough mirrors, GGX alpha 0.02 .. 0.8, ray traced",
 }
 """A one-line caption per scene (the contact sheet's labels)."""
 
 NAMES: tuple[str, ...] = tuple(TITLES)
 """The built-in scene names, in demo order."""
+
+ROUGH_SPHERE_ALPHAS: tuple[float, ...] = (0.02, 0.05, 0.1, 0.2, 0.4, 0.8)
+"""The GGX alphas of the ``rough_spheres`` row, in order."""
 
 _LIGHT = {"position": [6.0, 8.0, 10.0], "ambient": [0.15, 0.15, 0.15], "diffuse": [0.9, 0.9, 0.9],
           "specular": [1.0, 1.0, 1.0]}  # fmt: skip
@@ -105,6 +112,13 @@ def scene_description(
         return {"camera": _camera(width, height, [0.0, 0.0, 4.5], 40.0),
                 "environment": {**sky, "layout": "latlong"}, "light": _LIGHT, "objects": [torus],
                 "render": envmap_render}  # fmt: skip
+    if name == "rough_spheres":
+        spheres = [{"type": "sphere", "center": [[-1.1, 0.0, 1.1][k % 3], [0.55, -0.55][k // 3], 0.0], "radius": 0.5,
+                    "material": {"type": "roughmirror", "alpha": alpha}}
+                   for k, alpha in enumerate(ROUGH_SPHERE_ALPHAS)]  # fmt: skip
+        return {"camera": _camera(width, height, [0.0, 0.3, 6.0], 32.0),
+                "environment": {**sky, "layout": "latlong"}, "light": _LIGHT, "objects": spheres,
+                "render": {"mode": "raytrace", "filter": "bilinear", "spp": 16}}  # fmt: skip
     raise InvalidInputError(f"unknown built-in scene {name!r}; expected one of {', '.join(NAMES)}")
 
 

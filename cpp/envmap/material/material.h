@@ -11,7 +11,7 @@
 /// - Diffuse:  Phong with no specular and no texture.
 /// - Emissive: `color`, whatever the light and the environment.
 /// - RoughMirror / RoughGlass: GGX microfacet conductor / dielectric (material/rough_bsdf.h);
-///             the ray tracer samples them (docs/rough_materials.md). envmap mode, until
+///             the ray tracer samples them (docs/rough-materials.md). envmap mode, until
 ///             prefiltered lookups: Mirror / Glass's lookups with the cone spread widened by
 ///             the roughness (material/shading.h's rough_spread()). alpha = 0 is Mirror / Glass.
 
