@@ -1,0 +1,172 @@
+"""Benchmark: envmap's rough materials against Mitsuba 3's ``roughconductor`` / ``roughdielectric``.
+
+Scenes: a rough mirror sphere (GGX alpha 0.2, Fresnel 1 = Mitsuba's material ``none``) and a
+rough glass sphere (alpha 0.15, ior 1.5), radius 1 at the origin, in the built-in sky (a
+lat-long map with a bright sun), seen by the same look-at camera (``perspective``,
+``fov_axis="y"``, box filter), depth 8 (envmap's max_depth counts interactions; Mitsuba's ``path``
+integrator counts segments, so it runs with max_depth 9 and Russian roulette off). Mitsuba reads
+the same EXR as an ``envmap`` emitter (it samples it by importance too; its texel rows sit a
+sub-texel off ours, see bench/raytrace.py) and uses the variant ``llvm_ad_rgb`` (needs
+DRJIT_LIBLLVM_PATH; ``scalar_rgb`` if it is not available).
+
+1. Speed: paths/s (camera samples per second, best of 2 warm runs) at equal spp and depth.
+2. Equal-time noise: each renderer gets the wall time envmap needs for SPP samples (Mitsuba's
+   spp scaled by the speed ratio); the error is the mean absolute difference from a reference
+   relative to the reference's mean. The reference is the mean of both renderers at REF_SPP.
+   The error at equal spp (per-sample efficiency of the estimators) is printed too.
+3. Agreement: the two references must agree within both renderers' noise (their mean relative
+   difference below 3 times the larger of their equal-spp noise estimates scaled to REF_SPP),
+   or the comparison is void.
+
+Run: python bench/glossy.py [--quick]   (quick: 128 x 128, reference at 1024 spp)
+The machine is shared while helpers work: quote the numbers as measured on a loaded machine.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import envmap
+import numpy as np
+from machine import describe
+
+os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so")
+
+DEPTH, SPP, ENV_WIDTH = 8, 16, 1024
+EYE, FOV = (0.0, 0.4, 4.0), 36.0
+SCENES: dict[str, tuple[Any, dict[str, Any]]] = {
+    "rough mirror a=0.2": (
+        envmap.RoughMirror(0.2),
+        {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "none"},
+    ),
+    "rough glass a=0.15": (
+        envmap.RoughGlass(1.5, 0.15),
+        {
+            "type": "roughdielectric",
+            "distribution": "ggx",
+            "alpha": 0.15,
+            "int_ior": 1.5,
+            "ext_ior": 1.0,
+        },
+    ),
+}
+
+
+def _timed(run: Any) -> tuple[float, np.ndarray]:
+    start = time.perf_counter()
+    image = run()
+    return time.perf_counter() - start, image
+
+
+class Envmap:
+    def __init__(self, material: Any, size: int, sky: np.ndarray) -> None:
+        self.scene = envmap.Scene(envmap.LatLongMap(sky))
+        self.scene.add_sphere((0, 0, 0), 1.0, material)
+        self.camera = envmap.Camera.look_at(EYE, (0, 0, 0), (0, 1, 0), FOV, size, size)
+
+    def render(self, spp: int, seed: int = 0) -> np.ndarray:
+        options = {
+            "mode": "raytrace",
+            "spp": spp,
+            "seed": seed,
+            "max_depth": DEPTH,
+            "filter": "bilinear",
+        }
+        return np.asarray(envmap.render(self.scene, self.camera, **options).image)
+
+
+class Mitsuba:
+    def __init__(self, mi: Any, bsdf: dict[str, Any], size: int, env_path: Path) -> None:
+        self.mi = mi
+        self.base = {
+            "type": "scene",
+            "integrator": {"type": "path", "max_depth": DEPTH + 1, "rr_depth": DEPTH + 10},
+            "sensor": {
+                "type": "perspective",
+                "fov_axis": "y",
+                "fov": FOV,
+                "to_world": mi.ScalarTransform4f().look_at(
+                    origin=EYE, target=[0, 0, 0], up=[0, 1, 0]
+                ),
+                "film": {
+                    "type": "hdrfilm",
+                    "width": size,
+                    "height": size,
+                    "rfilter": {"type": "box"},
+                    "pixel_format": "rgb",
+                },
+                "sampler": {"type": "independent", "sample_count": 1},
+            },
+            "environment": {"type": "envmap", "filename": str(env_path)},
+            "sphere": {"type": "sphere", "center": [0, 0, 0], "radius": 1.0, "bsdf": bsdf},
+        }
+        self.scene = mi.load_dict(self.base)
+
+    def render(self, spp: int, seed: int = 0) -> np.ndarray:
+        image = self.mi.render(self.scene, spp=spp, seed=seed)
+        return np.asarray(image, dtype=np.float32)[..., :3]
+
+
+def _mre(image: np.ndarray, reference: np.ndarray) -> float:
+    return float(np.abs(image - reference).mean() / reference.mean())
+
+
+def main() -> int:
+    quick = "--quick" in sys.argv
+    size, ref_spp = (128, 1024) if quick else (256, 4096)
+    import mitsuba as mi
+
+    try:
+        mi.set_variant("llvm_ad_rgb")
+    except (ImportError, AttributeError, RuntimeError):
+        mi.set_variant("scalar_rgb")
+    print(describe())
+    print(
+        f"Mitsuba {mi.__version__} ({mi.variant()}), {size} x {size}, depth {DEPTH}, reference {ref_spp} spp"
+    )
+    sky = np.asarray(envmap.environments.sky(ENV_WIDTH), dtype=np.float32)
+    void = False
+    with tempfile.TemporaryDirectory() as tmp:
+        env_path = Path(tmp) / "sky.exr"
+        envmap.imwrite(env_path, sky)
+        for name, (material, bsdf) in SCENES.items():
+            ours, theirs = Envmap(material, size, sky), Mitsuba(mi, bsdf, size, env_path)
+            ours.render(1), theirs.render(1)  # warm-up (BVH, JIT)
+            t_ours = min(_timed(lambda r=ours, s=seed: r.render(SPP, s))[0] for seed in (1, 2))
+            t_theirs = min(_timed(lambda r=theirs, s=seed: r.render(SPP, s))[0] for seed in (1, 2))
+            paths = size * size * SPP
+            ratio = t_theirs / t_ours
+            print(f"\n{name}: envmap {paths / t_ours / 1e6:.2f} M paths/s, Mitsuba {paths / t_theirs / 1e6:.2f} "
+                  f"M paths/s at {SPP} spp: envmap {ratio:.2f}x")  # fmt: skip
+            ref_ours, ref_theirs = ours.render(ref_spp, 7), theirs.render(ref_spp, 7)
+            reference = 0.5 * (ref_ours + ref_theirs)
+            # Noise at SPP from two seeds, scaled to the reference's spp by 1/sqrt(n).
+            noise = max(
+                _mre(ours.render(SPP, 3), ours.render(SPP, 4)),
+                _mre(theirs.render(SPP, 3), theirs.render(SPP, 4)),
+            ) / np.sqrt(2.0)
+            ref_noise = noise * np.sqrt(SPP / ref_spp)
+            agreement = _mre(ref_ours, ref_theirs)
+            agrees = agreement < 3.0 * ref_noise * np.sqrt(2.0)
+            void |= not agrees
+            print(f"  references differ by {agreement:.4f} (relative), noise {ref_noise:.4f}: "
+                  f"{'agree' if agrees else 'DISAGREE: the comparison is void'}")  # fmt: skip
+            print(f"  equal spp ({SPP}): envmap error {_mre(ours.render(SPP, 11), reference):.4f}, "
+                  f"Mitsuba error {_mre(theirs.render(SPP, 11), reference):.4f}")  # fmt: skip
+            theirs_spp = max(1, round(SPP / ratio))
+            e_ours, e_theirs = (
+                _mre(ours.render(SPP, 11), reference),
+                _mre(theirs.render(theirs_spp, 11), reference),
+            )
+            print(f"  equal time ({t_ours:.2f} s): envmap {SPP} spp error {e_ours:.4f}, "
+                  f"Mitsuba {theirs_spp} spp error {e_theirs:.4f}")  # fmt: skip
+    return 1 if void else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
