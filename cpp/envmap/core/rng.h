@@ -6,6 +6,13 @@
 /// The key's words are folded through the SplitMix64 finaliser (Steele, Lea & Flood 2014: the
 /// output function of Java's SplittableRandom), one word at a time; the top 24 bits of the
 /// result make a float in [0, 1) with every value a multiple of 2^-24.
+///
+/// sobol_pair() gives stratified 2D points over a pixel's samples: the first two dimensions of
+/// the Sobol sequence (a (0, 2)-sequence: any 2^m consecutive points from index 0 put exactly
+/// one point in every elementary interval of area 2^-m, e.g. each cell of a 2^(m/2) grid),
+/// the sample index shuffled and each dimension Owen-scrambled by hashes of the key (Burley
+/// 2020, "Practical Hash-based Owen Scrambling"), so every point is uniform on its own and
+/// different pixels, bounces and pairs are decorrelated.
 
 #include <cstdint>
 
@@ -35,6 +42,48 @@ constexpr float uniform_float(const SampleKey& key, std::uint32_t bounce, std::u
   h = mix64(h ^ (std::uint64_t(key.sample) << 32 | bounce));
   h = mix64(h ^ dimension);
   return float(h >> 40) * (1.0f / 16777216.0f);
+}
+
+/// Laine and Karras' hash-based scramble of the bits of x, each bit flipped by a function of
+/// the bits below it (applied to bit-reversed values it is a nested uniform scramble).
+constexpr std::uint32_t laine_karras(std::uint32_t x, std::uint32_t seed) {
+  x += seed;
+  x ^= x * 0x6c50b47cu;
+  x ^= x * 0xb82f1e52u;
+  x ^= x * 0xc7afe638u;
+  x ^= x * 0x8d22f6e6u;
+  return x;
+}
+
+constexpr std::uint32_t reverse_bits(std::uint32_t x) {
+  x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+  x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+  x = ((x >> 4) & 0x0f0f0f0fu) | ((x & 0x0f0f0f0fu) << 4);
+  x = ((x >> 8) & 0x00ff00ffu) | ((x & 0x00ff00ffu) << 8);
+  return (x >> 16) | (x << 16);
+}
+
+/// Owen scrambling of a 32-bit fixed-point coordinate.
+constexpr std::uint32_t nested_uniform_scramble(std::uint32_t x, std::uint32_t seed) {
+  return reverse_bits(laine_karras(reverse_bits(x), seed));
+}
+
+/// A stratified point (u1, u2) in [0, 1)^2 for `key`'s sample at `bounce`, pair `pair` (see the
+/// top of the file). Over the samples 0 .. 2^m - 1 of one pixel the points are stratified.
+inline void sobol_pair(const SampleKey& key, std::uint32_t bounce, std::uint32_t pair, float& u1, float& u2) {
+  std::uint64_t h = mix64(key.seed);
+  h = mix64(h ^ key.pixel);
+  h = mix64(h ^ (std::uint64_t(bounce) << 32 | (0x80000000u | pair)));
+  const std::uint32_t index = nested_uniform_scramble(key.sample, std::uint32_t(h));
+  std::uint32_t x = reverse_bits(index), y = 0;  // Sobol dimensions 0 and 1
+  for (std::uint32_t i = index, v = 1u << 31; i != 0; i >>= 1, v ^= v >> 1) {
+    if (i & 1u) y ^= v;
+  }
+  const std::uint64_t g = mix64(h);
+  x = nested_uniform_scramble(x, std::uint32_t(g));
+  y = nested_uniform_scramble(y, std::uint32_t(g >> 32));
+  u1 = float(x >> 8) * (1.0f / 16777216.0f);
+  u2 = float(y >> 8) * (1.0f / 16777216.0f);
 }
 
 }  // namespace envmap

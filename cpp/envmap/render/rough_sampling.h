@@ -11,8 +11,9 @@
 ///   densities are > 0 and the one technique with density > 0 gets weight 1, so the sum is
 ///   unbiased. The Bsdf and Environment strategies (tests) use one technique alone.
 ///
-/// Random numbers (core/rng.h) at the step's bounce: dimensions 1, 2, 3 the BSDF sample
-/// (dimension 0 is fresnel="sample"'s lobe choice), 4, 5 the environment sample.
+/// Random numbers (core/rng.h) at the step's bounce: sobol_pair() 0 for the BSDF's direction
+/// and 1 for the environment sample (stratified over the pixel's samples), uniform_float()
+/// dimension 3 for reflection vs transmission (dimension 0 is fresnel="sample"'s lobe choice).
 
 #include <cstdint>
 
@@ -57,15 +58,18 @@ RoughStep rough_step(const RoughBsdf& bsdf, const Vec3& wo, const EnvironmentSam
                      LightStrategy strategy = LightStrategy::Mis) {
   RoughStep out;
   if (env && strategy != LightStrategy::Bsdf) {
-    const EnvironmentSampler::Sample light = env->sample(uniform_float(key, bounce, 4), uniform_float(key, bounce, 5));
+    float v1 = 0.0f, v2 = 0.0f;
+    sobol_pair(key, bounce, 1, v1, v2);
+    const EnvironmentSampler::Sample light = env->sample(v1, v2);
     const BsdfValue f = evaluate(bsdf, wo, light.direction);
     if ((f.value.r > 0.0f || f.value.g > 0.0f || f.value.b > 0.0f) && visible(light.direction)) {
       const float w = strategy == LightStrategy::Mis ? power_heuristic(light.pdf, f.pdf) : 1.0f;
       out.direct = f.value * radiance(light.direction) * (w / light.pdf);
     }
   }
-  out.continues = sample(bsdf, wo, uniform_float(key, bounce, 1), uniform_float(key, bounce, 2),
-                         uniform_float(key, bounce, 3), out.next);
+  float u1 = 0.0f, u2 = 0.0f;
+  sobol_pair(key, bounce, 0, u1, u2);
+  out.continues = sample(bsdf, wo, u1, u2, uniform_float(key, bounce, 3), out.next);
   return out;
 }
 

@@ -61,3 +61,46 @@ TEST(Rng, APureFunctionOfItsKey) {
 
 }  // namespace
 }  // namespace envmap
+
+namespace envmap {
+namespace {
+
+// sobol_pair: 256 samples of one pixel put exactly one point in each cell of a 16 x 16 grid
+// (and of the 256 x 1 and 1 x 256 grids: the (0, 2)-sequence's elementary intervals), for
+// several pixels, bounces and pairs; and over many pixels every point is uniform (chi-square on
+// an 8 x 8 grid, 63 degrees of freedom, 99.9% quantile 103.4).
+TEST(Rng, SobolPairsAreStratifiedPerPixelAndUniformAcrossPixels) {
+  for (std::uint32_t pixel : {0u, 17u, 40000u}) {
+    for (std::uint32_t bounce : {0u, 3u}) {
+      for (std::uint32_t pair : {0u, 1u}) {
+        std::array<int, 256> square{}, rows{}, columns{};
+        for (std::uint32_t k = 0; k < 256; ++k) {
+          float u1 = 0.0f, u2 = 0.0f;
+          sobol_pair({5, pixel, k}, bounce, pair, u1, u2);
+          ASSERT_TRUE(u1 >= 0.0f && u1 < 1.0f && u2 >= 0.0f && u2 < 1.0f);
+          ++square[std::size_t(int(u1 * 16) * 16 + int(u2 * 16))];
+          ++columns[std::size_t(u1 * 256)];
+          ++rows[std::size_t(u2 * 256)];
+        }
+        for (int c = 0; c < 256; ++c) {
+          EXPECT_EQ(square[std::size_t(c)], 1) << pixel << " " << bounce << " " << pair;
+          EXPECT_EQ(rows[std::size_t(c)], 1);
+          EXPECT_EQ(columns[std::size_t(c)], 1);
+        }
+      }
+    }
+  }
+  std::array<int, 64> counts{};
+  constexpr int n = 100000;
+  for (int p = 0; p < n; ++p) {
+    float u1 = 0.0f, u2 = 0.0f;
+    sobol_pair({1, std::uint32_t(p), 3}, 0, 0, u1, u2);
+    ++counts[std::size_t(int(u1 * 8) * 8 + int(u2 * 8))];
+  }
+  double chi2 = 0.0;
+  for (int c : counts) chi2 += (c - n / 64.0) * (c - n / 64.0) / (n / 64.0);
+  EXPECT_LT(chi2, 103.4);
+}
+
+}  // namespace
+}  // namespace envmap

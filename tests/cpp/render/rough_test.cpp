@@ -48,21 +48,29 @@ struct Estimate {
   double mean = 0.0, standard_error = 0.0;
 };
 
-// The mean of `n` traced rays along -z onto the top of a unit sphere at the origin (normal incidence).
+// The mean of `n` traced rays along -z onto the top of a unit sphere at the origin (normal
+// incidence), in 16 batches of independent seeds whose samples are stratified (core/rng.h's
+// sobol_pair): the standard error is that of the 16 batch means.
 Estimate trace_normal(const Scene& scene, const RenderOptions& options, int n, int channel = 0) {
   const RaytraceRenderer tracer(scene, options, 0.0f, false);
   Ray ray;
   ray.origin = {0.0f, 0.0f, 5.0f};
   ray.direction = {0.0f, 0.0f, -1.0f};
+  constexpr int kBatches = 16;
+  const int per_batch = std::max(1, n / kBatches);
   double sum = 0.0, sum2 = 0.0;
-  for (int k = 0; k < n; ++k) {
-    const double v = tracer.trace(ray, 0.0f, SampleKey{1, 0, std::uint32_t(k)}).color[channel];
-    sum += v;
-    sum2 += v * v;
+  for (int b = 0; b < kBatches; ++b) {
+    double batch = 0.0;
+    for (int k = 0; k < per_batch; ++k) {
+      batch += tracer.trace(ray, 0.0f, SampleKey{std::uint32_t(b + 1), 0, std::uint32_t(k)}).color[channel];
+    }
+    batch /= per_batch;
+    sum += batch;
+    sum2 += batch * batch;
   }
   Estimate e;
-  e.mean = sum / n;
-  e.standard_error = std::sqrt(std::max(0.0, sum2 / n - e.mean * e.mean) / n);
+  e.mean = sum / kBatches;
+  e.standard_error = std::sqrt(std::max(0.0, sum2 / kBatches - e.mean * e.mean) / (kBatches - 1));
   return e;
 }
 
@@ -81,8 +89,8 @@ TEST(RoughMirror, WhiteFurnaceIsTheSingleScatteringAlbedo) {
     RoughMirror m;
     m.alpha = alpha;
     scene.add_sphere({0, 0, 0}, 1.0f, m);
-    const Estimate e = trace_normal(scene, options(), 800000);
-    EXPECT_LT(e.standard_error, 4.5e-4) << alpha;
+    const Estimate e = trace_normal(scene, options(), 1 << 16);
+    EXPECT_LT(e.standard_error, 3e-4) << alpha;
     EXPECT_NEAR(e.mean, expected, 1e-3) << alpha << " albedo " << expected;
   }
 }
@@ -95,7 +103,7 @@ TEST(RoughGlass, WhiteFurnaceLosesOnlyTheSingleScatteringEnergy) {
     scene.add_sphere({0, 0, 0}, 1.0f, g);
     RenderOptions o = options();
     o.max_depth = 16;
-    const Estimate e = trace_normal(scene, o, 100000);
+    const Estimate e = trace_normal(scene, o, 1 << 15);
     // Never more than it receives; the loss grows with alpha (rays lost below the microsurface:
     // Mitsuba 3's roughdielectric loses the same, 0.940 and 0.613 at alpha 0.2 and 0.6, checked
     // in tests/python/test_rough_materials.py).
@@ -140,7 +148,7 @@ TEST(RoughMirror, BrightTexelUnderConstantMapMatchesQuadrature) {
   scene.add_sphere({0, 0, 0}, 1.0f, m);
   const double expected =
       c * ggx_albedo_normal(alpha) + (bright - c) * texel_lobe_integral(alpha, w, h, i, j);
-  const Estimate e = trace_normal(scene, options(Filter::Nearest), 100000);
+  const Estimate e = trace_normal(scene, options(Filter::Nearest), 1 << 16);
   EXPECT_GT(expected, 2.0 * c);  // the texel matters
   EXPECT_NEAR(e.mean, expected, std::max(4.0 * e.standard_error, 1e-3 * expected)) << "se " << e.standard_error;
 }
@@ -160,7 +168,7 @@ TEST(RoughSampling, BsdfEnvironmentAndMisEstimatesAgree) {
     Estimate results[3];
     const LightStrategy strategies[3] = {LightStrategy::Bsdf, LightStrategy::Environment, LightStrategy::Mis};
     for (int s = 0; s < 3; ++s) {
-      const int n = 400000;
+      const int n = 150000;
       double sum = 0.0, sum2 = 0.0;
       for (int k = 0; k < n; ++k) {
         const SampleKey key{9, 0, std::uint32_t(k)};
@@ -185,7 +193,8 @@ TEST(RoughSampling, BsdfEnvironmentAndMisEstimatesAgree) {
         EXPECT_NEAR(results[a].mean, results[c].mean, 4.0 * se) << what << " " << a << " vs " << c;
       }
     }
-    // MIS is the least noisy of the three here.
+    // MIS is the least noisy of the three here. (The samples are stratified, so these i.i.d.
+    // standard errors overstate the true ones: the agreement test is conservative.)
     EXPECT_LT(results[2].standard_error, results[0].standard_error) << what;
   }
 }
@@ -229,7 +238,7 @@ TEST(RoughMaterials, SmallAlphaApproachesMirrorWithinNoise) {
   RoughMirror m;
   m.alpha = 1e-3f;
   rough.add_sphere({0, 0, 0}, 1.0f, m);
-  const Estimate a = trace_normal(smooth, options(), 1), b = trace_normal(rough, options(), 2000);
+  const Estimate a = trace_normal(smooth, options(), 16), b = trace_normal(rough, options(), 2048);
   EXPECT_NEAR(b.mean, a.mean, 2e-3 * a.mean + 4.0 * b.standard_error);
 }
 
