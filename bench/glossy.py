@@ -11,12 +11,12 @@ DRJIT_LIBLLVM_PATH; ``scalar_rgb`` if it is not available).
 
 1. Speed: paths/s (camera samples per second, best of 2 warm runs) at equal spp and depth.
 2. Equal-time noise: each renderer gets the wall time envmap needs for SPP samples (Mitsuba's
-   spp scaled by the speed ratio); the error is the mean absolute difference from a reference
-   relative to the reference's mean. The reference is the mean of both renderers at REF_SPP.
-   The error at equal spp (per-sample efficiency of the estimators) is printed too.
-3. Agreement: the two references must agree within both renderers' noise (their mean relative
-   difference below 3 times the larger of their equal-spp noise estimates scaled to REF_SPP),
-   or the comparison is void.
+   spp scaled by the speed ratio); the error is the mean absolute difference from the
+   renderer's own reference (REF_SPP samples, another seed) relative to its mean, so it measures
+   noise alone. The error at equal spp (per-sample efficiency of the estimators) is printed too.
+3. Agreement: at depth 32 (where neither renderer's cut matters: envmap's cut paths read the
+   map, Mitsuba's end black), 64 x 64, both at REF_SPP: the mean relative difference of the two
+   images must be below 3 sqrt(2) times the larger renderer's noise, or the comparison is void.
 
 Run: python bench/glossy.py [--quick]   (quick: 128 x 128, reference at 1024 spp)
 The machine is shared while helpers work: quote the numbers as measured on a loaded machine.
@@ -37,7 +37,7 @@ from machine import describe
 
 os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so")
 
-DEPTH, SPP, ENV_WIDTH = 8, 16, 1024
+DEPTH, CHECK_DEPTH, CHECK_SIZE, SPP, ENV_WIDTH = 8, 32, 64, 16, 1024
 EYE, FOV = (0.0, 0.4, 4.0), 36.0
 SCENES: dict[str, tuple[Any, dict[str, Any]]] = {
     "rough mirror a=0.2": (
@@ -116,6 +116,27 @@ def _mre(image: np.ndarray, reference: np.ndarray) -> float:
     return float(np.abs(image - reference).mean() / reference.mean())
 
 
+def _agree(
+    mi: Any, material: Any, bsdf: dict[str, Any], sky: np.ndarray, env_path: Path, spp: int
+) -> bool:
+    """Agreement at CHECK_DEPTH, where neither renderer's cut matters (envmap's cut paths read
+    the map, Mitsuba's end black: 1.8 % brighter for envmap's rough glass at depth 8)."""
+    global DEPTH
+    depth, DEPTH = DEPTH, CHECK_DEPTH
+    try:
+        ours, theirs = Envmap(material, CHECK_SIZE, sky), Mitsuba(mi, bsdf, CHECK_SIZE, env_path)
+        a, b = ours.render(spp, 21), theirs.render(spp, 21)
+        noise = max(_mre(ours.render(spp, 22), a), _mre(theirs.render(spp, 22), b)) / np.sqrt(2.0)
+    finally:
+        DEPTH = depth
+    difference = _mre(a, b)
+    agrees = difference < 3.0 * np.sqrt(2.0) * noise
+    print(f"  at depth {CHECK_DEPTH}, {CHECK_SIZE} x {CHECK_SIZE}, {spp} spp: means {a.mean():.4f} vs {b.mean():.4f}, "
+          f"images differ by {difference:.4f} (relative), noise {noise:.4f}: "
+          f"{'agree' if agrees else 'DISAGREE: the comparison is void'}")  # fmt: skip
+    return agrees
+
+
 def main() -> int:
     quick = "--quick" in sys.argv
     size, ref_spp = (128, 1024) if quick else (256, 4096)
@@ -144,27 +165,17 @@ def main() -> int:
             print(f"\n{name}: envmap {paths / t_ours / 1e6:.2f} M paths/s, Mitsuba {paths / t_theirs / 1e6:.2f} "
                   f"M paths/s at {SPP} spp: envmap {ratio:.2f}x")  # fmt: skip
             ref_ours, ref_theirs = ours.render(ref_spp, 7), theirs.render(ref_spp, 7)
-            reference = 0.5 * (ref_ours + ref_theirs)
-            # Noise at SPP from two seeds, scaled to the reference's spp by 1/sqrt(n).
-            noise = max(
-                _mre(ours.render(SPP, 3), ours.render(SPP, 4)),
-                _mre(theirs.render(SPP, 3), theirs.render(SPP, 4)),
-            ) / np.sqrt(2.0)
-            ref_noise = noise * np.sqrt(SPP / ref_spp)
-            agreement = _mre(ref_ours, ref_theirs)
-            agrees = agreement < 3.0 * ref_noise * np.sqrt(2.0)
-            void |= not agrees
-            print(f"  references differ by {agreement:.4f} (relative), noise {ref_noise:.4f}: "
-                  f"{'agree' if agrees else 'DISAGREE: the comparison is void'}")  # fmt: skip
-            print(f"  equal spp ({SPP}): envmap error {_mre(ours.render(SPP, 11), reference):.4f}, "
-                  f"Mitsuba error {_mre(theirs.render(SPP, 11), reference):.4f}")  # fmt: skip
             theirs_spp = max(1, round(SPP / ratio))
             e_ours, e_theirs = (
-                _mre(ours.render(SPP, 11), reference),
-                _mre(theirs.render(theirs_spp, 11), reference),
+                _mre(ours.render(SPP, 11), ref_ours),
+                _mre(theirs.render(SPP, 11), ref_theirs),
             )
+            print(f"  equal spp ({SPP}): envmap error {e_ours:.4f}, Mitsuba error "
+                  f"{_mre(theirs.render(SPP, 11), ref_theirs):.4f}")  # fmt: skip
+            e_theirs = _mre(theirs.render(theirs_spp, 11), ref_theirs)
             print(f"  equal time ({t_ours:.2f} s): envmap {SPP} spp error {e_ours:.4f}, "
                   f"Mitsuba {theirs_spp} spp error {e_theirs:.4f}")  # fmt: skip
+            void |= not _agree(mi, material, bsdf, sky, env_path, ref_spp)
     return 1 if void else 0
 
 
