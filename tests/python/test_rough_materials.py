@@ -188,3 +188,28 @@ def test_python_constructors_check_their_arguments() -> None:
     with pytest.raises(envmap.InvalidInputError, match="ior"):
         envmap.RoughGlass(-1.0, 0.2)
     assert "alpha=0.2" in repr(envmap.RoughGlass(1.5, 0.2))
+
+
+def test_cli_renders_rough_scene_files_as_a_pure_function_of_the_seed(tmp_path: Path) -> None:
+    from envmap.cli import main
+
+    doc = {
+        "environment": {"builtin": "sky", "width": 64},
+        "camera": {"eye": [0, 0, 4], "target": [0, 0, 0], "fov_y": 40, "width": 16, "height": 16},
+        "objects": [
+            {"type": "sphere", "radius": 1, "material": {"type": "roughglass", "alpha": 0.3}}
+        ],
+        "render": {"mode": "raytrace", "spp": 4},
+    }
+    path = tmp_path / "rough.json"
+    path.write_text(json.dumps(doc))
+    images = []
+    for seed, name in ((1, "a.exr"), (1, "b.exr"), (2, "c.exr")):
+        assert main(["render", str(path), "-o", str(tmp_path / name), "--seed", str(seed)]) == 0
+        images.append(envmap.imread(tmp_path / name))
+    np.testing.assert_array_equal(images[0], images[1])
+    assert not np.array_equal(images[0], images[2])
+    scene, camera, options = envmap.load_scene(path)
+    np.testing.assert_array_equal(
+        images[0][..., :3], envmap.render(scene, camera, **{**options, "seed": 1}).image
+    )

@@ -74,12 +74,13 @@ void expect_sampler_fits(const RoughBsdf& b, const Vec3& wo, const char* what) {
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(s.weight[c], v.value[c] / v.pdf, 2e-3f * (1.0f + s.weight[c])) << what;
     }
   }
-  const Chi2Result r = chi2_sphere(samples, kSamples, [&](const Vec3& wi) { return double(evaluate(b, wo, wi).pdf); });
+  const Chi2Result r = chi2_sphere(
+      samples, kSamples, [&](const Vec3& wi) { return double(evaluate(b, wo, wi).pdf); }, 40, 80, 24);
   EXPECT_LT(r.z, kChi2RejectZ) << what << ": chi2 " << r.chi2 << " dof " << r.dof;
 }
 
 TEST(Microfacet, VisibleNormalSamplingFitsChiSquare) {
-  for (const float alpha : {0.1f, 0.3f, 0.6f, 1.0f}) {
+  for (const float alpha : {0.05f, 0.1f, 0.3f, 0.6f, 1.0f}) {
     for (const float theta : {0.0f, 30.0f, 60.0f, 85.0f}) {
       const std::string what = "conductor alpha " + std::to_string(alpha) + " theta " + std::to_string(theta);
       expect_sampler_fits(conductor(alpha), view_at(theta), what.c_str());
