@@ -18,6 +18,9 @@
 ///     point to the light is unoccluded), textured as in the envmap mode (surface mappings;
 ///     texgen Sphere with the camera's eye space; texgen Reflection reads the environment map,
 ///     it being a texture lookup, not a ray). The path ends there.
+///   - RoughMirror / RoughGlass with alpha > 0: sampled, not split (raytrace_rough.cpp,
+///     rough_sampling.h): next-event estimation of the map with a shadow ray plus one
+///     BSDF-sampled child whose map lookup, where it escapes, is MIS-weighted.
 ///   - Nothing hit: the environment map in the ray's direction.
 /// A branch of weight < kMinBranchWeight (max RGB component) is not traced: it reads the map
 /// in its direction. A path has at most max_depth interactions (the primary hit is the first);
