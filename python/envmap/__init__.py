@@ -47,7 +47,18 @@ from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
 from envmap.proxy_fit import ProxyFit, ProxyOpeningWarning, fit_box_proxy
 from envmap.render import RenderOptions, RenderResult, render
-from envmap.scene import Camera, Diffuse, Emissive, Glass, Light, Mirror, Phong, Scene
+from envmap.scene import (
+    Camera,
+    Diffuse,
+    Emissive,
+    Glass,
+    Light,
+    Mirror,
+    Phong,
+    RoughGlass,
+    RoughMirror,
+    Scene,
+)
 from envmap.scene_io import load_scene, save_scene
 from envmap.sweep import Sweep, sweep
 
@@ -81,6 +92,8 @@ __all__ = [
     "ProxyOpeningWarning",
     "RenderOptions",
     "RenderResult",
+    "RoughGlass",
+    "RoughMirror",
     "Scene",
     "SphereMap",
     "Sweep",

@@ -7,6 +7,7 @@
 
 #include "envmap/material/lighting.h"
 #include "envmap/material/shading.h"
+#include "envmap/render/rough_sampling.h"
 #include "envmap/scene/surface.h"
 
 namespace envmap {
@@ -15,6 +16,13 @@ namespace {
 constexpr std::uint32_t kOutside = std::numeric_limits<std::uint32_t>::max();
 
 float max_component(const Color& c) { return std::max({c.r, c.g, c.b}); }
+
+// Sampled by rough_sampling.h (alpha 0 is the smooth material's delta lobes).
+bool is_rough(const Material& m) {
+  if (const auto* r = std::get_if<RoughMirror>(&m)) return r->alpha > 0.0f;
+  if (const auto* r = std::get_if<RoughGlass>(&m)) return r->alpha > 0.0f;
+  return false;
+}
 
 bool is_specular(const Material& m) {
   return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m);
@@ -42,10 +50,17 @@ ShadingFrame arrival_frame(const SurfacePoint& sp, const Vec3& incident) {
 // `frame` (radiance is compressed by n^2 in a denser medium; Mitsuba 3's dielectric and pbrt-v4's
 // DielectricBxDF apply the same in radiance transport). 1 for everything else.
 float transmission_scale(const Material& material, const ShadingFrame& frame) {
-  const auto* glass = std::get_if<Glass>(&material);
-  if (!glass) return 1.0f;
-  const float eta = frame.front_face ? 1.0f / glass->ior : glass->ior;
+  float ior = 0.0f;
+  if (const auto* glass = std::get_if<Glass>(&material)) ior = glass->ior;
+  if (const auto* rough = std::get_if<RoughGlass>(&material)) ior = rough->ior;
+  if (ior == 0.0f) return 1.0f;
+  const float eta = frame.front_face ? 1.0f / ior : ior;
   return eta * eta;
+}
+
+// Whether a material has an inside a ray can travel in (a medium: absorption, labels).
+bool has_interior(const Material& material) {
+  return std::holds_alternative<Glass>(material) || std::holds_alternative<RoughGlass>(material);
 }
 
 // Accumulates the classification of one path (path_label.h's rules).
@@ -71,6 +86,7 @@ struct RaytraceRenderer::Frame {
   std::uint32_t from = kOutside;    // the object the ray leaves
   int depth = 0;                    // interactions before this ray
   bool dominant = true;
+  float bsdf_pdf = 0.0f;            // sampled from a rough BSDF with this density (0: not), for MIS
 };
 
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
@@ -82,6 +98,9 @@ RaytraceRenderer::RaytraceRenderer(const Scene& scene, const RenderOptions& opti
                                    bool exclude_objects)
     : m_scene(scene), m_options(options), m_spread(primary_spread) {
   validate(options);
+  for (const SceneObject& object : scene.objects()) {
+    if (is_rough(object.material) && scene.environment()) m_env_sampler = environment_sampler(scene.environment());
+  }
   if (!exclude_objects && !scene.objects().empty()) {
     m_accel = &scene.embree_scene(false);
     return;
@@ -138,12 +157,18 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   Classifier classifier;
   bool classify = false;
 
-  // A child ray: traced later, or, below the weight threshold, the map now. Reads of the map
-  // that stand for rays not traced (culled or cut by max_depth) leave out radiance_scale: they
-  // assume the ray escapes, which takes it back through the interfaces it is inside of.
+  // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
+  // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
+  // leaving out radiance_scale: they assume the ray escapes, which takes it back through the
+  // interfaces it is inside of.
+  auto escape = [&](const Frame& fr, float scale = 1.0f) {
+    const Color l = fr.weight * scale * environment(fr.ray.direction, fr.spread);
+    return fr.bsdf_pdf > 0.0f ? l * escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : l;
+  };
+  // A child ray: traced later, or, below the weight threshold, the map now.
   auto push = [&](const Frame& child) {
     if (max_component(child.weight) < kMinBranchWeight) {
-      out.color += child.weight * environment(child.ray.direction, child.spread);
+      out.color += escape(child);
     } else {
       stack[top++] = child;
     }
@@ -154,12 +179,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == max_depth && !classify) {
-      out.color += f.weight * environment(d, f.spread);
+      out.color += escape(f);
       continue;
     }
     const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
     if (!hit) {
-      out.color += f.weight * f.radiance_scale * environment(d, f.spread);
+      out.color += escape(f, f.radiance_scale);
       if (f.depth == 0 && primary) primary->direction = d;
       continue;
     }
@@ -187,7 +212,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
       if (event != Label::Agree) classifier.event(event, f.dominant);
       classifier.event(Label::Depth, f.dominant);
-      out.color += f.weight * environment(d, f.spread);  // as the unclassified cut above
+      out.color += escape(f);  // as the unclassified cut above
       continue;
     }
 
@@ -210,8 +235,32 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (event == Label::Refraction && in.tir) event = Label::Tir;
     if (event != Label::Agree) classifier.event(event, f.dominant);
 
+    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
+      const float scale = transmission_scale(object.material, frame);
+      const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, key);
+      out.color += weight * f.radiance_scale * next.direct;
+      if (next.continues) {
+        Frame child;
+        child.ray = next.ray;
+        child.weight = weight * next.weight;
+        child.width = cone.width;
+        child.spread = f.spread;
+        child.radiance_scale = f.radiance_scale * (next.transmitted ? scale : 1.0f);
+        // The medium as for smooth glass below (a rough mirror has no interior).
+        const bool goes_in = glm::dot(ng, next.ray.direction) < 0.0f;
+        child.inside = !has_interior(object.material) ? f.inside
+                       : goes_in                      ? id
+                       : f.inside == id               ? kOutside
+                                                      : f.inside;
+        child.from = id;
+        child.depth = f.depth + 1;
+        child.dominant = f.dominant;
+        child.bsdf_pdf = next.pdf;
+        push(child);
+      }
+      continue;
+    }
     if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
-      const bool has_interior = std::holds_alternative<Glass>(object.material);
       std::array<Frame, 2> children;
       int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance
       for (int k = 0; k < in.lobe_count; ++k) {
@@ -221,7 +270,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         // (as Mitsuba's spawn_ray, pbrt's OffsetRayOrigin): a lobe about the shading normal may
         // leave on the other side than its kind suggests. A mirror's reflection always starts
         // on the side the ray came from (near silhouettes it may then hit the mirror: SELF).
-        const bool goes_in = has_interior ? glm::dot(ng, lobe.direction) < 0.0f : !sp.front_face;
+        const bool goes_in = has_interior(object.material) ? glm::dot(ng, lobe.direction) < 0.0f : !sp.front_face;
         c.ray.origin = sp.position + (goes_in ? -offset : offset) * ng;
         c.ray.direction = lobe.direction;
         c.weight = weight * lobe.fresnel * lobe.tint;
@@ -232,7 +281,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         // The medium (for absorption and labels only): a child into a glass's interior travels
         // in it; one out of it leaves it if the ray was in it, else stays where it was. A
         // mirror has no interior (a ray off either side stays in what it travelled in).
-        c.inside = !has_interior ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
+        c.inside = !has_interior(object.material) ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
         c.from = id;
         c.depth = f.depth + 1;
         if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;

@@ -18,6 +18,9 @@
 ///     point to the light is unoccluded), textured as in the envmap mode (surface mappings;
 ///     texgen Sphere with the camera's eye space; texgen Reflection reads the environment map,
 ///     it being a texture lookup, not a ray). The path ends there.
+///   - RoughMirror / RoughGlass with alpha > 0: sampled, not split (raytrace_rough.cpp,
+///     rough_sampling.h): next-event estimation of the map with a shadow ray plus one
+///     BSDF-sampled child whose map lookup, where it escapes, is MIS-weighted.
 ///   - Nothing hit: the environment map in the ray's direction.
 /// A branch of weight < kMinBranchWeight (max RGB component) is not traced: it reads the map
 /// in its direction. A path has at most max_depth interactions (the primary hit is the first);
@@ -70,6 +73,8 @@
 
 #include "envmap/accel/embree_scene.h"
 #include "envmap/core/rng.h"
+#include "envmap/environment/importance.h"
+#include "envmap/material/rough_bsdf.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/render/path_label.h"
@@ -120,6 +125,21 @@ class RaytraceRenderer {
   struct Frame;
   TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
                         const SampleKey& key) const;
+  // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate and the
+  // BSDF-sampled child ray, if any (its weight and density, for MIS where it escapes).
+  struct RoughChild {
+    Color direct{0.0f};
+    bool continues = false;
+    Ray ray;
+    Color weight{0.0f};
+    float pdf = 0.0f;
+    bool transmitted = false;
+  };
+  /// The step at a rough surface; `transmission_scale` the radiance factor of a transmission
+  /// there (transmission_scale() in the .cpp: (n1/n2)^2 for RoughGlass).
+  RoughChild rough_hit(const RoughBsdf& bsdf, const Vec3& wo, const Vec3& position, const Vec3& facing_ng,
+                       float offset, float transmission_scale, int depth, float spread,
+                       const SampleKey& key) const;
   std::optional<Hit> intersect(const Ray& ray) const;
   Color environment(const Vec3& direction, float cone_angle) const;
 
@@ -130,6 +150,7 @@ class RaytraceRenderer {
   std::unique_ptr<EmbreeScene> m_own_accel;         // exclude_objects / empty scenes
   std::vector<std::uint32_t> m_object_of_geometry;  // Embree id -> object id (empty: the same)
   const EmbreeScene* m_accel = nullptr;
+  std::shared_ptr<const EnvironmentSampler> m_env_sampler;  // scenes with rough materials
 };
 
 }  // namespace envmap
