@@ -31,6 +31,12 @@ endif()
 file(GLOB_RECURSE ENVMAP_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cpp/envmap/*.cpp)
 add_library(envmap_core STATIC ${ENVMAP_CORE_SOURCES})
 target_include_directories(envmap_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
+# Vectorised SoA loops: GCC if-converts selects (?:) only with -fno-trapping-math and inlines
+# sqrt only with -fno-math-errno. Neither changes a value (no FP trap is ever enabled, errno is
+# never read), so results stay bit-identical to the scalar code elsewhere.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/cpp/envmap/environment/fast_latlong.cpp
+                            ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/sampling.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 target_compile_definitions(envmap_core PUBLIC ENVMAP_VERSION="${PROJECT_VERSION}")
 # GLM is the one vector type in public headers; every other dependency stays private to its module.
 target_link_libraries(envmap_core

@@ -24,6 +24,10 @@ float32 lat-long map:
    within half a texel of the poles, where py360convert reads across the pole and envmap
    clamps v (docs/conventions.md), so agreement is reported away from the poles and overall.
 
+3. the memory-bandwidth yardstick: a numpy copy of the same bytes the conversion reads and
+   writes (the source map and the six faces, each copied into a fresh array), timed in the same
+   run. The conversion's time over it says how far it is from the bandwidth limit (goal <= 2).
+
 Times are the best of a few runs; envmap runs on every core (nproc below), py360convert on one
 (scipy's map_coordinates; OpenCV, if installed, is reported). Run: python bench/convert.py
 """
@@ -145,6 +149,8 @@ def main() -> None:
     t_point, point_faces = best_of(
         3, lambda: envmap.LatLongMap(image), lambda m: point_bilinear_faces(m, FACE)
     )
+    faces_out = np.empty((6, FACE, FACE, image.shape[2]), np.float32)
+    t_copy, _ = best_of(5, lambda: None, lambda _: (image.copy(), faces_out.copy()))
     ours_pz = np.asarray(cube.data[4])
     theirs_front = faces[0][:, ::-1]  # F face, mirrored into the OpenGL +Z face's orientation
     bilinear_at_theirs = envmap.LatLongMap(image).sample(py360_face_dirs(FACE), filter="bilinear")
@@ -167,6 +173,10 @@ def main() -> None:
     print(f"{'task':<42}{'envmap':>10}{'py360convert':>14}{'ratio':>9}")
     for name, ours_t, theirs_t in rows:
         print(f"{name:<42}{ours_t:>9.3f}s{theirs_t:>13.3f}s{theirs_t / ours_t:>8.1f}x")
+    print(
+        f"\nnumpy copy of the same bytes (source + faces): {t_copy * 1e3:.1f} ms; "
+        f"conversion / copy = {t_ours / t_copy:.2f} (goal <= 2)"
+    )
     print("\nagreement")
     print(f"  +Z face vs py360convert front face, mirrored:  {agreement(ours_pz, theirs_front)}")
     print("    (different sample grids, envmap filters the footprint: expected to differ a little)")

@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -234,14 +235,16 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
   {
     py::gil_scoped_release release;
     parallel_for(n, 4096, 0, [&](std::size_t begin, std::size_t end) {
-      for (std::size_t k = begin; k < end; ++k) {
-        const Vec3 dir(d[3 * k], d[3 * k + 1], d[3 * k + 2]);
-        const float level = lv ? lv[k * lv_step] : 0.0f;
-        if (by_cone) {
-          map.sample_cone_into(dir, filter, level, o + k * std::size_t(c));
-        } else {
-          map.sample_lod_into(dir, filter, level, o + k * std::size_t(c));
+      // Structure of arrays for the batched lookup (environment_map.h), kLookupBatch at a time.
+      float x[kLookupBatch], y[kLookupBatch], z[kLookupBatch], lv_batch[kLookupBatch];
+      for (std::size_t b = begin; b < end; b += kLookupBatch) {
+        const std::size_t m = std::min(kLookupBatch, end - b);
+        for (std::size_t k = 0; k < m; ++k) {
+          x[k] = d[3 * (b + k)], y[k] = d[3 * (b + k) + 1], z[k] = d[3 * (b + k) + 2];
+          if (lv) lv_batch[k] = lv[(b + k) * lv_step];
         }
+        map.sample_batch(DirectionArrays{x, y, z}, m, filter, by_cone ? LevelBy::Cone : LevelBy::Lod,
+                         lv ? lv_batch : nullptr, o + b * std::size_t(c));
       }
     });
   }

@@ -26,6 +26,7 @@ class CubeMap final : public EnvironmentMap {
 
   Layout layout() const override { return Layout::Cube; }
   int mip_levels() const override { return m_levels; }
+  void build_mip_levels() const override { level(1); }
   int channels() const override { return m_channels; }
   int size() const { return m_size; }
   /// The 6 N N C floats of level 0.

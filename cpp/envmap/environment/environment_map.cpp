@@ -1,6 +1,8 @@
 #include "envmap/environment/environment_map.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <memory>
 #include <utility>
 
@@ -24,6 +26,44 @@ Color EnvironmentMap::sample_lod(const Vec3& dir, Filter filter, float lod) cons
   float out[kMaxMapChannels];
   sample_lod_into(dir, filter, lod, out);
   return to_color(out, channels());
+}
+
+void EnvironmentMap::sample_batch(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                                  const float* level, float* out) const {
+  const std::size_t c = std::size_t(channels());
+  float x[kLookupBatch], y[kLookupBatch], z[kLookupBatch];
+  for (std::size_t begin = 0; begin < count; begin += kLookupBatch) {
+    const std::size_t n = std::min(kLookupBatch, count - begin);
+    DirectionArrays d{dirs.x + begin, dirs.y + begin, dirs.z + begin};
+    if (m_rotated) {  // map_direction(), component by component in glm's order (the same bits)
+      const Mat3& m = m_map_from_world;
+      for (std::size_t k = 0; k < n; ++k) {
+        const float dx = d.x[k], dy = d.y[k], dz = d.z[k];
+        x[k] = m[0][0] * dx + m[1][0] * dy + m[2][0] * dz;
+        y[k] = m[0][1] * dx + m[1][1] * dy + m[2][1] * dz;
+        z[k] = m[0][2] * dx + m[1][2] * dy + m[2][2] * dz;
+      }
+      d = {x, y, z};
+    }
+    float* o = out + begin * c;
+    map_batch_into(d, n, filter, by, level ? level + begin : nullptr, o);
+    if (m_scaled)
+      for (std::size_t k = 0; k < n; ++k) apply_scale(o + k * c);
+  }
+}
+
+void EnvironmentMap::map_batch_into(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                                    const float* level, float* out) const {
+  const std::size_t c = std::size_t(channels());
+  for (std::size_t k = 0; k < count; ++k) {
+    const Vec3 d(dirs.x[k], dirs.y[k], dirs.z[k]);
+    const float l = level ? level[k] : 0.0f;
+    if (by == LevelBy::Cone) {
+      map_cone_into(d, filter, l, out + k * c);
+    } else {
+      map_lod_into(d, filter, l, out + k * c);
+    }
+  }
 }
 
 std::shared_ptr<EnvironmentMap> EnvironmentMap::with_transform(const Mat3& to_world, float scale) const {

@@ -8,6 +8,7 @@
 /// (mip levels are built once, on first need).
 
 #include <array>
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -42,6 +43,20 @@ inline const char* layout_name(Layout layout) { return kLayoutNames.name(layout)
 /// Most channels a map holds (RGBA).
 constexpr int kMaxMapChannels = 4;
 
+/// Directions as a structure of arrays: direction k is (x[k], y[k], z[k]).
+struct DirectionArrays {
+  const float* x;
+  const float* y;
+  const float* z;
+};
+
+/// What the per-direction `level` values of a batched lookup are: mip levels (sample_lod) or
+/// cone angles (sample's cone_angle).
+enum class LevelBy { Lod, Cone };
+
+/// Directions a map's batched lookup handles at once (sample_batch splits larger batches).
+constexpr std::size_t kLookupBatch = 256;
+
 class LatLongMap;
 
 /// Every map carries a rotation `to_world` (world_from_map; the map's own convention, as
@@ -69,6 +84,9 @@ class EnvironmentMap {
   Color sample_lod(const Vec3& dir, Filter filter, float lod) const;
   /// Number of mip levels (1 + floor(log2(max size))).
   virtual int mip_levels() const = 0;
+  /// Builds the mip levels now (otherwise built on first need). A parallel loop calls it first:
+  /// a build on first need runs on one thread while the others wait for it.
+  virtual void build_mip_levels() const = 0;
 
   /// Channels per texel, 1..4.
   virtual int channels() const = 0;
@@ -82,6 +100,13 @@ class EnvironmentMap {
     map_cone_into(map_direction(dir), filter, cone_angle, out);
     apply_scale(out);
   }
+  /// Batched lookups, for renderers' packets and for conversions: direction k of `dirs` (world
+  /// space) is read as sample_lod_into(d, filter, level[k]) (LevelBy::Lod) or
+  /// sample_cone_into(d, filter, level[k]) (LevelBy::Cone), `level` null meaning 0 for all,
+  /// writing channels() floats to out + k channels(). The same bits as those calls, for any
+  /// count; a lat-long map computes the (u, v) of a batch vectorised (fast_latlong.h).
+  void sample_batch(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                    const float* level, float* out) const;
   /// Texel angle of level 0 in radians at world direction `dir` (see mapping.h), and its nominal
   /// value (lat-long 2 pi/W, cube 2/N at a face centre, sphere 4/S).
   float texel_angle_at(const Vec3& dir) const { return map_texel_angle_at(map_direction(dir)); }
@@ -122,6 +147,9 @@ class EnvironmentMap {
   virtual void map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const = 0;
   virtual void map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const = 0;
   virtual float map_texel_angle_at(const Vec3& dir) const = 0;
+  /// sample_batch in map space for count <= kLookupBatch; by default one map_*_into a direction.
+  virtual void map_batch_into(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                              const float* level, float* out) const;
   /// A copy sharing the texels (maps hold them through shared_ptr), for with_transform().
   virtual std::shared_ptr<EnvironmentMap> clone() const = 0;
 

@@ -45,6 +45,7 @@ class FlatMap : public EnvironmentMap {
 
   Layout layout() const override { return m_projection.kind; }
   int mip_levels() const override { return m_texels->pyramid.levels(); }
+  void build_mip_levels() const override { if (mip_levels() > 1) level(1); }
   int channels() const override { return m_texels->image.channels(); }
   /// The image's height (S, or N of the dual fisheye).
   int size() const { return m_texels->image.height(); }

@@ -1,6 +1,7 @@
 #include "envmap/environment/lat_long_map.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <memory>
 #include <utility>
@@ -21,8 +22,7 @@ LatLongMap::LatLongMap(Image image) {
 }
 
 template <int C>
-void LatLongMap::sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const {
-  const Vec2 uv = latlong_uv_fast(dir);
+void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const {
   auto read = [&](int l, float* dst) {
     const FlatLevel& img = m_texels->pyramid.level(l);
     const float x = uv.x * float(img.width), y = uv.y * float(img.height);
@@ -44,13 +44,57 @@ void LatLongMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* 
     std::fill(out, out + channels(), 0.0f);
     return;
   }
-  with_channels(channels(), [&](auto c) { sample_impl<decltype(c)::value>(dir, filter, lod, out); });
+  const Vec2 uv = latlong_uv_fast(dir);
+  with_channels(channels(), [&](auto c) { sample_uv<decltype(c)::value>(uv, filter, lod, out); });
 }
 
 void LatLongMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
   const float lod =
       filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
   map_lod_into(dir, filter, lod, out);
+}
+
+
+template <int C>
+void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                            const float* level, float* out) const {
+  float u[kLookupBatch], v[kLookupBatch], lods[kLookupBatch];
+  latlong_uv_batch(dirs.x, dirs.y, dirs.z, count, u, v);
+  // As map_cone_into / map_lod_into: a cone picks the level for Trilinear only.
+  const bool cone_lod = by == LevelBy::Cone && filter == Filter::Trilinear;
+  const int levels = mip_levels();
+  for (std::size_t k = 0; k < count; ++k) {
+    float lod = 0.0f;
+    if (level) lod = cone_lod ? lod_from_cone(level[k], texel_angle(), levels) : (by == LevelBy::Lod ? level[k] : 0.0f);
+    lods[k] = lod;
+  }
+  // Texels are requested kPrefetchAhead lookups before they are read (sampling.h).
+  auto prefetch = [&](std::size_t k) {
+    if (!(u[k] >= 0.0f && v[k] >= 0.0f)) return;  // NaN from an invalid direction
+    const float lod = lods[k];
+    const int l = level_of(lod, levels);
+    const bool two = filter == Filter::Trilinear && lod > float(l) && l + 1 < levels;
+    for (int q = l; q <= l + (two ? 1 : 0); ++q) {
+      const FlatLevel& img = m_texels->pyramid.level(q);
+      prefetch_bilinear_flat<C, true>(img, u[k] * float(img.width), v[k] * float(img.height));
+    }
+  };
+  constexpr std::size_t kPrefetchAhead = 16;
+  for (std::size_t k = 0; k < std::min(count, kPrefetchAhead); ++k) prefetch(k);
+  for (std::size_t k = 0; k < count; ++k) {
+    if (k + kPrefetchAhead < count) prefetch(k + kPrefetchAhead);
+    float* o = out + k * std::size_t(C);
+    if (!valid_direction(Vec3(dirs.x[k], dirs.y[k], dirs.z[k]))) {
+      std::fill(o, o + C, 0.0f);
+      continue;
+    }
+    sample_uv<C>(Vec2(u[k], v[k]), filter, lods[k], o);
+  }
+}
+
+void LatLongMap::map_batch_into(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                                const float* level, float* out) const {
+  with_channels(channels(), [&](auto c) { batch_impl<decltype(c)::value>(dirs, count, filter, by, level, out); });
 }
 
 }  // namespace envmap

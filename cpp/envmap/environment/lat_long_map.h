@@ -1,12 +1,15 @@
 #pragma once
 /// A latitude-longitude (equirectangular) environment map: u = longitude across the width,
 /// v = colatitude down the height, as mapping.h states (centre +z, top +y, u wraps, v clamps).
-/// Lookups compute (u, v) with sampling.h's fast_atan2 (error < 4e-8 rad).
+/// Lookups compute (u, v) with fast_latlong.h's polynomial atan2 (its error is measured there),
+/// batches of them vectorised.
 
+#include <cstddef>
 #include <memory>
 #include <utility>
 
 #include "envmap/environment/environment_map.h"
+#include "envmap/environment/fast_latlong.h"
 #include "envmap/environment/sampling.h"
 
 namespace envmap {
@@ -19,6 +22,7 @@ class LatLongMap final : public EnvironmentMap {
 
   Layout layout() const override { return Layout::LatLong; }
   int mip_levels() const override { return m_texels->pyramid.levels(); }
+  void build_mip_levels() const override { if (mip_levels() > 1) level(1); }
   int channels() const override { return m_texels->image.channels(); }
   int width() const { return m_texels->image.width(); }
   int height() const { return m_texels->image.height(); }
@@ -56,11 +60,17 @@ class LatLongMap final : public EnvironmentMap {
   void map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const override;
   void map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const override;
   float map_texel_angle_at(const Vec3&) const override { return texel_angle(); }
+  void map_batch_into(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
+                      const float* level, float* out) const override;
   std::shared_ptr<EnvironmentMap> clone() const override { return std::make_shared<LatLongMap>(*this); }
 
  private:
+  /// The read at (u, v) (latlong_uv_fast of a valid direction) at mip level lod.
   template <int C>
-  void sample_impl(const Vec3& dir, Filter filter, float lod, float* out) const;
+  void sample_uv(Vec2 uv, Filter filter, float lod, float* out) const;
+  template <int C>
+  void batch_impl(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by, const float* level,
+                  float* out) const;
 
   std::shared_ptr<const FlatTexels> m_texels;  ///< shared by every transformed view
 };

@@ -29,24 +29,30 @@ std::vector<std::vector<Tap>> box_taps(int src, int dst) {
   return taps;
 }
 
+// One target row of the common case, C channels known at compile time so the loop vectorises.
+template <int C>
+void halve_row(const float* __restrict a, const float* __restrict b, float* __restrict out, std::size_t dst_w) {
+  for (std::size_t x = 0; x < dst_w; ++x)
+    for (std::size_t k = 0; k < std::size_t(C); ++k) {
+      const std::size_t i = 2 * x * C + k;
+      out[x * C + k] = 0.25f * ((a[i] + a[i + C]) + (b[i] + b[i + C]));
+    }
+}
+
 // The common case, both sizes even: each target texel is the mean of 2 x 2 source texels.
 // Rows are independent, so they run in parallel (deterministic: one writer per row).
 void halve_raw(const float* src, int src_w, int channels, float* dst, int dst_w, int dst_h) {
   const std::size_t c = std::size_t(channels), in_row = std::size_t(src_w) * c,
                     out_row = std::size_t(dst_w) * c;
-  parallel_for(std::size_t(dst_h), std::max<std::size_t>(1, 65536 / out_row), 0,
-               [&](std::size_t begin, std::size_t end) {
-                 for (std::size_t y = begin; y < end; ++y) {
-                   const float* a = src + 2 * y * in_row;
-                   const float* b = a + in_row;
-                   float* out = dst + y * out_row;
-                   for (std::size_t x = 0; x < std::size_t(dst_w); ++x)
-                     for (std::size_t k = 0; k < c; ++k) {
-                       const std::size_t i = 2 * x * c + k;
-                       out[x * c + k] = 0.25f * ((a[i] + a[i + c]) + (b[i] + b[i + c]));
-                     }
-                 }
-               });
+  with_channels(channels, [&](auto ch) {
+    parallel_for(std::size_t(dst_h), std::max<std::size_t>(1, 65536 / out_row), 0,
+                 [&](std::size_t begin, std::size_t end) {
+                   for (std::size_t y = begin; y < end; ++y) {
+                     const float* a = src + 2 * y * in_row;
+                     halve_row<decltype(ch)::value>(a, a + in_row, dst + y * out_row, std::size_t(dst_w));
+                   }
+                 });
+  });
 }
 
 // Separable box filter: rows first (src_w -> dst_w), then columns (src_h -> dst_h).

@@ -33,11 +33,8 @@
 #include <utility>
 #include <vector>
 
+#include "envmap/environment/fast_latlong.h"
 #include "envmap/image/image.h"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace envmap {
 
@@ -74,77 +71,6 @@ inline void with_channels(int channels, F&& f) {
       f(std::integral_constant<int, 4>());
       break;
   }
-}
-
-/// atan2(y, x) by a minimax polynomial: |error| < 4e-8 rad, below the float resolution of the
-/// lat-long u near 1 (and 3x faster than libm). Signed zeros as std::atan2.
-inline float fast_atan2(float y, float x) {
-  const float ax = std::abs(x), ay = std::abs(y);
-  const float hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-  if (hi == 0.0f) return std::atan2(y, x);
-  const float a = lo / hi, s = a * a;
-  float r = -4.055116852e-03f;
-  r = r * s + 2.186489062e-02f;
-  r = r * s - 5.591502655e-02f;
-  r = r * s + 9.642387759e-02f;
-  r = r * s - 1.390870072e-01f;
-  r = r * s + 1.994657912e-01f;
-  r = r * s - 3.332986189e-01f;
-  r = (r * s + 9.999993358e-01f) * a;
-  if (ay > ax) r = 1.57079632679f - r;
-  if (std::signbit(x)) r = 3.14159265359f - r;
-  return std::signbit(y) ? -r : r;
-}
-
-#if defined(__SSE2__)
-/// fast_atan2 of two (y, x) pairs at once, lane by lane the same IEEE operations in the same
-/// order (so bit-identical to two fast_atan2 calls); falls back to them when a lane has
-/// x = y = 0 (std::atan2's signed zeros).
-inline void fast_atan2_pair(float y0, float x0, float y1, float x1, float& r0, float& r1) {
-  const __m128 sign = _mm_set1_ps(-0.0f);
-  const __m128 y = _mm_setr_ps(y0, y1, 0.0f, 0.0f), x = _mm_setr_ps(x0, x1, 0.0f, 0.0f);
-  const __m128 ax = _mm_andnot_ps(sign, x), ay = _mm_andnot_ps(sign, y);
-  const __m128 hi = _mm_max_ps(ax, ay), lo = _mm_min_ps(ax, ay);  // finite inputs: as the ternaries
-  if ((_mm_movemask_ps(_mm_cmpeq_ps(hi, _mm_setzero_ps())) & 3) != 0) {
-    r0 = fast_atan2(y0, x0);
-    r1 = fast_atan2(y1, x1);
-    return;
-  }
-  const __m128 a = _mm_div_ps(lo, hi), s = _mm_mul_ps(a, a);
-  __m128 r = _mm_set1_ps(-4.055116852e-03f);
-  r = _mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(2.186489062e-02f));
-  r = _mm_sub_ps(_mm_mul_ps(r, s), _mm_set1_ps(5.591502655e-02f));
-  r = _mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(9.642387759e-02f));
-  r = _mm_sub_ps(_mm_mul_ps(r, s), _mm_set1_ps(1.390870072e-01f));
-  r = _mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(1.994657912e-01f));
-  r = _mm_sub_ps(_mm_mul_ps(r, s), _mm_set1_ps(3.332986189e-01f));
-  r = _mm_mul_ps(_mm_add_ps(_mm_mul_ps(r, s), _mm_set1_ps(9.999993358e-01f)), a);
-  const __m128 steep = _mm_cmpgt_ps(ay, ax);
-  r = _mm_or_ps(_mm_and_ps(steep, _mm_sub_ps(_mm_set1_ps(1.57079632679f), r)), _mm_andnot_ps(steep, r));
-  const __m128 negative_x = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(x), 31));
-  r = _mm_or_ps(_mm_and_ps(negative_x, _mm_sub_ps(_mm_set1_ps(3.14159265359f), r)),
-                _mm_andnot_ps(negative_x, r));
-  r = _mm_xor_ps(r, _mm_and_ps(y, sign));  // signbit(y) ? -r : r
-  alignas(16) float lanes[4];
-  _mm_store_ps(lanes, r);
-  r0 = lanes[0];
-  r1 = lanes[1];
-}
-#else
-inline void fast_atan2_pair(float y0, float x0, float y1, float x1, float& r0, float& r1) {
-  r0 = fast_atan2(y0, x0);
-  r1 = fast_atan2(y1, x1);
-}
-#endif
-
-/// mapping.h's latlong_uv with fast_atan2 (what the samplers use).
-inline Vec2 latlong_uv_fast(const Vec3& d) {
-  float phi, theta;
-  fast_atan2_pair(-d.x, d.z, std::sqrt(d.x * d.x + d.z * d.z), d.y, phi, theta);
-  float u = 0.5f + phi * (0.5f / 3.14159265359f);
-  if (u >= 1.0f) u -= 1.0f;
-  const float v = theta * (1.0f / 3.14159265359f);
-  return {u, v};
 }
 
 /// One level of a flat image pyramid.
@@ -198,6 +124,42 @@ inline void bilinear_flat(const FlatLevel& img, float x, float y, float* out) {
     result[k] = top + fy * (bottom - top);
   }
   for (int k = 0; k < C; ++k) out[k] = result[k];
+}
+
+/// Asks the caches for the line holding *p (no value changes; nothing without GCC or Clang).
+inline void prefetch_address(const float* p) {
+#if defined(__GNUC__)
+  // The empty asm keeps GCC 12 from deleting the prefetch together with its address arithmetic
+  // (it does so when the address comes from a float-to-int conversion).
+  asm volatile("" : : "r"(p));
+  __builtin_prefetch(p);
+#else
+  (void)p;
+#endif
+}
+
+/// Asks the caches for the 2 x 2 texels bilinear_flat<C, WrapX>(img, x, y) will read. A batch
+/// requests its texels some lookups before it reads them, so the cache misses overlap instead
+/// of coming one after the other (lookups along a cube face's rows or at random directions
+/// are bound by them). Changes no value.
+template <int C, bool WrapX>
+inline void prefetch_bilinear_flat(const FlatLevel& img, float x, float y) {
+  const int w = img.width, h = img.height;
+  int i0 = int(std::floor(x - 0.5f)), j0 = int(std::floor(y - 0.5f));
+  if (WrapX) i0 = i0 < 0 ? i0 + w : i0;
+  i0 = i0 < 0 ? 0 : (i0 >= w ? w - 1 : i0);
+  j0 = j0 < 0 ? 0 : (j0 >= h ? h - 1 : j0);
+  const int j1 = j0 + 1 < h ? j0 + 1 : j0;
+  const float* p0 = img.data + (std::size_t(j0) * std::size_t(w) + std::size_t(i0)) * C;
+  const float* p1 = img.data + (std::size_t(j1) * std::size_t(w) + std::size_t(i0)) * C;
+  // First and last float of the two texels of each row (they may straddle a cache line); the
+  // texel after the last column (wrapped) is rare enough to miss.
+  prefetch_address(p0);
+  prefetch_address(p1);
+  if (i0 + 1 < w) {
+    prefetch_address(p0 + 2 * C - 1);
+    prefetch_address(p1 + 2 * C - 1);
+  }
 }
 
 /// The mip pyramid of a flat image (lat-long, sphere map): level 0 is the image itself (not
