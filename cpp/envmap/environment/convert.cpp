@@ -79,61 +79,75 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
   const int channels = src.channels();
   const std::size_t rows = std::size_t(rows_per_image) * std::size_t(images);
   if (progress) progress->start(rows);
-  const std::size_t grain = std::max<std::size_t>(1, 16384 / std::size_t(width));
+  // A task takes row j of every image: a texel's footprint (extent(i, j), hence its
+  // supersampling and cone) is the same in every image, so it is worked out once for all six
+  // cube faces.
+  const std::size_t per_row = std::size_t(width) * std::size_t(images);
+  const std::size_t grain = std::max<std::size_t>(1, 16384 / per_row);
   // Build the pyramid first: built inside the loop, one thread would build it while the
   // others wait on it instead of helping.
   src.build_mip_levels();
-  parallel_for(rows, grain, threads, [&](std::size_t begin, std::size_t end) {
+  const float coarsest = src.texel_angle();
+  parallel_for(std::size_t(rows_per_image), grain, threads, [&](std::size_t begin, std::size_t end) {
     throw_if_cancelled(progress);
     float sum[kMaxMapChannels], texel[kMaxMapChannels];
+    // Per texel of a stretch of the row: sub-samples per axis and the cone each read stands for.
+    int kxs[kLookupBatch], kys[kLookupBatch];
+    float cones[kLookupBatch];
     // Texels read once (no supersampling) are gathered and read as one batch.
-    float bx[kLookupBatch], by[kLookupBatch], bz[kLookupBatch], cones[kLookupBatch];
+    float bx[kLookupBatch], by[kLookupBatch], bz[kLookupBatch], batch_cones[kLookupBatch];
     float colours[kLookupBatch * kMaxMapChannels];
     int at[kLookupBatch];
-    const float coarsest = src.texel_angle();
-    for (std::size_t r = begin; r < end; ++r) {
-      const int index = int(r / std::size_t(rows_per_image));
-      const int j = int(r % std::size_t(rows_per_image));
+    for (std::size_t jr = begin; jr < end; ++jr) {
+      const int j = int(jr);
       const float y = float(j);
-      float* row = dst + r * std::size_t(width) * std::size_t(channels);
       for (int i0 = 0; i0 < width; i0 += int(kLookupBatch)) {
         const int i1 = std::min(width, i0 + int(kLookupBatch));
-        std::size_t m = 0;
         for (int i = i0; i < i1; ++i) {
           const Vec2 extent = out.extent(i, j);
           const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
-          const float cone = std::sqrt(extent.x * extent.y / float(kx * ky));
-          if (kx == 1 && ky == 1) {
-            const Vec3 centre = out.centre(index, i, j);
-            bx[m] = centre.x, by[m] = centre.y, bz[m] = centre.z, cones[m] = cone, at[m] = i;
-            ++m;
-            continue;
-          }
-          float* px = row + std::size_t(i) * std::size_t(channels);
-          const float x = float(i);
-          std::fill(sum, sum + channels, 0.0f);
-          const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
-          for (int b = 0; b < ky; ++b) {
-            for (int a = 0; a < kx; ++a) {
-              src.sample_cone_into(
-                  out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
-                  Filter::Trilinear, cone, texel);
-              for (int c = 0; c < channels; ++c) sum[c] += texel[c];
-            }
-          }
-          for (int c = 0; c < channels; ++c) px[c] = sum[c] * (step_x * step_y);
+          kxs[i - i0] = kx, kys[i - i0] = ky;
+          cones[i - i0] = std::sqrt(extent.x * extent.y / float(kx * ky));
         }
-        if (m == 0) continue;
-        const bool dense = m == std::size_t(i1 - i0);  // every texel: read straight into the row
-        float* target = dense ? row + std::size_t(i0) * std::size_t(channels) : colours;
-        src.sample_batch(DirectionArrays{bx, by, bz}, m, Filter::Trilinear, LevelBy::Cone, cones, target);
-        if (!dense)
-          for (std::size_t q = 0; q < m; ++q)
-            std::copy(colours + q * std::size_t(channels), colours + (q + 1) * std::size_t(channels),
-                      row + std::size_t(at[q]) * std::size_t(channels));
+        for (int index = 0; index < images; ++index) {
+          const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
+          float* row = dst + r * std::size_t(width) * std::size_t(channels);
+          std::size_t m = 0;
+          for (int i = i0; i < i1; ++i) {
+            const int kx = kxs[i - i0], ky = kys[i - i0];
+            const float cone = cones[i - i0];
+            if (kx == 1 && ky == 1) {
+              const Vec3 centre = out.centre(index, i, j);
+              bx[m] = centre.x, by[m] = centre.y, bz[m] = centre.z, batch_cones[m] = cone, at[m] = i;
+              ++m;
+              continue;
+            }
+            float* px = row + std::size_t(i) * std::size_t(channels);
+            const float x = float(i);
+            std::fill(sum, sum + channels, 0.0f);
+            const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
+            for (int b = 0; b < ky; ++b) {
+              for (int a = 0; a < kx; ++a) {
+                src.sample_cone_into(
+                    out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
+                    Filter::Trilinear, cone, texel);
+                for (int c = 0; c < channels; ++c) sum[c] += texel[c];
+              }
+            }
+            for (int c = 0; c < channels; ++c) px[c] = sum[c] * (step_x * step_y);
+          }
+          if (m == 0) continue;
+          const bool dense = m == std::size_t(i1 - i0);  // every texel: read straight into the row
+          float* target = dense ? row + std::size_t(i0) * std::size_t(channels) : colours;
+          src.sample_batch(DirectionArrays{bx, by, bz}, m, Filter::Trilinear, LevelBy::Cone, batch_cones, target);
+          if (!dense)
+            for (std::size_t q = 0; q < m; ++q)
+              std::copy(colours + q * std::size_t(channels), colours + (q + 1) * std::size_t(channels),
+                        row + std::size_t(at[q]) * std::size_t(channels));
+        }
       }
     }
-    advance(progress, end - begin);
+    advance(progress, (end - begin) * std::size_t(images));
   });
 }
 

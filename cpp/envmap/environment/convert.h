@@ -15,8 +15,9 @@
 /// 4096-wide map becomes 64^2 faces by averaging 8 x 8 reads at lod ~1.3 per texel.
 /// Sphere-map texels outside the unit disk hold the rim direction (-z in eye space), so that
 /// filtering at the rim reads sensible values.
-/// Work is split over output rows by parallel_for (deterministic for any thread count);
-/// `progress` (may be null) is started with the number of output rows, advanced as rows
+/// Work is split over output rows by parallel_for (deterministic for any thread count), a
+/// task taking the same row of every cube face; texels read once (no supersampling) are read
+/// in batches (EnvironmentMap::sample_batch); `progress` (may be null) is started with the number of output rows, advanced as rows
 /// finish, and checked for cancellation between chunks (throwing Cancelled).
 
 #include <memory>
