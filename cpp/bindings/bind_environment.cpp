@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +20,7 @@
 #include "envmap/environment/convert.h"
 #include "envmap/environment/map_io.h"
 #include "envmap/environment/mapping.h"
+#include "envmap/environment/sh_irradiance.h"
 #include "job.h"
 #include "numpy_convert.h"
 
@@ -255,6 +257,71 @@ std::string cube_layout_arg(const py::object& layout) {
 // str or os.PathLike -> path string.
 std::string path_arg(const py::object& path) {
   return py::cast<std::string>(py::module_::import("os").attr("fspath")(path));
+}
+
+
+// (k, 3) SH coefficients from Python (float64), k = 1, 4 or 9.
+ShCoeffs sh_coeffs_from(const py::array& array) {
+  CArray<double> a = CArray<double>::ensure(array);
+  if (a.ndim() != 2 || a.shape(1) != 3) {
+    throw InvalidArgument(concat("coeffs: expected an array of shape (9, 3) (or (1, 3), (4, 3)), got shape ",
+                                 std::string(py::str(py::cast(std::vector<py::ssize_t>(
+                                     array.shape(), array.shape() + array.ndim()))))));
+  }
+  ShCoeffs coeffs(std::size_t(a.shape(0)));
+  sh_order_of_count(coeffs.size());
+  check_vectors(a.data(), coeffs.size(), 3, false, "coeffs");
+  for (std::size_t k = 0; k < coeffs.size(); ++k)
+    for (std::size_t c = 0; c < 3; ++c) coeffs[k][c] = a.data()[k * 3 + c];
+  return coeffs;
+}
+
+void bind_sh_irradiance(py::module_& m) {
+  m.def(
+      "sh_irradiance",
+      [](const EnvironmentMap& map, int order, int threads) {
+        ShCoeffs coeffs;
+        {
+          py::gil_scoped_release release;
+          coeffs = sh_project(map, order, threads);
+        }
+        py::array_t<double> out({py::ssize_t(coeffs.size()), py::ssize_t(3)});
+        for (std::size_t k = 0; k < coeffs.size(); ++k)
+          for (std::size_t c = 0; c < 3; ++c) out.mutable_data()[k * 3 + c] = coeffs[k][c];
+        return out;
+      },
+      py::arg("map"), py::arg("order") = 2, py::arg("threads") = 0,
+      "((order + 1)^2, 3) real SH coefficients of the map's radiance (sh_irradiance.h).");
+  m.def(
+      "sh_eval_irradiance",
+      [](const py::array& coeffs_in, const py::array& normals, const std::string& window) {
+        const ShCoeffs coeffs = sh_coeffs_from(coeffs_in);
+        const ShWindow w = kShWindowNames.parse(window);
+        CArray<double> in = last_dim<double>(normals, 3, "normals");
+        const std::size_t n = std::size_t(in.size()) / 3;
+        check_vectors(in.data(), n, 3, true, "normals");
+        py::array_t<double> out(shape_with_last(in, 3));
+        const double* src = in.data();
+        double* dst = out.mutable_data();
+        for (std::size_t k = 0; k < n; ++k) {
+          const DVec3 d = glm::normalize(DVec3{src[3 * k], src[3 * k + 1], src[3 * k + 2]});
+          const std::array<double, 3> e = sh_irradiance_at(coeffs, d, w);
+          for (std::size_t c = 0; c < 3; ++c) dst[3 * k + c] = e[c];
+        }
+        return out;
+      },
+      py::arg("coeffs"), py::arg("normals"), py::arg("window") = "none",
+      "(..., 3) normals -> (..., 3) irradiance E(n) from SH radiance coefficients.");
+  m.def(
+      "sh_irradiance_cube",
+      [](const py::array& coeffs_in, int size, const std::string& window, int threads) {
+        const ShCoeffs coeffs = sh_coeffs_from(coeffs_in);
+        const ShWindow w = kShWindowNames.parse(window);
+        py::gil_scoped_release release;
+        return sh_irradiance_cube(coeffs, size, w, threads);
+      },
+      py::arg("coeffs"), py::arg("size"), py::arg("window") = "none", py::arg("threads") = 0,
+      "An RGB CubeMap of face size `size` holding E(n) at each texel's direction.");
 }
 
 }  // namespace
@@ -505,6 +572,7 @@ void bind_environment(py::module_& m) {
       },
       py::arg("path"), py::arg("layout") = "auto", py::arg("mirror") = false, py::arg("view") = py::none(),
       py::arg("fov") = 0.0f, py::arg("convention") = "opengl");
+  bind_sh_irradiance(m);
 }
 
 }  // namespace envmap::bindings

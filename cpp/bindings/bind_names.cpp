@@ -14,6 +14,7 @@
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/probe.h"
 #include "envmap/environment/map_io.h"
+#include "envmap/environment/sh_irradiance.h"
 #include "envmap/image/tonemap.h"
 #include "envmap/material/material.h"
 #include "envmap/render/options.h"
@@ -50,6 +51,7 @@ const std::map<std::string, Kind>& kinds() {
       {"object", kind_of(kObjectTypeNames)},
       {"parallax", kind_of(kParallaxNames)},
       {"role", kind_of(kRoleNames)},
+      {"sh_window", kind_of(kShWindowNames)},
       {"surface_mapping", kind_of(kSurfaceMappingNames)},
       {"texenv", kind_of(kTexEnvNames)},
       {"texgen", kind_of(kTexGenNames)},

@@ -42,6 +42,7 @@ from envmap.environment_maps import (
     spheremap_uv,
 )
 from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read_aovs, tonemap
+from envmap.irradiance import sh_eval_irradiance, sh_irradiance, sh_irradiance_cube
 from envmap.mitsuba_export import MitsubaExportWarning, export_mitsuba, to_mitsuba
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
 from envmap.probe import Probe, capture
@@ -106,6 +107,9 @@ __all__ = [
     "render",
     "save_scene",
     "schlick",
+    "sh_eval_irradiance",
+    "sh_irradiance",
+    "sh_irradiance_cube",
     "spheremap_dir",
     "spheremap_uv",
     "to_mitsuba",

@@ -25,7 +25,7 @@ NAMES: Mapping[str, tuple[str, ...]] = MappingProxyType(
     {str(kind): tuple(str(n) for n in values) for kind, values in _core.NAMES.items()}
 )
 """Kind (``"filter"``, ``"mode"``, ``"aov"``, ``"label"``, ``"parallax"``, ``"file_layout"``,
-``"map_layout"``, ``"material"``, ``"object"``, ``"role"``, ``"surface_mapping"``, ``"texenv"``,
+``"map_layout"``, ``"material"``, ``"object"``, ``"role"``, ``"sh_window"``, ``"surface_mapping"``, ``"texenv"``,
 ``"texgen"``, ``"tone_curve"``, ``"builtin_environment"``) -> its names, in table order."""
 
 
