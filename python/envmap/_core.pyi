@@ -68,6 +68,9 @@ __all__: list[str] = [
     "scale",
     "scene_to_json",
     "schlick",
+    "sh_eval_irradiance",
+    "sh_irradiance",
+    "sh_irradiance_cube",
     "spheremap_dir",
     "spheremap_uv",
     "spherical_uv",
@@ -920,6 +923,32 @@ def schlick(
     n1: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
     n2: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
 ) -> numpy.typing.NDArray[numpy.float32]: ...
+def sh_eval_irradiance(
+    coeffs: numpy.ndarray, normals: numpy.ndarray, window: str = "none"
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (..., 3) normals -> (..., 3) irradiance E(n) from SH radiance coefficients.
+    """
+
+def sh_irradiance(
+    map: EnvironmentMap,
+    order: typing.SupportsInt | typing.SupportsIndex = 2,
+    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    ((order + 1)^2, 3) real SH coefficients of the map's radiance (sh_irradiance.h).
+    """
+
+def sh_irradiance_cube(
+    coeffs: numpy.ndarray,
+    size: typing.SupportsInt | typing.SupportsIndex,
+    window: str = "none",
+    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> CubeMap:
+    """
+    An RGB CubeMap of face size `size` holding E(n) at each texel's direction.
+    """
+
 def spheremap_dir(st: numpy.ndarray) -> numpy.ndarray:
     """
     (..., 2) sphere-map (s, t) -> (..., 3) unit eye-space directions.
@@ -1030,6 +1059,7 @@ NAMES: dict = {
     "object": ("sphere", "mesh", "mesh_file", "torus", "box", "plane", "teapot"),
     "parallax": ("none", "box", "sphere"),
     "role": ("object", "environment"),
+    "sh_window": ("none", "hanning", "lanczos"),
     "surface_mapping": ("uv", "cylindrical", "spherical", "cubic"),
     "texenv": ("modulate", "decal", "blend"),
     "texgen": ("none", "sphere", "reflection"),

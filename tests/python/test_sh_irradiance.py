@@ -290,3 +290,24 @@ def test_bad_input_names_the_argument() -> None:
         envmap.sh_irradiance_cube(np.full((9, 3), np.nan), 4)
     with pytest.raises(envmap.InvalidInputError, match="size"):
         envmap.sh_irradiance_cube(coeffs, 0)
+
+
+def test_windows_cost_what_docs_glossy_md_says(rng: np.random.Generator) -> None:
+    """docs/glossy.md's point-source row: the true clamped cosine of a single texel against
+    each window's E (the table's figures, to their printed precision)."""
+    h, w = 64, 128
+    texels = np.zeros((h, w, 3), np.float32)
+    texels[20, 30] = 1000.0
+    coeffs = envmap.sh_irradiance(envmap.LatLongMap(texels))
+    omega_dir = latlong_dirs(np.pi * 20.5 / h, 2 * np.pi * 30.5 / w)
+    solid_angle = 2 * np.pi / w * (np.cos(np.pi * 20 / h) - np.cos(np.pi * 21 / h))
+    n = unit_vectors(rng, 4000)
+    exact = np.maximum(n @ omega_dir, 0) * 1000.0 * solid_angle
+    stats = {}
+    for window in ("none", "hanning", "lanczos"):
+        e = envmap.sh_eval_irradiance(coeffs, n, window=window)[:, 0]
+        stats[window] = (np.abs(e - exact).mean() / exact.max(), e.min() / exact.max())
+    np.testing.assert_allclose([stats[k][1] for k in stats], [-0.040, -0.047, -0.034], atol=2e-3)
+    np.testing.assert_allclose(
+        [stats[k][0] for k in stats], [0.030, 0.102, 0.079], rtol=0.1
+    )  # sampling noise of the mean
