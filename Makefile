@@ -95,6 +95,7 @@ bench: install
 	$(PY) -m pip install -q ".[bench]" --no-build-isolation -C build-dir=$(BUILD_DIR)
 	$(PY) bench/convert.py
 	$(PY) bench/render.py
+	$(PY) bench/prefilter.py
 	DRJIT_LIBLLVM_PATH="$(LIBLLVM19)" $(PY) bench/raytrace.py
 
 # Regenerates python/envmap/_core.pyi from the installed extension (commit the result).

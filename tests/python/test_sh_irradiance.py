@@ -223,7 +223,8 @@ def test_to_world_equals_rotating_the_normals(rng: np.random.Generator) -> None:
     texels = rng.uniform(0, 3, (32, 64, 3)).astype(np.float32)
     rot = random_rotation(rng)
     n = unit_vectors(rng, 200)
-    for m in (envmap.LatLongMap(texels), envmap.LatLongMap(texels).to_cube(16)):
+    source = envmap.LatLongMap(texels)
+    for m in (source, source.to_cube(16), source.to_angular(48)):
         base = envmap.sh_irradiance(m)
         turned = envmap.sh_irradiance(m.transformed(to_world=rot, scale=2.5))
         # E_world(n) = scale * E_map(to_world^T n)
