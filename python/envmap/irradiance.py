@@ -43,7 +43,7 @@ def sh_irradiance(map: _core.EnvironmentMap, order: int = 2, *, threads: int = 0
     In world space: the map's ``to_world`` and ``scale`` are applied. Lat-long maps integrate
     the basis exactly over each texel; cube maps weight each texel's centre by its exact solid
     angle; flat maps (sphere, angular, fisheye, dual fisheye) are integrated by a cube
-    quadrature of twice their height per face edge reading their nearest texel. ``order`` is
+    quadrature of their height per face edge reading their nearest texel. ``order`` is
     0, 1 or 2. The result is the same for any ``threads`` (0 = all cores).
     """
     return _core.sh_irradiance(map, order=order, threads=threads)

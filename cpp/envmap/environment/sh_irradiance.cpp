@@ -195,7 +195,7 @@ Sums project_flat(const FlatMap& map, int threads) {
   const Image& image = map.image();
   const int w = image.width(), h = image.height(), channels = image.channels();
   const FlatProjection& projection = map.projection();
-  return over_cube_texels(2 * h, threads, [&](Sums& sums, int, int, int, const DVec3& d, double omega) {
+  return over_cube_texels(h, threads, [&](Sums& sums, int, int, int, const DVec3& d, double omega) {
     const Vec2 xy = projection.image_xy(Vec3(d));
     const int i = std::clamp(int(std::floor(xy.x * float(w))), 0, w - 1);
     const int j = std::clamp(int(std::floor(xy.y * float(h))), 0, h - 1);

@@ -20,8 +20,9 @@
 /// the basis at the texel's centre direction times its exact solid angle (the atan formula of
 /// the face's area element).
 /// Flat maps (sphere, angular, fisheye, dual fisheye) are integrated by a cube quadrature of
-/// 2 x (image height) texels per face edge reading the map's nearest texel, which honours their
-/// rims, clamping and mirroring exactly as lookups do. Sums run in double; rows are split into
+/// H x H texels per face, H the image height (~8 directions per texel of an angular map), each
+/// reading the map's nearest texel, which honours their rims, clamping and mirroring exactly as
+/// lookups do. Sums run in double; rows are split into
 /// fixed chunks whose partial sums are added in chunk order, so the result is bit-identical
 /// for any thread count. Maps with 1 or 2 channels read as grey; a fourth channel is ignored.
 ///
