@@ -29,6 +29,8 @@ __all__: list[str] = [
     "Phong",
     "Probe",
     "RenderOptions",
+    "RoughGlass",
+    "RoughMirror",
     "Scene",
     "SphereMap",
     "aov_path",
@@ -69,6 +71,9 @@ __all__: list[str] = [
     "scale",
     "scene_to_json",
     "schlick",
+    "sh_eval_irradiance",
+    "sh_irradiance",
+    "sh_irradiance_cube",
     "spheremap_dir",
     "spheremap_uv",
     "spherical_uv",
@@ -181,26 +186,38 @@ class EnvironmentMap:
         """
 
 class LatLongMap(EnvironmentMap):
+    @staticmethod
+    def __repr__(environment: typing.Any) -> str: ...
+    @staticmethod
+    def _repr_png_(environment: typing.Any) -> bytes:
+        """
+        The lat-long thumbnail of an environment map, tone-mapped with automatic exposure.
+        """
     def __init__(
         self,
         image: numpy.ndarray,
         to_world: typing.Any = None,
         scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
     ) -> None: ...
-    def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
     @property
     def shape(self) -> tuple[int, int, int]: ...
 
 class CubeMap(EnvironmentMap):
+    @staticmethod
+    def __repr__(environment: typing.Any) -> str: ...
+    @staticmethod
+    def _repr_png_(environment: typing.Any) -> bytes:
+        """
+        The lat-long thumbnail of an environment map, tone-mapped with automatic exposure.
+        """
     def __init__(
         self,
         faces: numpy.ndarray,
         to_world: typing.Any = None,
         scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
     ) -> None: ...
-    def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -214,6 +231,13 @@ class FlatMap(EnvironmentMap):
     """
 
 class SphereMap(FlatMap):
+    @staticmethod
+    def __repr__(environment: typing.Any) -> str: ...
+    @staticmethod
+    def _repr_png_(environment: typing.Any) -> bytes:
+        """
+        The lat-long thumbnail of an environment map, tone-mapped with automatic exposure.
+        """
     def __init__(
         self,
         image: numpy.ndarray,
@@ -221,7 +245,6 @@ class SphereMap(FlatMap):
         to_world: typing.Any = None,
         scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
     ) -> None: ...
-    def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -232,8 +255,14 @@ class SphereMap(FlatMap):
     def view(self) -> numpy.typing.NDArray[numpy.float64]: ...
 
 class AngularMap(FlatMap):
+    @staticmethod
+    def __repr__(environment: typing.Any) -> str: ...
+    @staticmethod
+    def _repr_png_(environment: typing.Any) -> bytes:
+        """
+        The lat-long thumbnail of an environment map, tone-mapped with automatic exposure.
+        """
     def __init__(self, image: numpy.ndarray) -> None: ...
-    def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -242,10 +271,16 @@ class AngularMap(FlatMap):
     def size(self) -> int: ...
 
 class FisheyeMap(FlatMap):
+    @staticmethod
+    def __repr__(environment: typing.Any) -> str: ...
+    @staticmethod
+    def _repr_png_(environment: typing.Any) -> bytes:
+        """
+        The lat-long thumbnail of an environment map, tone-mapped with automatic exposure.
+        """
     def __init__(
         self, image: numpy.ndarray, fov: typing.SupportsFloat | typing.SupportsIndex = 180.0
     ) -> None: ...
-    def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -256,10 +291,16 @@ class FisheyeMap(FlatMap):
     def size(self) -> int: ...
 
 class DualFisheyeMap(FlatMap):
+    @staticmethod
+    def __repr__(environment: typing.Any) -> str: ...
+    @staticmethod
+    def _repr_png_(environment: typing.Any) -> bytes:
+        """
+        The lat-long thumbnail of an environment map, tone-mapped with automatic exposure.
+        """
     def __init__(
         self, image: numpy.ndarray, fov: typing.SupportsFloat | typing.SupportsIndex = 190.0
     ) -> None: ...
-    def __repr__(self) -> str: ...
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -324,6 +365,45 @@ class Glass:
     def __repr__(self) -> str: ...
     @property
     def absorption(self) -> tuple: ...
+    @property
+    def ior(self) -> float: ...
+    @property
+    def tint(self) -> tuple: ...
+
+class RoughMirror:
+    """
+    A rough conductor: GGX microfacets of roughness alpha (GGX alpha; 0 = Mirror), Fresnel 1, or the conductor Fresnel of the complex index eta + i k (RGB).
+    """
+    def __init__(
+        self,
+        alpha: typing.SupportsFloat | typing.SupportsIndex,
+        tint: typing.Any = (1.0, 1.0, 1.0),
+        eta: typing.Any = None,
+        k: typing.Any = None,
+    ) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def alpha(self) -> float: ...
+    @property
+    def eta(self) -> typing.Any: ...
+    @property
+    def k(self) -> typing.Any: ...
+    @property
+    def tint(self) -> tuple: ...
+
+class RoughGlass:
+    """
+    A rough dielectric (Walter et al. 2007, GGX alpha; 0 = Glass) of index ior in vacuum.
+    """
+    def __init__(
+        self,
+        ior: typing.SupportsFloat | typing.SupportsIndex,
+        alpha: typing.SupportsFloat | typing.SupportsIndex,
+        tint: typing.Any = (1.0, 1.0, 1.0),
+    ) -> None: ...
+    def __repr__(self) -> str: ...
+    @property
+    def alpha(self) -> float: ...
     @property
     def ior(self) -> float: ...
     @property
@@ -453,7 +533,7 @@ class Scene:
         self,
         min: typing.Any,
         max: typing.Any,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         role: str = "object",
         transform: typing.Any = None,
     ) -> int: ...
@@ -461,7 +541,7 @@ class Scene:
         self,
         vertices: numpy.ndarray,
         indices: numpy.ndarray,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         normals: typing.Any = None,
         uvs: typing.Any = None,
         role: str = "object",
@@ -471,7 +551,7 @@ class Scene:
     def add_mesh_file(
         self,
         path: str,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         role: str = "object",
         transform: typing.Any = None,
         crease_angle: typing.SupportsFloat | typing.SupportsIndex = 60.0,
@@ -480,7 +560,7 @@ class Scene:
         self,
         size: typing.Any,
         divisions: typing.SupportsInt | typing.SupportsIndex,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         role: str = "object",
         transform: typing.Any = None,
     ) -> int: ...
@@ -488,14 +568,14 @@ class Scene:
         self,
         center: typing.Any,
         radius: typing.SupportsFloat | typing.SupportsIndex,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         role: str = "object",
         transform: typing.Any = None,
     ) -> int: ...
     def add_teapot(
         self,
         level: typing.SupportsInt | typing.SupportsIndex,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         role: str = "object",
         transform: typing.Any = None,
     ) -> int: ...
@@ -503,19 +583,19 @@ class Scene:
         self,
         major_radius: typing.SupportsFloat | typing.SupportsIndex,
         minor_radius: typing.SupportsFloat | typing.SupportsIndex,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
         role: str = "object",
         transform: typing.Any = None,
     ) -> int: ...
     def kind(self, id: typing.SupportsInt | typing.SupportsIndex) -> str: ...
     def material(
         self, id: typing.SupportsInt | typing.SupportsIndex
-    ) -> Mirror | Glass | Phong | Diffuse | Emissive: ...
+    ) -> Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass: ...
     def role(self, id: typing.SupportsInt | typing.SupportsIndex) -> str: ...
     def set_material(
         self,
         id: typing.SupportsInt | typing.SupportsIndex,
-        material: Mirror | Glass | Phong | Diffuse | Emissive,
+        material: Mirror | Glass | Phong | Diffuse | Emissive | RoughMirror | RoughGlass,
     ) -> None: ...
     def sphere(self, id: typing.SupportsInt | typing.SupportsIndex) -> typing.Any:
         """
@@ -931,6 +1011,32 @@ def schlick(
     n1: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
     n2: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
 ) -> numpy.typing.NDArray[numpy.float32]: ...
+def sh_eval_irradiance(
+    coeffs: numpy.ndarray, normals: numpy.ndarray, window: str = "none"
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (..., 3) normals -> (..., 3) irradiance E(n) from SH radiance coefficients.
+    """
+
+def sh_irradiance(
+    map: EnvironmentMap,
+    order: typing.SupportsInt | typing.SupportsIndex = 2,
+    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    ((order + 1)^2, 3) real SH coefficients of the map's radiance (sh_irradiance.h).
+    """
+
+def sh_irradiance_cube(
+    coeffs: numpy.ndarray,
+    size: typing.SupportsInt | typing.SupportsIndex,
+    window: str = "none",
+    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> CubeMap:
+    """
+    An RGB CubeMap of face size `size` holding E(n) at each texel's direction.
+    """
+
 def spheremap_dir(st: numpy.ndarray) -> numpy.ndarray:
     """
     (..., 2) sphere-map (s, t) -> (..., 3) unit eye-space directions.
@@ -1046,11 +1152,12 @@ NAMES: dict = {
         "proxy",
     ),
     "map_layout": ("latlong", "cube", "sphere", "angular", "fisheye", "dual-fisheye"),
-    "material": ("mirror", "glass", "phong", "diffuse", "emissive"),
+    "material": ("mirror", "glass", "phong", "diffuse", "emissive", "roughmirror", "roughglass"),
     "mode": ("envmap", "fixed-function", "raytrace", "compare"),
     "object": ("sphere", "mesh", "mesh_file", "torus", "box", "plane", "teapot"),
     "parallax": ("none", "box", "sphere"),
     "role": ("object", "environment"),
+    "sh_window": ("none", "hanning", "lanczos"),
     "surface_mapping": ("uv", "cylindrical", "spherical", "cubic"),
     "texenv": ("modulate", "decal", "blend"),
     "texgen": ("none", "sphere", "reflection"),
