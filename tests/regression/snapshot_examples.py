@@ -73,6 +73,10 @@ def record(folder: Path) -> None:
 def check(folder: Path, tolerance: float) -> int:
     failures = 0
     for path in _scene_files():
+        if not (folder / f"{path.stem}.npz").exists():
+            print(f"{path.name}: no snapshot in {folder} (a new example: record again)")
+            failures += 1
+            continue
         arrays, stats = snapshot(path)
         with np.load(folder / f"{path.stem}.npz") as before:
             if sorted(before.files) != sorted(arrays):
