@@ -103,7 +103,7 @@ def main() -> None:
             dask.config.set({"distributed.scheduler.worker-saturation": float("inf")}),
             (
                 distributed.LocalCluster(
-                    n_workers=workers, threads_per_worker=1, dashboard_address=None
+                    n_workers=workers, threads_per_worker=1, dashboard_address=":0"
                 )
             ) as cluster,
         ):

@@ -121,7 +121,9 @@ def _dask(workers: int | None, scheduler: str | None) -> Iterator[tuple[cf.Execu
                         n_workers=count,
                         threads_per_worker=1,
                         processes=True,
-                        dashboard_address=None,
+                        # Any free port: the scheduler's HTTP server starts whatever the
+                        # dashboard, and 8787 may belong to another cluster (a warning then).
+                        dashboard_address=":0",
                     )
                 )
             client = stack.enter_context(distributed.Client(cluster))

@@ -28,7 +28,7 @@ def test_killing_a_worker_mid_sweep_loses_and_duplicates_no_point(tmp_path) -> N
     killed: list[int] = []
     with (
         distributed.LocalCluster(
-            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+            n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0"
         ) as cluster,
         distributed.Client(cluster) as client,
     ):
