@@ -96,7 +96,9 @@ bench: install
 	$(PY) bench/convert.py
 	$(PY) bench/render.py
 	$(PY) bench/prefilter.py
+	$(PY) bench/sweep.py
 	DRJIT_LIBLLVM_PATH="$(LIBLLVM19)" $(PY) bench/raytrace.py
+	DRJIT_LIBLLVM_PATH="$(LIBLLVM19)" $(PY) bench/glossy.py
 
 # Regenerates python/envmap/_core.pyi from the installed extension (commit the result).
 stubs: install
