@@ -4,10 +4,11 @@ Scenes: a rough mirror sphere (GGX alpha 0.2, Fresnel 1 = Mitsuba's material ``n
 rough glass sphere (alpha 0.15, ior 1.5), radius 1 at the origin, in the built-in sky (a
 lat-long map with a bright sun), seen by the same look-at camera (``perspective``,
 ``fov_axis="y"``, box filter), depth 8 (envmap's max_depth counts interactions; Mitsuba's ``path``
-integrator counts segments, so it runs with max_depth 9 and Russian roulette off). Mitsuba reads
-the same EXR as an ``envmap`` emitter (it samples it by importance too; its texel rows sit a
-sub-texel off ours, see bench/raytrace.py) and uses the variant ``llvm_ad_rgb`` (needs
-DRJIT_LIBLLVM_PATH; ``scalar_rgb`` if it is not available).
+integrator counts segments, so it runs with max_depth 9 and Russian roulette off). Mitsuba
+renders the scene envmap.to_mitsuba exports (the one translation, docs/mitsuba.md:
+``roughconductor`` / ``roughdielectric`` ggx, an ``envmap`` emitter that it samples by
+importance too) in the variant ``llvm_ad_rgb`` (needs DRJIT_LIBLLVM_PATH; ``scalar_rgb`` if it
+is not available).
 
 1. Speed: paths/s (camera samples per second, best of 2 warm runs) at equal spp and depth.
 2. Equal-time noise: each renderer gets the wall time envmap needs for SPP samples (Mitsuba's
@@ -26,9 +27,7 @@ from __future__ import annotations
 
 import os
 import sys
-import tempfile
 import time
-from pathlib import Path
 from typing import Any
 
 import envmap
@@ -39,21 +38,9 @@ os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-1
 
 DEPTH, CHECK_DEPTH, CHECK_SIZE, SPP, ENV_WIDTH = 8, 32, 64, 16, 1024
 EYE, FOV = (0.0, 0.4, 4.0), 36.0
-SCENES: dict[str, tuple[Any, dict[str, Any]]] = {
-    "rough mirror a=0.2": (
-        envmap.RoughMirror(0.2),
-        {"type": "roughconductor", "distribution": "ggx", "alpha": 0.2, "material": "none"},
-    ),
-    "rough glass a=0.15": (
-        envmap.RoughGlass(1.5, 0.15),
-        {
-            "type": "roughdielectric",
-            "distribution": "ggx",
-            "alpha": 0.15,
-            "int_ior": 1.5,
-            "ext_ior": 1.0,
-        },
-    ),
+SCENES: dict[str, Any] = {
+    "rough mirror a=0.2": envmap.RoughMirror(0.2),
+    "rough glass a=0.15": envmap.RoughGlass(1.5, 0.15),
 }
 
 
@@ -64,48 +51,23 @@ def _timed(run: Any) -> tuple[float, np.ndarray]:
 
 
 class Envmap:
-    def __init__(self, material: Any, size: int, sky: np.ndarray) -> None:
+    def __init__(self, material: Any, size: int, sky: np.ndarray, depth: int = DEPTH) -> None:
         self.scene = envmap.Scene(envmap.LatLongMap(sky))
         self.scene.add_sphere((0, 0, 0), 1.0, material)
         self.camera = envmap.Camera.look_at(EYE, (0, 0, 0), (0, 1, 0), FOV, size, size)
+        self.options = envmap.RenderOptions(mode="raytrace", max_depth=depth, filter="bilinear")
 
     def render(self, spp: int, seed: int = 0) -> np.ndarray:
-        options = {
-            "mode": "raytrace",
-            "spp": spp,
-            "seed": seed,
-            "max_depth": DEPTH,
-            "filter": "bilinear",
-        }
-        return np.asarray(envmap.render(self.scene, self.camera, **options).image)
+        return np.asarray(envmap.render(self.scene, self.camera, self.options, spp=spp,
+                                        seed=seed).image)  # fmt: skip
 
 
 class Mitsuba:
-    def __init__(self, mi: Any, bsdf: dict[str, Any], size: int, env_path: Path) -> None:
+    """The same scene through envmap.to_mitsuba, the one translation (docs/mitsuba.md)."""
+
+    def __init__(self, mi: Any, ours: Envmap) -> None:
         self.mi = mi
-        self.base = {
-            "type": "scene",
-            "integrator": {"type": "path", "max_depth": DEPTH + 1, "rr_depth": DEPTH + 10},
-            "sensor": {
-                "type": "perspective",
-                "fov_axis": "y",
-                "fov": FOV,
-                "to_world": mi.ScalarTransform4f().look_at(
-                    origin=EYE, target=[0, 0, 0], up=[0, 1, 0]
-                ),
-                "film": {
-                    "type": "hdrfilm",
-                    "width": size,
-                    "height": size,
-                    "rfilter": {"type": "box"},
-                    "pixel_format": "rgb",
-                },
-                "sampler": {"type": "independent", "sample_count": 1},
-            },
-            "environment": {"type": "envmap", "filename": str(env_path)},
-            "sphere": {"type": "sphere", "center": [0, 0, 0], "radius": 1.0, "bsdf": bsdf},
-        }
-        self.scene = mi.load_dict(self.base)
+        self.scene = mi.load_dict(envmap.to_mitsuba(ours.scene, ours.camera, ours.options))
 
     def render(self, spp: int, seed: int = 0) -> np.ndarray:
         image = self.mi.render(self.scene, spp=spp, seed=seed)
@@ -116,19 +78,13 @@ def _mre(image: np.ndarray, reference: np.ndarray) -> float:
     return float(np.abs(image - reference).mean() / reference.mean())
 
 
-def _agree(
-    mi: Any, material: Any, bsdf: dict[str, Any], sky: np.ndarray, env_path: Path, spp: int
-) -> bool:
+def _agree(mi: Any, material: Any, sky: np.ndarray, spp: int) -> bool:
     """Agreement at CHECK_DEPTH, where neither renderer's cut matters (envmap's cut paths read
     the map, Mitsuba's end black: 1.8 % brighter for envmap's rough glass at depth 8)."""
-    global DEPTH
-    depth, DEPTH = DEPTH, CHECK_DEPTH
-    try:
-        ours, theirs = Envmap(material, CHECK_SIZE, sky), Mitsuba(mi, bsdf, CHECK_SIZE, env_path)
-        a, b = ours.render(spp, 21), theirs.render(spp, 21)
-        noise = max(_mre(ours.render(spp, 22), a), _mre(theirs.render(spp, 22), b)) / np.sqrt(2.0)
-    finally:
-        DEPTH = depth
+    ours = Envmap(material, CHECK_SIZE, sky, CHECK_DEPTH)
+    theirs = Mitsuba(mi, ours)
+    a, b = ours.render(spp, 21), theirs.render(spp, 21)
+    noise = max(_mre(ours.render(spp, 22), a), _mre(theirs.render(spp, 22), b)) / np.sqrt(2.0)
     difference = _mre(a, b)
     agrees = difference < 3.0 * np.sqrt(2.0) * noise
     print(f"  at depth {CHECK_DEPTH}, {CHECK_SIZE} x {CHECK_SIZE}, {spp} spp: means {a.mean():.4f} vs {b.mean():.4f}, "
@@ -152,30 +108,28 @@ def main() -> int:
     )
     sky = np.asarray(envmap.environments.sky(ENV_WIDTH), dtype=np.float32)
     void = False
-    with tempfile.TemporaryDirectory() as tmp:
-        env_path = Path(tmp) / "sky.exr"
-        envmap.imwrite(env_path, sky)
-        for name, (material, bsdf) in SCENES.items():
-            ours, theirs = Envmap(material, size, sky), Mitsuba(mi, bsdf, size, env_path)
-            ours.render(1), theirs.render(1)  # warm-up (BVH, JIT)
-            t_ours = min(_timed(lambda r=ours, s=seed: r.render(SPP, s))[0] for seed in (1, 2))
-            t_theirs = min(_timed(lambda r=theirs, s=seed: r.render(SPP, s))[0] for seed in (1, 2))
-            paths = size * size * SPP
-            ratio = t_theirs / t_ours
-            print(f"\n{name}: envmap {paths / t_ours / 1e6:.2f} M paths/s, Mitsuba {paths / t_theirs / 1e6:.2f} "
-                  f"M paths/s at {SPP} spp: envmap {ratio:.2f}x")  # fmt: skip
-            ref_ours, ref_theirs = ours.render(ref_spp, 7), theirs.render(ref_spp, 7)
-            theirs_spp = max(1, round(SPP / ratio))
-            e_ours, e_theirs = (
-                _mre(ours.render(SPP, 11), ref_ours),
-                _mre(theirs.render(SPP, 11), ref_theirs),
-            )
-            print(f"  equal spp ({SPP}): envmap error {e_ours:.4f}, Mitsuba error "
-                  f"{_mre(theirs.render(SPP, 11), ref_theirs):.4f}")  # fmt: skip
-            e_theirs = _mre(theirs.render(theirs_spp, 11), ref_theirs)
-            print(f"  equal time ({t_ours:.2f} s): envmap {SPP} spp error {e_ours:.4f}, "
-                  f"Mitsuba {theirs_spp} spp error {e_theirs:.4f}")  # fmt: skip
-            void |= not _agree(mi, material, bsdf, sky, env_path, ref_spp)
+    for name, material in SCENES.items():
+        ours = Envmap(material, size, sky)
+        theirs = Mitsuba(mi, ours)
+        ours.render(1), theirs.render(1)  # warm-up (BVH, JIT)
+        t_ours = min(_timed(lambda r=ours, s=seed: r.render(SPP, s))[0] for seed in (1, 2))
+        t_theirs = min(_timed(lambda r=theirs, s=seed: r.render(SPP, s))[0] for seed in (1, 2))
+        paths = size * size * SPP
+        ratio = t_theirs / t_ours
+        print(f"\n{name}: envmap {paths / t_ours / 1e6:.2f} M paths/s, Mitsuba {paths / t_theirs / 1e6:.2f} "
+              f"M paths/s at {SPP} spp: envmap {ratio:.2f}x")  # fmt: skip
+        ref_ours, ref_theirs = ours.render(ref_spp, 7), theirs.render(ref_spp, 7)
+        theirs_spp = max(1, round(SPP / ratio))
+        e_ours, e_theirs = (
+            _mre(ours.render(SPP, 11), ref_ours),
+            _mre(theirs.render(SPP, 11), ref_theirs),
+        )
+        print(f"  equal spp ({SPP}): envmap error {e_ours:.4f}, Mitsuba error "
+              f"{_mre(theirs.render(SPP, 11), ref_theirs):.4f}")  # fmt: skip
+        e_theirs = _mre(theirs.render(theirs_spp, 11), ref_theirs)
+        print(f"  equal time ({t_ours:.2f} s): envmap {SPP} spp error {e_ours:.4f}, "
+              f"Mitsuba {theirs_spp} spp error {e_theirs:.4f}")  # fmt: skip
+        void |= not _agree(mi, material, sky, ref_spp)
     return 1 if void else 0
 
 

@@ -119,12 +119,38 @@ def _mirror(m: Any, notes: list[str]) -> ShapeLook:
 _MIN_ABSORPTION = 1e-6
 
 
-def _glass(m: Any, notes: list[str]) -> ShapeLook:
+def _rough_mirror(m: Any, notes: list[str]) -> ShapeLook:
+    if float(m.alpha) == 0.0:  # our renderers take Mirror's code path; Mitsuba's GGX degenerates
+        return _mirror(m, notes)
+    # alpha is GGX's alpha in both; Mitsuba's Smith G2 is separable, ours height-correlated
+    # (docs/mitsuba.md: a small difference at grazing angles)
+    params: dict[str, Any] = {"distribution": "ggx", "alpha": float(m.alpha),
+                              "specular_reflectance": _rgb(m.tint)}  # fmt: skip
+    if m.eta is None:
+        params["material"] = "none"  # Fresnel 1
+    else:
+        params["eta"], params["k"] = _rgb(m.eta), _rgb(m.k)
+    return ShapeLook(_twosided(Plugin("bsdf", "roughconductor", params)))
+
+
+def _dielectric_params(m: Any) -> dict[str, Any]:
     # Our tint is the transmittance of one passage (applied entering); Mitsuba multiplies
     # specular_transmittance at every refraction, entering and leaving: sqrt(tint) each.
     params: dict[str, Any] = {"int_ior": float(m.ior), "ext_ior": 1.0}
     if tuple(m.tint) != (1.0, 1.0, 1.0):
         params["specular_transmittance"] = _rgb(np.sqrt(np.asarray(m.tint, dtype=np.float64)))
+    return params
+
+
+def _rough_glass(m: Any, notes: list[str]) -> ShapeLook:
+    if float(m.alpha) == 0.0:  # our renderers take Glass's code path
+        return ShapeLook(Plugin("bsdf", "dielectric", _dielectric_params(m)))
+    params = {"distribution": "ggx", "alpha": float(m.alpha), **_dielectric_params(m)}
+    return ShapeLook(Plugin("bsdf", "roughdielectric", params))
+
+
+def _glass(m: Any, notes: list[str]) -> ShapeLook:
+    params = _dielectric_params(m)
     interior = None
     if any(a > 0 for a in m.absorption):  # Beer-Lambert: a purely absorbing medium inside
         # volpath samples distances per channel and turns NaN for a channel of 0; 1e-6 per
@@ -172,11 +198,11 @@ MATERIALS: dict[str, Callable[[Any, list[str]], ShapeLook]] = {
     "Diffuse": _diffuse,
     "Phong": _phong,
     "Emissive": _emissive,
+    "RoughMirror": _rough_mirror,
+    "RoughGlass": _rough_glass,
 }
 """Material class name -> its Mitsuba look (a function of the material and the list of notes
-it may append to). Adding a material is one entry, e.g. ``"RoughMirror"`` -> ``conductor``
-replaced by ``roughconductor`` (``distribution="ggx"``, ``alpha``) and ``"RoughGlass"`` ->
-``roughdielectric``."""
+it may append to). Adding a material is one entry."""
 
 
 # ---- scene -> plugin tree ----

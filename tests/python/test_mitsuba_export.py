@@ -56,8 +56,10 @@ def _mismatch(ours: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[float, fl
     )
 
 
-def _ours(scene: envmap.Scene, camera: envmap.Camera, options: envmap.RenderOptions) -> np.ndarray:
-    return envmap.render(scene, camera, options, spp=64).image.astype(np.float64)
+def _ours(
+    scene: envmap.Scene, camera: envmap.Camera, options: envmap.RenderOptions, seed: int = 0
+) -> np.ndarray:
+    return envmap.render(scene, camera, options, spp=64, seed=seed).image.astype(np.float64)
 
 
 def _scene(material: object, kind: str) -> envmap.Scene:
@@ -69,6 +71,8 @@ def _scene(material: object, kind: str) -> envmap.Scene:
         scene.add_torus(1.1, 0.45, material, transform=envmap.transform.rotate(60, (1, 0, 0)))
     return scene
 
+
+COPPER = ((0.2, 0.92, 1.1), (3.9, 2.45, 2.14))  # eta, k (RGB)
 
 # (name, material, wrong material of the control, shape, max_depth, Mitsuba spp)
 CASES = [
@@ -82,6 +86,15 @@ CASES = [
     ("glass mesh", envmap.Glass(1.5), envmap.Glass(1.45), "torus", 16, 256),
     ("emissive sphere", envmap.Emissive((2.0, 1.0, 0.5)), envmap.Emissive((2.0, 1.0, 0.4)),
      "sphere", 8, 16),
+    # GGX: alpha is Mitsuba's alpha (the controls: alpha read as a roughness, alpha = r^2; the
+    # complex index's channels reversed; the tint applied at both interfaces, unsquared)
+    ("rough mirror sphere", envmap.RoughMirror(0.2), envmap.RoughMirror(0.2**0.5), "sphere", 8, 64),
+    ("rough conductor sphere", envmap.RoughMirror(0.2, eta=COPPER[0], k=COPPER[1]),
+     envmap.RoughMirror(0.2, eta=COPPER[0][::-1], k=COPPER[1][::-1]), "sphere", 8, 64),
+    ("rough glass sphere", envmap.RoughGlass(1.5, 0.15), envmap.RoughGlass(1.5, 0.15**0.5),
+     "sphere", 16, 128),
+    ("tinted rough glass sphere", envmap.RoughGlass(1.5, 0.15, tint=(0.5, 0.8, 1.0)),
+     envmap.RoughGlass(1.5, 0.15, tint=(0.25, 0.64, 1.0)), "sphere", 16, 128),
 ]  # fmt: skip
 
 
@@ -93,9 +106,14 @@ def test_mitsuba_agrees_with_raytrace_mode(
     options = envmap.RenderOptions(mode="raytrace", max_depth=depth)
     camera = _camera()
     a, b = _renders(envmap.to_mitsuba(_scene(material, kind), camera, options), spp)
-    diff, noise = _mismatch(_ours(_scene(material, kind), camera, options), a, b)
-    assert diff <= 1.5 * noise, f"envmap differs by {diff:.4f}, Mitsuba's noise {noise:.4f}"
-    control, _ = _mismatch(_ours(_scene(wrong, kind), camera, options), a, b)
+    # Ours is Monte Carlo too (pixel positions; every rough bounce): the mean of two seeds,
+    # whose own noise adds to Mitsuba's in quadrature (independent errors)
+    ours_a, ours_b = (_ours(_scene(material, kind), camera, options, seed) for seed in (1, 2))
+    diff, noise = _mismatch((ours_a + ours_b) / 2, a, b)
+    noise = float(np.hypot(noise, _mismatch(ours_a, ours_a, ours_b)[1]))
+    assert diff <= 1.5 * noise, f"envmap differs by {diff:.4f}, the noise is {noise:.4f}"
+    wrong_a, wrong_b = (_ours(_scene(wrong, kind), camera, options, seed) for seed in (1, 2))
+    control, _ = _mismatch((wrong_a + wrong_b) / 2, a, b)
     assert control > 1.5 * noise, f"the control differs by only {control:.4f} ({noise:.4f})"
 
 
