@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from envmap.cli import main
 from envmap.mitsuba_export import MitsubaExportWarning, mitsuba_max_depth
+from envmap.mitsuba_plugins import Plugin, scene_plugins
 
 ROOT = Path(__file__).resolve().parents[2]
 SIZE = 64
@@ -117,6 +118,29 @@ def test_mitsuba_agrees_with_raytrace_mode(
     assert control > 1.5 * noise, f"the control differs by only {control:.4f} ({noise:.4f})"
 
 
+def _bsdf_tree(material: object) -> tuple:
+    """The exported BSDF of a sphere of `material`, as nested (type, parameters) tuples."""
+
+    def tree(node: Plugin) -> tuple:
+        return node.type, {
+            k: tree(v) if isinstance(v, Plugin) else v for k, v in node.params.items()
+        }
+
+    root, _ = scene_plugins(_scene(material, "sphere"), _camera(8, 8), {"mode": "raytrace"})
+    return tree(root.params["object0"].params["bsdf"])
+
+
+def test_rough_materials_of_alpha_zero_export_as_smooth() -> None:
+    """At alpha 0 our renderers take Mirror's / Glass's code path (bit for bit,
+    test_rough_materials.py); Mitsuba's GGX of alpha 0 is degenerate, so they export as those."""
+    assert _bsdf_tree(envmap.RoughMirror(0.0, tint=0.8)) == _bsdf_tree(envmap.Mirror(tint=0.8))
+    assert _bsdf_tree(envmap.RoughGlass(1.4, 0.0, tint=0.7)) == _bsdf_tree(
+        envmap.Glass(1.4, tint=0.7)
+    )
+    # the comparison can tell them apart
+    assert _bsdf_tree(envmap.RoughGlass(1.4, 0.1))[0] == "roughdielectric"
+
+
 def test_depth_counts_segments() -> None:
     assert mitsuba_max_depth(1) == 2
     document = envmap.to_mitsuba(
@@ -176,12 +200,15 @@ def _mixed_scene() -> envmap.Scene:
     scene.add_sphere((0.3, -0.2, 1.2), 0.3, envmap.Glass(1.4, absorption=(1, 0.5, 0)))  # a medium
     scene.add_teapot(envmap.Glass(1.5), level=4,
                      transform=envmap.transform.translate((0.8, -0.8, 0)) @ envmap.transform.scale((0.5, 0.5, 0.5)))  # fmt: skip
+    scene.add_sphere((1.3, 0.6, 0), 0.4, envmap.RoughMirror(0.3, eta=COPPER[0], k=COPPER[1]))
+    scene.add_sphere((-0.4, -0.9, 0.8), 0.3, envmap.RoughGlass(1.5, 0.2, tint=(0.9, 1, 0.8)))
     return scene
 
 
 def test_xml_file_and_dict_render_the_same_image(tmp_path: Path) -> None:
-    """Every kind of plugin the export writes (twosided conductor, dielectric, area emitter,
-    interior medium with volpath, ply, sphere, transformed envmap) reads back identically."""
+    """Every kind of plugin the export writes (twosided conductor and roughconductor with eta
+    and k, dielectric and roughdielectric, area emitter, interior medium with volpath, ply,
+    sphere, transformed envmap) reads back identically."""
     scene, camera = _mixed_scene(), _camera(32, 24)
     options = envmap.RenderOptions(mode="raytrace", spp=4, seed=3)
     paths = envmap.export_mitsuba(tmp_path / "mixed.xml", scene, camera, options)
