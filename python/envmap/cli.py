@@ -809,8 +809,9 @@ def _add_sweep_command(sub: argparse._SubParsersAction) -> None:
         help="compare a scene file at every point of a grid of its fields, on Dask",
         description="Compare (or render) the scene of SWEEP.json at every point of its grid of "
         "JSON pointers (docs/sweep.md) and write DIR/results.jsonl (a row as each point "
-        'finishes), results.csv (grid order), plot.png and, with "keep_images": true, each '
-        "point's report in DIR/points/<index>/.",
+        "finishes), results.csv (grid order), plot.png, report.html (the plot and a sortable "
+        'table of the rows) and, with "keep_images": true, each point\'s report in '
+        "DIR/points/<index>/ (linked from report.html).",
     )
     p.add_argument("sweep", metavar="SWEEP.json")
     p.add_argument("-o", "--output", required=True, metavar="DIR", help="output folder")
@@ -839,10 +840,10 @@ def _add_sweep_command(sub: argparse._SubParsersAction) -> None:
 def _run_sweep(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from envmap.compare import _write_atomic
     from envmap.errors import EnvmapIOError, InvalidInputError
     from envmap.sweep import sweep
     from envmap.sweep_file import read_sweep_file
+    from envmap.sweep_report import write_sweep_report
 
     if args.scheduler is not None and args.executor != "dask":
         raise InvalidInputError("--scheduler goes with --executor dask")
@@ -868,12 +869,10 @@ def _run_sweep(args: argparse.Namespace) -> int:
         **spec,
     )
     written = [results, result.to_csv(out / "results.csv")]
-    try:
-        figure = result.plot(**plot)
-    except InvalidInputError as exc:
-        print(f"envmap: note: no plot.png: {exc}", file=sys.stderr)
-    else:
-        written.append(_write_atomic(out / "plot.png", figure, dpi=100))
+    report, note = write_sweep_report(result, out, plot)
+    if note is not None:
+        print(f"envmap: note: no plot.png: {note}", file=sys.stderr)
+    written += report
     for path in written:
         print(path)
     reused = len(result) - result.computed

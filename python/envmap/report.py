@@ -26,14 +26,25 @@ import numpy as np
 if TYPE_CHECKING:
     from envmap.compare import Comparison
 
-__all__ = ["report_html"]
+__all__ = ["CONTENT_POLICY", "data_uri", "report_html"]
 
 _PLACEHOLDER = "/*@REPORT_DATA@*/null"
+
+CONTENT_POLICY = (
+    "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:"
+)
+"""The Content-Security-Policy of envmap's pages: inline script and style, images only from
+data: URIs, nothing else from anywhere (the browser refuses any request)."""
 
 
 def _b64(array: np.ndarray, dtype: str) -> str:
     little = np.ascontiguousarray(array, dtype=np.dtype(dtype).newbyteorder("<"))
     return base64.b64encode(little.tobytes()).decode("ascii")
+
+
+def data_uri(content: bytes, mime: str = "image/png") -> str:
+    """``content`` as a data: URI, for an image embedded in a page."""
+    return f"data:{mime};base64," + base64.b64encode(content).decode("ascii")
 
 
 def _lut(cmap: str) -> list[list[int]]:
@@ -92,5 +103,6 @@ def report_html(
     data = json.dumps(report_data(c, title, exposure, tonemap), separators=(",", ":"))
     # Inside <script>, "</" must not appear: JSON allows "<\/" for it.
     data = data.replace("</", "<\\/")
+    page = page.replace("@CONTENT_POLICY@", CONTENT_POLICY)
     page = page.replace("@REPORT_TITLE@", html.escape(title or "envmap compare"))
     return page.replace(_PLACEHOLDER, data)

@@ -59,6 +59,8 @@ class Sweep:
             :class:`envmap.RenderResult`) in grid order (None for a failed or resumed point);
             otherwise None.
         computed: how many points this call computed (the others came from ``resume``).
+        report_dir: the folder of the points' reports (``report_dir=`` of :func:`sweep`), which
+            :meth:`save_report` links to; None if none were written.
     """
 
     grid: Grid
@@ -67,6 +69,7 @@ class Sweep:
     images: list[Any] | None = None
     computed: int = 0
     scene_name: str = field(default="", repr=False)
+    report_dir: Path | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -157,6 +160,24 @@ class Sweep:
         from envmap.sweep_plot import sweep_figure
 
         return sweep_figure(self, stat, labels, series, title or self.scene_name or None)
+
+    def save_report(
+        self,
+        folder: str | os.PathLike[str],
+        stat: str = "mean_error",
+        labels: Sequence[str] | None = None,
+        series: str | None = None,
+        title: str | None = None,
+    ) -> list[Path]:
+        """Writes ``folder/plot.png`` (:meth:`plot` with these keywords) and
+        ``folder/report.html``: one self-contained page with that plot and the rows as a
+        sortable table, each row linking to its point's report when ``report_dir=`` wrote them
+        (:mod:`envmap.sweep_report`). A grid that cannot be plotted (three axes) gets the page
+        without plot.png. Each file is written whole or not at all. Returns the paths written."""
+        from envmap.sweep_report import write_sweep_report
+
+        plot = {"stat": stat, "labels": labels, "series": series, "title": title}
+        return write_sweep_report(self, folder, plot)[0]
 
 
 def _cell(value: Any) -> str:
@@ -466,4 +487,12 @@ def sweep(
             log.close()
     ordered = [rows[index] for index in range(len(the_grid))]
     kept = [images.get(index) for index in range(len(the_grid))] if keep_images else None
-    return Sweep(the_grid, mode, ordered, kept, computed, name if name != "<dict>" else "")
+    return Sweep(
+        the_grid,
+        mode,
+        ordered,
+        kept,
+        computed,
+        name if name != "<dict>" else "",
+        None if report_dir is None else Path(report_dir),
+    )

@@ -315,11 +315,16 @@ def point_title(task: Task, point: tuple[Any, ...]) -> str:
     return f"{task.title}: {values}" if task.title else values
 
 
+def point_folder(report_dir: str | os.PathLike[str], index: int) -> Path:
+    """The folder of point ``index``'s report under ``report_dir``."""
+    return Path(report_dir, f"{index:05d}")
+
+
 def _save_report(task: Task, index: int, point: tuple[Any, ...], result: Any) -> None:
     from envmap.compare import Comparison
 
     assert task.report_dir is not None
-    folder = Path(task.report_dir, f"{index:05d}")
+    folder = point_folder(task.report_dir, index)
     if isinstance(result, Comparison):
         result.save(folder, title=point_title(task, point))
     else:
