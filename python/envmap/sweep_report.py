@@ -97,15 +97,15 @@ def _stat_cell(value: Any) -> str:
     return f'<td data-v="{float(value)!r}">{float(value):.4g}</td>'
 
 
-def _columns(sweep: Sweep) -> list[tuple[str, str, str, Any]]:
-    """The statistic columns: (key, header HTML, ``label or channel``, how to read a row)."""
+def _columns(sweep: Sweep) -> list[tuple[str, str, Any]]:
+    """The statistic columns: (key, header HTML, how to read a row's stats)."""
     from envmap.compare import Label
     from envmap.plot import LABEL_COLORS
     from envmap.sweep import _labels_with_pixels
 
     if sweep.mode == "render":
         return [
-            (f"mean.{c}", f"mean {c}", c, lambda s, k=k: s["mean"][k])
+            (f"mean.{c}", f"mean {c}", lambda s, k=k: s["mean"][k])
             for k, c in enumerate(_RENDER_CHANNELS)
         ]
     columns = []
@@ -114,7 +114,7 @@ def _columns(sweep: Sweep) -> list[tuple[str, str, str, Any]]:
         swatch = f'<span class="swatch" style="background: rgb({r},{g},{b})"></span> '
         for field in ("mean_error", "mean_flip"):
             header = f"{swatch}{html.escape(name)}<br>{field.replace('_', ' ')}"
-            columns.append((f"{name}.{field}", header, name, lambda s, n=name, f=field: s[n][f]))
+            columns.append((f"{name}.{field}", header, lambda s, n=name, f=field: s[n][f]))
     return columns
 
 
@@ -158,9 +158,7 @@ def sweep_report_html(
         kind = "number" if all(_number(v) for v in values) else "text"
         head.append(f'<th data-key="{html.escape(pointer)}" data-type="{kind}">'
                     f"{html.escape(pointer)}</th>")  # fmt: skip
-    head += [
-        f'<th data-key="{key}" data-type="number">{header}</th>' for key, header, _, _ in columns
-    ]
+    head += [f'<th data-key="{key}" data-type="number">{header}</th>' for key, header, _ in columns]
     if failed:
         head.append('<th data-key="error" data-type="text">error</th>')
     body = []
@@ -173,7 +171,7 @@ def sweep_report_html(
             value = row[pointer]
             cells.append(_value_cell(value, names[p][k] if _number(value) else _cell(value)))
         stats = row.get("stats")
-        cells += [_stat_cell(read(stats) if stats else None) for _, _, _, read in columns]
+        cells += [_stat_cell(read(stats) if stats else None) for _, _, read in columns]
         if failed:
             error = row.get("error", "")
             cells.append(

@@ -171,3 +171,22 @@ def test_the_api_writes_the_same_page_and_links_only_reports_it_wrote(
     result.save_report(tmp_path / "api2")
     text = (tmp_path / "api2" / "report.html").read_text()
     assert text.count("<a href") == 2 and 'href="../elsewhere/points/00000/report.html"' in text
+
+
+def test_a_render_sweep_links_its_pngs_and_lists_a_failed_point(tmp_path: Path) -> None:
+    import html
+    import re
+
+    scene = _scene(tmp_path)
+    points = tmp_path / "out" / "points"
+    result = envmap.sweep(scene, {IOR: [1.5, 0.0]}, mode="render", executor="serial",
+                          width=32, height=32, report_dir=points)  # fmt: skip
+    assert "error" in result.rows[1]
+    result.save_report(tmp_path / "out")
+    text = (tmp_path / "out" / "report.html").read_text()
+    keys = re.findall(r'<th data-key="([^"]+)"', text)
+    assert keys == ["index", IOR, "mean.R", "mean.G", "mean.B", "error"]
+    assert re.findall(r'<a href="([^"]+)"', text) == ["points/00000/render.png"]
+    mean = result.rows[0]["stats"]["mean"]
+    assert all(f'data-v="{v!r}"' in text for v in mean)
+    assert f'class="failed" data-v="{html.escape(result.rows[1]["error"])}"' in text
