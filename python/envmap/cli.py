@@ -591,7 +591,7 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
         help="compare envmap mode with raytrace mode pixel by pixel, with labels and stats",
         description="Render a scene file in envmap and raytrace mode with the same samples and "
         "filter and write DIR/envmap.exr, raytrace.exr, envmap.png, raytrace.png, error.png "
-        "(log heat map, 1e-4 to 1), flip.png (HDR-FLIP), labels.png, stats.json, report.png and "
+        "(log heat map, 1e-4 to 1), flip.png (HDR-FLIP; not with --no-flip), labels.png, stats.json, report.png and "
         "report.html (interactive, self-contained); print the per-label stats. With --figure, "
         "also write a figure of the chosen --panels (PDF, SVG or PNG). With --probe-at, the "
         "envmap mode reads a probe captured there (optionally parallax-corrected) instead of "
@@ -611,12 +611,18 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
     _add_tone_options(
         p, "envmap.png, raytrace.png and the report (auto: from the raytrace render, used for both)"
     )
+    p.add_argument(
+        "--no-flip",
+        dest="flip",
+        action="store_false",
+        help="skip HDR-FLIP (most of a small comparison's time): no flip.png, no mean FLIP",
+    )
     p.add_argument("--figure", metavar="FILE", help="also write a figure: .pdf, .svg or .png")
     p.add_argument(
         "--panels",
-        default=",".join(PANELS),
         metavar="LIST",
-        help=f"the figure's panels, comma-separated, of {','.join(PANELS)} (default: all)",
+        help=f"the figure's panels, comma-separated, of {','.join(PANELS)} (default: all; "
+        "flip not with --no-flip)",
     )
     p.add_argument("--layout", choices=LAYOUTS, default="row", help="the figure's layout")
     p.add_argument("--crop", metavar="X0,Y0,X1,Y1", help="the figure shows these pixels only")
@@ -660,7 +666,9 @@ def _run_compare(args: argparse.Namespace) -> int:
 
         if os.path.splitext(args.figure)[1].lower() not in (".pdf", ".svg", ".png"):
             raise InvalidInputError(f"--figure {args.figure}: expected a .pdf, .svg or .png file")
-        parse_panels(args.panels, "--panels: ")
+        if args.panels is not None and "flip" in parse_panels(args.panels, "--panels: "):
+            if not args.flip:
+                raise InvalidInputError("--panels flip needs FLIP: leave out --no-flip")
         if args.crop is not None:
             crop = [int(v) for v in _numbers(args.crop, 4, "--crop")]
     loaded = load_scene(args.scene)
@@ -689,7 +697,7 @@ def _run_compare(args: argparse.Namespace) -> int:
             )
         probe = Probe(cube, at, args.parallax, proxy)
     with _progress_bar(f"compare {args.scene}") as progress:
-        result = compare(scene, camera, probe=probe, progress=progress, **options)
+        result = compare(scene, camera, probe=probe, progress=progress, flip=args.flip, **options)
     title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {probe.parallax})")
     if args.figure is not None:
         tone = _tone(args)

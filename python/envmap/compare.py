@@ -7,7 +7,8 @@ aliasing. Per pixel it reports:
 
 - ``error``: the mean over R, G, B of ``|envmap - raytrace|`` (linear radiance);
 - ``flip``: NVIDIA's HDR-FLIP perceptual error in [0, 1] of the envmap render against the
-  raytrace render (:mod:`envmap.flip`): whether a viewer would see the difference;
+  raytrace render (:mod:`envmap.flip`): whether a viewer would see the difference (None with
+  ``flip=False``: FLIP costs more than both renders of a small image, see docs/compare.md);
 - ``label``: the first assumption of environment mapping the true path breaks (:class:`Label`;
   ``PROXY`` where a parallax-corrected probe's proxy disagrees with the scene);
 - ``flags``: a bit mask, bit ``1 << label``, of every assumption broken anywhere along the true
@@ -15,7 +16,7 @@ aliasing. Per pixel it reports:
 
 and, per label, the pixel count, the fraction of object pixels (labels other than
 ``BACKGROUND``; 0 for ``BACKGROUND`` itself), the mean and max error and the mean FLIP (0 for
-no pixels).
+no pixels; the ``mean_flip`` key is absent when FLIP was not computed).
 
 Labels and flags are of the pixel-centre path (whatever ``spp``): with ``spp`` > 1 a silhouette
 pixel averages samples of both sides and may show error while labelled ``BACKGROUND``.
@@ -100,20 +101,37 @@ class Comparison:
         envmap: H x W x 3 float32, the ``envmap``-mode render (linear RGB).
         raytrace: H x W x 3 float32, the ``raytrace``-mode render.
         error: H x W float32, mean absolute RGB difference.
-        flip: H x W float32, HDR-FLIP of ``envmap`` against ``raytrace`` (:mod:`envmap.flip`).
+        flip: H x W float32, HDR-FLIP of ``envmap`` against ``raytrace`` (:mod:`envmap.flip`);
+            None when compared with ``flip=False``.
         labels: H x W uint8, :class:`Label` codes.
         flags: H x W uint32, bit masks ``sum(1 << label)`` of every broken assumption.
         stats: label name -> {"pixels": int, "fraction": float, "mean_error": float,
-            "max_error": float, "mean_flip": float}, for every label in code order.
+            "max_error": float, "mean_flip": float}, for every label in code order;
+            without FLIP there is no ``"mean_flip"`` key (:attr:`stat_fields` lists the keys).
     """
 
     envmap: np.ndarray
     raytrace: np.ndarray
     error: np.ndarray
-    flip: np.ndarray
+    flip: np.ndarray | None
     labels: np.ndarray
     flags: np.ndarray
     stats: dict[str, dict[str, Any]]
+
+    @property
+    def stat_fields(self) -> tuple[str, ...]:
+        """The keys of each label's stats: :data:`STAT_FIELDS`, without ``mean_flip`` when
+        FLIP was not computed."""
+        return STAT_FIELDS if self.flip is not None else STAT_FIELDS[:-1]
+
+    def require_flip(self, what: str) -> np.ndarray:
+        """The FLIP map, or InvalidInputError naming ``what`` asked for it."""
+        if self.flip is None:
+            raise InvalidInputError(
+                f"{what}: this comparison has no FLIP (compared with flip=False / --no-flip); "
+                "compare with flip=True to get it"
+            )
+        return self.flip
 
     @property
     def object_pixels(self) -> int:
@@ -122,15 +140,17 @@ class Comparison:
 
     def table(self) -> str:
         """The stats as a text table (labels with no pixels left out)."""
+        with_flip = self.flip is not None
         lines = [
             f"{'label':<12}{'pixels':>10}{'of object':>11}{'mean error':>13}{'max error':>12}"
-            f"{'mean FLIP':>11}"
+            + (f"{'mean FLIP':>11}" if with_flip else "")
         ]
         for name, s in self.stats.items():
             if s["pixels"]:
                 lines.append(
                     f"{name:<12}{s['pixels']:>10d}{100 * s['fraction']:>10.2f}%"
-                    f"{s['mean_error']:>13.4g}{s['max_error']:>12.4g}{s['mean_flip']:>11.4f}"
+                    f"{s['mean_error']:>13.4g}{s['max_error']:>12.4g}"
+                    + (f"{s['mean_flip']:>11.4f}" if with_flip else "")
                 )
         return "\n".join(lines)
 
@@ -140,14 +160,15 @@ class Comparison:
         exposure: float | str = 0.0,
         tonemap: str = "clip",
         *,
-        panels: Sequence[str] | str = PANELS,
+        panels: Sequence[str] | str | None = None,
         crop: Sequence[int] | None = None,
         insets: Sequence[Sequence[int]] = (),
         layout: str = "row",
         dpi: float = 100.0,
     ) -> Figure:
         """A matplotlib figure (Agg, no display) of the chosen ``panels`` (names of
-        :data:`envmap.figure.PANELS`, or one comma-separated string), edge to edge in one
+        :data:`envmap.figure.PANELS`, or one comma-separated string; None: all of them, but
+        ``flip`` only if FLIP was computed, and asking for it without raises), edge to edge in one
         ``"row"`` or a ``"grid"``, each picture at an integer magnification of its pixels
         (PDF/SVG embed them at native resolution), colour bars labelled; see
         :mod:`envmap.figure` for ``crop`` and ``insets`` (``(x0, y0, x1, y1)`` pixel
@@ -160,7 +181,7 @@ class Comparison:
 
         return comparison_figure(
             self,
-            panels,
+            self.panels() if panels is None else panels,
             crop=crop,
             insets=insets,
             exposure=self._exposure(exposure),
@@ -169,6 +190,11 @@ class Comparison:
             title=title,
             dpi=dpi,
         )
+
+    def panels(self) -> list[str]:
+        """Every panel of :data:`envmap.figure.PANELS` this comparison can show (``flip`` only
+        if FLIP was computed)."""
+        return [p for p in PANELS if p != "flip" or self.flip is not None]
 
     def ldr_flip(self, exposure: float | str = 0.0, tonemap: str = "clip") -> np.ndarray:
         """LDR-FLIP (H x W float32) of the two renders as shown, tone-mapped by ``exposure`` and
@@ -185,14 +211,16 @@ class Comparison:
     def __repr__(self) -> str:
         height, width = self.labels.shape
         present = [label.name for label in Label if self.stats[label.name]["pixels"]]
+        flip = "None" if self.flip is None else f"{float(self.flip.mean()):.3g}"
         return (
             f"Comparison({width}x{height}, object_pixels={self.object_pixels}, "
             f"error=[{float(self.error.min()):.3g}, {float(self.error.max()):.3g}], "
-            f"mean_flip={float(self.flip.mean()):.3g}, labels={present})"
+            f"mean_flip={flip}, labels={present})"
         )
 
     def _repr_html_(self) -> str:
-        """Jupyter: thumbnails of both renders, error, FLIP and labels, legend, stats table."""
+        """Jupyter: thumbnails of both renders, error, FLIP (if computed) and labels, legend,
+        stats table."""
         from envmap.display import comparison_html
 
         return comparison_html(self)
@@ -215,7 +243,8 @@ class Comparison:
         as rendered), ``envmap.png``, ``raytrace.png`` (sRGB, with ``exposure`` and
         ``tonemap``: :func:`envmap.imwrite`; ``"auto"`` is resolved once from the raytrace
         render and used for both PNGs and the reports), ``error.png`` (the heat map of
-        :mod:`envmap.plot`), ``flip.png`` (:func:`envmap.plot.flip_colors`), ``labels.png``
+        :mod:`envmap.plot`), ``flip.png`` (:func:`envmap.plot.flip_colors`; not written without
+        FLIP), ``labels.png``
         (:data:`envmap.plot.LABEL_COLORS`), ``stats.json``, ``report.png`` (:meth:`figure`,
         every panel in a grid, with the same exposure and curve) and ``report.html`` (the
         interactive, self-contained report of :mod:`envmap.report`, starting at that exposure
@@ -239,18 +268,23 @@ class Comparison:
             imwrite(path, image, exposure=stops, tonemap=tonemap)
         # The PNG writer sRGB-encodes linear values: hand it the decoded display colours, so
         # the file holds exactly the documented 8-bit colours.
-        for name, colors in (("error.png", error_colors(self.error)),
-                             ("flip.png", flip_colors(self.flip)),
-                             ("labels.png", label_colors(self.labels))):  # fmt: skip
-            imwrite(out / name, srgb_decode(colors).astype(np.float32))
-            paths.append(out / name)
-        stats = {
+        heat_maps = {"error.png": lambda: error_colors(self.error),
+                     "labels.png": lambda: label_colors(self.labels)}  # fmt: skip
+        if self.flip is not None:
+            flip = self.flip
+            heat_maps["flip.png"] = lambda: flip_colors(flip)
+        for name in ("error.png", "flip.png", "labels.png"):
+            if name in heat_maps:
+                imwrite(out / name, srgb_decode(heat_maps[name]()).astype(np.float32))
+                paths.append(out / name)
+        stats: dict[str, Any] = {
             "labels": {label.name: int(label) for label in Label},
             "object_pixels": self.object_pixels,
             "stats": self.stats,
             "error_png": ERROR_PNG_NOTE,
-            "flip_png": FLIP_PNG_NOTE,
         }
+        if self.flip is not None:
+            stats["flip_png"] = FLIP_PNG_NOTE
         paths.append(_write_atomic(out / "stats.json", json.dumps(stats, indent=2) + "\n"))
         figure = self.figure(title=title, exposure=stops, tonemap=tonemap, layout="grid")
         paths.append(_write_atomic(out / "report.png", figure, dpi=100))
@@ -288,6 +322,7 @@ def compare(
     aovs: Iterable[str] = (),
     fresnel: str = "split",
     seed: int = 0,
+    flip: bool = True,
 ) -> Comparison:
     """Renders ``scene`` in ``envmap`` and ``raytrace`` mode with the same ``filter`` and ``spp``
     and compares them pixel by pixel (see the module docstring).
@@ -303,6 +338,10 @@ def compare(
         progress: called with the fraction done of both renders together.
         fresnel, seed: the ray tracer's handling of glass, as :func:`envmap.render`
             (``"split"``: both lobes, deterministic; ``"sample"``: one, with probability F).
+        flip: compute HDR-FLIP (:attr:`Comparison.flip` and each label's ``mean_flip``);
+            False leaves them out (``flip`` None, no ``mean_flip`` key, no ``flip.png``) and
+            saves its cost, most of a small comparison's time (docs/compare.md). Nothing else
+            changes.
         mode, aovs: accepted so that a scene file's options pass through, and not used: a
             comparison renders both modes, and its per-pixel arrays are its AOVs. ``mode``
             must still be a render mode's name.
@@ -319,6 +358,8 @@ def compare(
         raise InvalidInputError(f"progress: expected a callable or None, got {progress!r}")
     if mode is not None:
         check("mode", mode, "mode: ")
+    if not isinstance(flip, bool):
+        raise InvalidInputError(f"flip: expected True or False, got {flip!r}")
     if probe is not None and not isinstance(probe, Probe):
         raise InvalidInputError(
             f"probe: expected an envmap.Probe or None, got {type(probe).__name__}"
@@ -335,6 +376,8 @@ def compare(
         fresnel=fresnel,
         seed=seed,
     )
+    if not flip:
+        return Comparison(**{**result, "flip": None})
     return _with_flip(result)
 
 

@@ -121,10 +121,12 @@ def comparison_html(c: Comparison) -> str:
         _img(tonemap(c.envmap), "envmap"),
         _img(tonemap(c.raytrace), "raytrace"),
         _img(error_colors(c.error), "error (log, 1e-4 to 1)"),
-        _img(flip_colors(c.flip), "HDR-FLIP (0 to 1)"),
+        *([] if c.flip is None else [_img(flip_colors(c.flip), "HDR-FLIP (0 to 1)")]),
         _img(label_colors(c.labels), "labels"),
         '<table style="font-size:12px"><tr><th></th><th>label</th><th>pixels</th>'
-        "<th>of object</th><th>mean error</th><th>max error</th><th>mean FLIP</th></tr>",
+        "<th>of object</th><th>mean error</th><th>max error</th>"
+        + ("" if c.flip is None else "<th>mean FLIP</th>")
+        + "</tr>",
     ]
     for label in Label:
         s = c.stats[label.name]
@@ -136,7 +138,8 @@ def comparison_html(c: Comparison) -> str:
             f'<td style="background:rgb({color});width:12px"></td><td>{label.name}</td>'
             f"<td>{s['pixels']}</td><td>{100 * s['fraction']:.2f}%</td>"
             f"<td>{s['mean_error']:.4g}</td><td>{s['max_error']:.4g}</td>"
-            f"<td>{s['mean_flip']:.4f}</td></tr>"
+            + ("" if c.flip is None else f"<td>{s['mean_flip']:.4f}</td>")
+            + "</tr>"
         )
     parts.append("</table></div>")
     return "".join(parts)

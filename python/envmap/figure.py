@@ -103,7 +103,7 @@ def _pictures(
         "envmap": lambda: tonemap(c.envmap, stops, curve),
         "raytrace": lambda: tonemap(c.raytrace, stops, curve),
         "error": lambda: error_colors(c.error),
-        "flip": lambda: flip_colors(c.flip),
+        "flip": lambda: flip_colors(c.require_flip("panels: flip")),
         "labels": lambda: label_colors(c.labels),
     }
 
@@ -132,6 +132,8 @@ def comparison_figure(
     from envmap.plot import ERROR_CMAP, ERROR_RANGE, FLIP_CMAP, LABEL_COLORS
 
     panels = parse_panels(panels)
+    if "flip" in panels:
+        c.require_flip('panels: "flip"')
     if layout not in LAYOUTS:
         raise InvalidInputError(f'layout: expected "row" or "grid", got {layout!r}')
     check("tone_curve", tonemap, "tonemap: ")
@@ -250,6 +252,7 @@ def comparison_figure(
 
 def _stats_table(ax: Any, stats: dict[str, dict[str, float]]) -> None:
     ax.set_axis_off()
+    with_flip = all("mean_flip" in s for s in stats.values())  # absent: compared without FLIP
     rows = [
         [
             name,
@@ -257,15 +260,20 @@ def _stats_table(ax: Any, stats: dict[str, dict[str, float]]) -> None:
             f"{100 * s['fraction']:.2f}%",
             f"{s['mean_error']:.3g}",
             f"{s['max_error']:.3g}",
-            f"{s['mean_flip']:.3f}",
+            *([f"{s['mean_flip']:.3f}"] if with_flip else []),
         ]
         for name, s in stats.items()
         if s["pixels"] > 0
     ]
+    columns = ["label", "pixels", "of object", "mean error", "max error"]
+    widths = [0.24, 0.14, 0.15, 0.16, 0.15]
+    if with_flip:
+        columns.append("mean FLIP")
+        widths.append(0.16)
     table = ax.table(
-        cellText=rows or [["(no pixels)", "", "", "", "", ""]],
-        colLabels=["label", "pixels", "of object", "mean error", "max error", "mean FLIP"],
-        colWidths=[0.24, 0.14, 0.15, 0.16, 0.15, 0.16],
+        cellText=rows or [["(no pixels)"] + [""] * (len(columns) - 1)],
+        colLabels=columns,
+        colWidths=widths,
         loc="upper center",
         cellLoc="right",
     )

@@ -2,7 +2,7 @@
 
 :func:`report_html` writes the page of ``report_page.html`` (beside this module) with the
 comparison's arrays embedded as base64 little-endian raw arrays (float32 renders, error and
-FLIP; uint8 labels; uint32 flags), so the page computes every colour itself and its hover
+FLIP, if computed; uint8 labels; uint32 flags), so the page computes every colour itself and its hover
 read-out shows the exact stored values. The page loads nothing: no script, style, font or image
 from anywhere else (a ``Content-Security-Policy`` of ``default-src 'none'`` makes the browser
 refuse any request). What it offers is described in docs/report.md.
@@ -47,7 +47,7 @@ def _lut(cmap: str) -> list[list[int]]:
 
 def report_data(c: Comparison, title: str | None, exposure: float, tonemap: str) -> dict[str, Any]:
     """What the page's script reads: sizes, names, colours, stats and the base64 arrays."""
-    from envmap.compare import LABEL_MEANINGS, STAT_FIELDS, Label
+    from envmap.compare import LABEL_MEANINGS, Label
     from envmap.names import names
     from envmap.plot import ERROR_CMAP, ERROR_RANGE, FLIP_CMAP, LABEL_COLORS
 
@@ -68,7 +68,8 @@ def report_data(c: Comparison, title: str | None, exposure: float, tonemap: str)
             }
             for label in Label
         ],
-        "statFields": list(STAT_FIELDS),
+        "statFields": list(c.stat_fields),
+        "hasFlip": c.flip is not None,
         "stats": c.stats,
         "errorRange": list(ERROR_RANGE),
         "errorLut": _lut(ERROR_CMAP),
@@ -77,7 +78,7 @@ def report_data(c: Comparison, title: str | None, exposure: float, tonemap: str)
             "envmap": _b64(c.envmap[..., :3], "float32"),
             "raytrace": _b64(c.raytrace[..., :3], "float32"),
             "error": _b64(c.error, "float32"),
-            "flip": _b64(c.flip, "float32"),
+            **({} if c.flip is None else {"flip": _b64(c.flip, "float32")}),
             "labels": _b64(c.labels, "uint8"),
             "flags": _b64(c.flags, "uint32"),
         },

@@ -237,11 +237,11 @@ def _with_render_options(
         if key not in RENDER_OPTIONS:
             import difflib
 
-            near = difflib.get_close_matches(key, [*RENDER_OPTIONS, "threads"], n=1)
+            near = difflib.get_close_matches(key, [*RENDER_OPTIONS, "threads", "flip"], n=1)
             hint = f' (did you mean "{near[0]}"?)' if near else ""
             raise InvalidInputError(
                 f'sweep: unknown render option "{key}"{hint}; expected one of '
-                + ", ".join(f'"{k}"' for k in [*RENDER_OPTIONS, "threads"])
+                + ", ".join(f'"{k}"' for k in [*RENDER_OPTIONS, "threads", "flip"])
             )
         pointer = RENDER_OPTIONS[key]
         if pointer in grid.pointers:
@@ -381,7 +381,8 @@ def sweep(
         render_options: ``width``, ``height``, ``filter``, ``spp``, ``max_depth``,
             ``fresnel``, ``seed``, ``aovs`` over the file's (as the command line's flags), and
             ``threads`` (each point's render threads; default all for ``"serial"``, the cores
-            per worker on a LocalCluster).
+            per worker on a LocalCluster), and ``flip`` (compare: False skips HDR-FLIP, most
+            of a small point's time: its rows have no ``mean_flip``; docs/sweep.md).
 
     Raises:
         InvalidInputError: before any point is computed: an empty grid or axis, a pointer that
@@ -400,6 +401,9 @@ def sweep(
     document, folder, name = _read_document(scene, base_dir)
     the_grid = Grid.make(grid, zip=zip)
     threads = render_options.pop("threads", None)
+    flip = render_options.pop("flip", True)
+    if not isinstance(flip, bool):
+        raise InvalidInputError(f"flip: expected True or False, got {flip!r}")
     if threads is not None and (
         isinstance(threads, bool) or not isinstance(threads, int) or threads < 0
     ):
@@ -421,6 +425,7 @@ def sweep(
         base_dir=folder,
         grid=the_grid,
         mode=mode,
+        flip=flip,
         keep_images=keep_images,
         report_dir=None if report_dir is None else os.fspath(report_dir),
         title=name,

@@ -1,8 +1,8 @@
 """Sweep files (``envmap sweep SWEEP.json``): a scene, a grid and the sweep's options as JSON.
 
 The fields are those of :func:`envmap.sweep` (docs/sweep.md): ``scene`` (a path relative to the
-sweep file), ``grid``, ``zip``, ``mode``, ``keep_images``, the render options, and ``plot`` (the
-keywords of :meth:`envmap.sweep.Sweep.plot`).
+sweep file), ``grid``, ``zip``, ``mode``, ``keep_images``, the render options, ``flip``, and
+``plot`` (the keywords of :meth:`envmap.sweep.Sweep.plot`).
 """
 
 from __future__ import annotations
@@ -27,6 +27,7 @@ SWEEP_FILE_KEYS = (
     "plot",
     *RENDER_OPTIONS,
     "threads",
+    "flip",
 )
 """The fields of a sweep file (docs/sweep.md); ``$schema`` and ``description`` are ignored."""
 
@@ -61,7 +62,7 @@ def read_sweep_file(path: str | os.PathLike[str]) -> dict[str, Any]:
             raise InvalidInputError(f'{where}: missing required field "{key}"')
     if not isinstance(spec["scene"], str):
         raise InvalidInputError(f"{where}: /scene: expected a scene file's path (a string)")
-    for key in ("zip", "keep_images"):
+    for key in ("zip", "keep_images", "flip"):
         if not isinstance(spec.get(key, False), bool):
             raise InvalidInputError(f"{where}: /{key}: expected true or false")
     plot = spec.get("plot", {})

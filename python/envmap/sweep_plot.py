@@ -87,6 +87,8 @@ def _quantities(sweep: Sweep, stat: str, labels: Sequence[str] | None) -> dict[s
         }
     if stat not in STAT_FIELDS:
         raise InvalidInputError(f'plot: stat "{stat}": expected one of {", ".join(STAT_FIELDS)}')
+    if any("stats" in r and stat not in r["stats"]["AGREE"] for r in rows):
+        raise InvalidInputError(f'plot: stat "{stat}": this sweep ran with flip=False')
     every = [label.name for label in Label]
     if labels is None:
         labels = [

@@ -57,6 +57,7 @@ class Task:
         base_dir: the folder the document's relative paths resolve against.
         grid: the grid; a point is named by its index in grid order.
         mode: ``"compare"`` or ``"render"``.
+        flip: compare mode: compute HDR-FLIP (each row's ``mean_flip``).
         threads: render threads per point (0: all; the output is the same for any value).
         keep_images: return each point's Comparison or RenderResult.
         report_dir: if set, each point's report is written to ``report_dir/<index>/``.
@@ -68,6 +69,7 @@ class Task:
     base_dir: str
     grid: Grid
     mode: str = "compare"
+    flip: bool = True
     threads: int = 0
     keep_images: bool = False
     report_dir: str | None = None
@@ -277,7 +279,7 @@ def _compute(
     if task.mode == "compare":
         # As `envmap compare`: the file's declared probe whatever its /render/mode.
         probe = None if loaded.probe is None else loaded.probe.probe
-        result = compare(scene, camera, probe=probe, **options)
+        result = compare(scene, camera, probe=probe, flip=task.flip, **options)
         stats = copy.deepcopy(result.stats)
     else:
         if options["mode"] == "compare":
