@@ -9,8 +9,9 @@ interpolation="none")``). Colour bars carry their quantity and scale.
 
 Panels (:data:`PANELS`): ``envmap``, ``raytrace`` (tone-mapped alike by the exposure and curve of
 :func:`envmap.plot.tonemap`), ``error`` (log heat map, :func:`envmap.plot.error_colors`),
-``flip`` (HDR-FLIP, :func:`envmap.plot.flip_colors`), ``labels`` (with a legend of the labels
-present) and ``stats`` (the per-label table). ``crop=(x0, y0, x1, y1)`` (pixels, x1 and y1
+``flip`` (HDR-FLIP, :func:`envmap.plot.flip_colors`; an InvalidInputError for a comparison made
+with ``flip=False``), ``labels`` (with a legend of the labels present) and ``stats`` (the
+per-label table, without its mean FLIP column when there is no FLIP). ``crop=(x0, y0, x1, y1)`` (pixels, x1 and y1
 exclusive) shows part of every picture; each of ``insets`` (rectangles of the same form, inside
 the crop) is outlined on every picture and shown magnified beneath it.
 """
