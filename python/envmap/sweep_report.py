@@ -108,11 +108,18 @@ def _columns(sweep: Sweep) -> list[tuple[str, str, Any]]:
             (f"mean.{c}", f"mean {c}", lambda s, k=k: s["mean"][k])
             for k, c in enumerate(_RENDER_CHANNELS)
         ]
+    # mean_flip only where the sweep computed FLIP (flip=False leaves the key out).
+    has_flip = any(
+        "mean_flip" in stats
+        for row in sweep.rows
+        for stats in (row.get("stats") or {}).values()
+    )
+    fields = ("mean_error", "mean_flip") if has_flip else ("mean_error",)
     columns = []
     for name in _labels_with_pixels(sweep.rows):
         r, g, b = LABEL_COLORS[int(Label[name])]
         swatch = f'<span class="swatch" style="background: rgb({r},{g},{b})"></span> '
-        for field in ("mean_error", "mean_flip"):
+        for field in fields:
             header = f"{swatch}{html.escape(name)}<br>{field.replace('_', ' ')}"
             columns.append((f"{name}.{field}", header, lambda s, n=name, f=field: s[n][f]))
     return columns
