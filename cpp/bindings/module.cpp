@@ -9,6 +9,7 @@ PYBIND11_MODULE(_core, m) {
   envmap::bindings::bind_names(m);
   envmap::bindings::bind_image(m);
   envmap::bindings::bind_material(m);
+  envmap::bindings::bind_dfg(m);
   envmap::bindings::bind_environment(m);
   envmap::bindings::bind_geometry(m);
   // Types before the functions that name them, so docstrings show Python types: Probe (an

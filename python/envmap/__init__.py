@@ -61,6 +61,7 @@ from envmap.scene import (
     Scene,
 )
 from envmap.scene_io import load_scene, save_scene
+from envmap.split_sum import dfg, dfg_table, dfg_table_axes, save_dfg
 from envmap.sweep import Sweep, sweep
 
 maps = environment_maps
@@ -104,6 +105,9 @@ __all__ = [
     "compare",
     "cube_dir",
     "cube_face_uv",
+    "dfg",
+    "dfg_table",
+    "dfg_table_axes",
     "environment_maps",
     "environments",
     "export_mitsuba",
@@ -124,6 +128,7 @@ __all__ = [
     "reflect",
     "refract",
     "render",
+    "save_dfg",
     "save_scene",
     "schlick",
     "sh_eval_irradiance",
