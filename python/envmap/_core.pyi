@@ -12,6 +12,7 @@ import numpy
 import numpy.typing
 
 __all__: list[str] = [
+    "DFG_TABLE_SIZE",
     "NAMES",
     "AngularMap",
     "Camera",
@@ -47,6 +48,9 @@ __all__: list[str] = [
     "cubic_uv",
     "cylindrical_uv",
     "detect_layout",
+    "dfg_integral",
+    "dfg_lookup",
+    "dfg_table",
     "fit_box_proxy",
     "fresnel",
     "hardware_threads",
@@ -812,6 +816,30 @@ def detect_layout(
     The layout an image of this size holds: latlong, cross, vcross or strip.
     """
 
+def dfg_integral(
+    n_dot_v: typing.SupportsFloat | typing.SupportsIndex,
+    alpha: typing.SupportsFloat | typing.SupportsIndex,
+) -> tuple:
+    """
+    (scale, bias) by the table's quadrature at one point.
+    """
+
+def dfg_lookup(
+    n_dot_v: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    alpha: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (N, 2) bilinear lookups in the cached DFG table.
+    """
+
+def dfg_table(
+    size: typing.SupportsInt | typing.SupportsIndex,
+    threads: typing.SupportsInt | typing.SupportsIndex = 0,
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    (size, size, 2) float64 DFG table: [i, j] = (scale, bias) at n.v_i, alpha_j (dfg_table.h).
+    """
+
 def fit_box_proxy(
     scene: Scene,
     at: typing.Any,
@@ -1124,6 +1152,7 @@ def write_render(
     Writes a render as envmap-render does: the image (tone-mapped if 8-bit), and its AOVs in '<stem>.aovs.exr' in the dict's order (label, flags, object_id as int32 channels); returns the paths.
     """
 
+DFG_TABLE_SIZE: int = 64
 NAMES: dict = {
     "aov": ("depth", "normal", "position", "object_id", "direction", "uv", "label", "flags"),
     "builtin_environment": ("sky", "axes"),

@@ -17,7 +17,7 @@
 ///
 /// TABLE: size x size nodes, node (i, j) at n.v = max(x_i^3, kDfgMinNdotV) and alpha = x_j^3,
 /// x_k = k / (size - 1): cubic spacing crowds the nodes where the table bends, at grazing view
-/// and small alpha (uniform spacing needs ~10x the nodes for the same error). alpha = 0 is the
+/// and small alpha (a uniform 64 x 64 grid interpolates 50x worse there). alpha = 0 is the
 /// mirror (scale = 1 - Fc(n.v), bias = Fc(n.v)), which the VNDF rule gives exactly.
 /// dfg_lookup() clamps n.v and alpha to [0, 1] and interpolates bilinearly in (cbrt(n.v),
 /// cbrt(alpha)), the table's own coordinates.
