@@ -19,7 +19,9 @@ worker's first read of the environment and probe).
 
 Goals (issue 14): >= 1.8x from 1 to 2 workers on an idle 2-core machine; per-point overhead of
 a 1-worker sweep against the bare compare loop <= 5%. The rows of every sweep are checked equal
-to the serial sweep's. Run: python bench/sweep.py [--points 40] [--size 192]
+to the serial sweep's. FLIP is off everywhere (``flip=False``): it is ~85% of a compare's time
+and runs its own threads, so with it the ratios would measure FLIP's scheduling, not the sweep's.
+Run: python bench/sweep.py [--points 40] [--size 192]
 """
 
 from __future__ import annotations
@@ -54,7 +56,8 @@ def edited(center: list[float], size: int) -> dict:
 def compare_loaded(loaded: envmap.scene_io.SceneFile) -> dict:
     scene, camera, options = loaded
     options = {k: v for k, v in options.items() if k not in ("probe", "threads")}
-    return envmap.compare(scene, camera, probe=loaded.probe.probe, threads=1, **options).stats
+    return envmap.compare(scene, camera, probe=loaded.probe.probe, threads=1, flip=False,
+                          **options).stats  # fmt: skip
 
 
 def main() -> None:
@@ -94,7 +97,7 @@ def main() -> None:
     loaded = [envmap.load_scene(d, base_dir=ROOM.parent) for d in documents]
     bare = timed("bare compare", bare_loop)
     timed("load + compare", load_loop)
-    options = {"width": args.size, "height": args.size, "threads": 1}
+    options = {"width": args.size, "height": args.size, "threads": 1, "flip": False}
     serial = timed("sweep, serial", lambda g: envmap.sweep(ROOM, g, executor="serial", **options))
     assert [row["stats"] for row in serial.rows] == bare
     for workers in (1, 2):
