@@ -68,8 +68,10 @@ def fit_box_proxy(
     """
     if not isinstance(scene, Scene):
         raise InvalidInputError(f"scene: expected an envmap.Scene, got {type(scene).__name__}")
-    if isinstance(max_open, bool) or not isinstance(max_open, (int, float)) or not (
-        0.0 <= max_open <= 1.0
+    if (
+        isinstance(max_open, bool)
+        or not isinstance(max_open, (int, float))
+        or not (0.0 <= max_open <= 1.0)
     ):
         raise InvalidInputError(f"max_open: expected a number in [0, 1], got {max_open!r}")
     lo, hi, open_fraction = _core.fit_box_proxy(

@@ -110,9 +110,7 @@ def _columns(sweep: Sweep) -> list[tuple[str, str, Any]]:
         ]
     # mean_flip only where the sweep computed FLIP (flip=False leaves the key out).
     has_flip = any(
-        "mean_flip" in stats
-        for row in sweep.rows
-        for stats in (row.get("stats") or {}).values()
+        "mean_flip" in stats for row in sweep.rows for stats in (row.get("stats") or {}).values()
     )
     fields = ("mean_error", "mean_flip") if has_flip else ("mean_error",)
     columns = []

@@ -45,4 +45,3 @@ def test_v_error_is_far_below_a_texel_of_a_16k_map() -> None:
     inside = (exact > 0.0) & (exact < TALL - 1.0)  # not the clamped half texel at each pole
     error = np.abs(read[inside] - exact[inside])
     assert error.max() < 5e-3, f"max v error {error.max():.2e} texels of a {TALL}-tall map"
-

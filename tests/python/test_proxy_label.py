@@ -257,7 +257,9 @@ def test_fit_of_the_open_room_bounds_it_and_measures_its_openings(size: int) -> 
     short = np.concatenate([np.array(fit.min) - ROOM_MIN, ROOM_MAX - np.array(fit.max)])
     assert np.all(short >= -1e-5) and np.all(short <= reach), short
     # The closed walls are met head-on: exact there.
-    assert np.allclose(fit.min, ROOM_MIN, atol=1e-5) and np.isclose(fit.max[0], ROOM_MAX[0], atol=1e-5)
+    assert np.allclose(fit.min, ROOM_MIN, atol=1e-5) and np.isclose(
+        fit.max[0], ROOM_MAX[0], atol=1e-5
+    )
 
 
 def test_fit_converges_to_the_closed_form() -> None:
