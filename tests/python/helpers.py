@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
+from typing import Any
 
 import envmap
 import numpy as np
@@ -57,3 +59,14 @@ def wheel_read(path: Path, fmt: str = "float") -> np.ndarray:
     pixels = np.asarray(inp.read_image(fmt)).reshape(spec.height, spec.width, spec.nchannels)
     inp.close()
     return pixels
+
+
+CHROMIUM = "/usr/bin/chromium"
+
+
+def launch_chromium(playwright: Any) -> Any:
+    """Debian's Chromium through Playwright, headless. As root (this sandbox, CI containers) it
+    needs --no-sandbox; it runs without LD_PRELOAD, which `make sanitize` sets to the ASan
+    runtime for Python (an uninstrumented Chromium under it hangs at start)."""
+    env = {k: v for k, v in os.environ.items() if k != "LD_PRELOAD"}
+    return playwright.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"], env=env)

@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 from envmap.cli import main
 from envmap.compare import STAT_FIELDS
-from helpers import wheel_read
+from helpers import launch_chromium, wheel_read
 
 W, H = 48, 36
 SCENE = {
@@ -142,7 +142,7 @@ def browser() -> Iterator[Any]:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path="/usr/bin/chromium", args=["--no-sandbox"])
+        b = launch_chromium(p)
         yield b
         b.close()
 

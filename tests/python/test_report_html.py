@@ -17,9 +17,7 @@ import numpy as np
 import pytest
 from envmap.plot import LABEL_COLORS
 from envmap.plot import tonemap as display
-from helpers import wheel_read
-
-CHROMIUM = "/usr/bin/chromium"
+from helpers import launch_chromium, wheel_read
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +36,7 @@ def browser() -> Iterator[Any]:
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as p:
-        # As root (this sandbox, CI containers) Chromium needs --no-sandbox.
-        b = p.chromium.launch(executable_path=CHROMIUM, args=["--no-sandbox"])
+        b = launch_chromium(p)
         yield b
         b.close()
 
