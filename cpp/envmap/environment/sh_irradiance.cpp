@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <mutex>
+#include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/core/parallel.h"
@@ -280,6 +282,20 @@ ShCoeffs sh_project(const EnvironmentMap& map, int order, int threads) {
     for (std::size_t c = 0; c < 3; ++c) coeffs[k][c] = sums[k * 3 + c] * double(map.scale());
   if (map.rotated()) coeffs = sh_rotate(coeffs, glm::dmat3(map.to_world()));
   coeffs.resize(std::size_t(count));
+  return coeffs;
+}
+
+std::shared_ptr<const ShCoeffs> sh_projection(const std::shared_ptr<const EnvironmentMap>& map) {
+  static std::mutex mutex;
+  static std::vector<std::pair<std::weak_ptr<const EnvironmentMap>, std::shared_ptr<const ShCoeffs>>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
+              cache.end());
+  for (const auto& entry : cache) {
+    if (entry.first.lock() == map) return entry.second;
+  }
+  auto coeffs = std::make_shared<const ShCoeffs>(sh_project(*map, kMaxShOrder));
+  cache.emplace_back(map, coeffs);
   return coeffs;
 }
 

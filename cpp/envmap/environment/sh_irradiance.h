@@ -71,6 +71,11 @@ double sh_window_weight(ShWindow window, int l, int order);
 /// `threads` as parallel_for (0 = all).
 ShCoeffs sh_project(const EnvironmentMap& map, int order = 2, int threads = 0);
 
+/// sh_project(map, 2) of `map`, computed on first request and shared while the map lives (a
+/// small thread-safe cache keyed by the map object, as environment_sampler()): the SH9
+/// irradiance the envmap and fixed-function modes light Diffuse / Phong with.
+std::shared_ptr<const ShCoeffs> sh_projection(const std::shared_ptr<const EnvironmentMap>& map);
+
 /// `coeffs` (map space) re-expressed for the map rotated by world_from_map:
 /// result(d) = coeffs(world_from_map^T d) for every direction d.
 ShCoeffs sh_rotate(const ShCoeffs& coeffs, const glm::dmat3& world_from_map);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <variant>
 
+#include "envmap/environment/sh_irradiance.h"
 #include "envmap/material/microfacet.h"
 #include "envmap/material/optics.h"
 #include "envmap/material/texturing.h"
@@ -78,9 +79,18 @@ void rough_glass(const RoughGlass& g, const ShadingFrame& frame, const Vec3& d, 
   out.bsdf.transmission_tint = out.transmission_tint;
 }
 
-void phong(const Phong& p, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
+// Diffuse / Phong: lit by the Light with `surface`, and by the environment through the Lambert
+// lobe of albedo `albedo` (the BSDF the ray tracer samples; the envmap modes' SH irradiance).
+void lit(const LitSurface& surface, const Color& albedo, const ShadingFrame& frame, Interaction& out) {
   out.lit = true;
-  out.surface = {p.color, p.specular, p.shininess};
+  out.surface = surface;
+  out.bsdf.kind = BsdfKind::Lambert;
+  out.bsdf.normal = frame.normal;
+  out.bsdf.tint = albedo;
+}
+
+void phong(const Phong& p, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
+  lit({p.color, p.specular, p.shininess}, p.color, frame, out);
   TextureStage& stage = out.texture;
   stage.texenv = p.texenv;
   stage.blend_color = p.blend_color;
@@ -110,8 +120,7 @@ Interaction interact(const Material& material, const ShadingFrame& frame, const 
   } else if (const auto* p = std::get_if<Phong>(&material)) {
     phong(*p, frame, incident, cone, out);
   } else if (const auto* diffuse = std::get_if<Diffuse>(&material)) {
-    out.lit = true;
-    out.surface = {diffuse->color, Color(0.0f), 0.0f};
+    lit({diffuse->color, Color(0.0f), 0.0f}, diffuse->color, frame, out);
   } else if (const auto* emissive = std::get_if<Emissive>(&material)) {
     out.emission = emissive->color;
   } else if (const auto* rm = std::get_if<RoughMirror>(&material)) {
@@ -120,6 +129,15 @@ Interaction interact(const Material& material, const ShadingFrame& frame, const 
     rough_glass(*rg, frame, incident, cone, glass_tint, out);
   }
   return out;
+}
+
+bool is_lit(const Material& material) {
+  return std::holds_alternative<Phong>(material) || std::holds_alternative<Diffuse>(material);
+}
+
+Color sh_diffuse(const RoughBsdf& lambert, const std::vector<std::array<double, 3>>& sh, const Vec3& n) {
+  const std::array<double, 3> e = sh_irradiance_at(sh, DVec3(n));
+  return lambert.tint * Color(float(e[0] / kPiD), float(e[1] / kPiD), float(e[2] / kPiD));
 }
 
 bool uses_surface_mapping(const Material& material) {

@@ -21,6 +21,7 @@
 
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
@@ -116,11 +117,12 @@ struct Interaction {
   Color transmission_tint{1.0f};  ///< Glass: the transmitted tint, also under TIR (fixed-function
                                   ///< interpolates Fresnel weights across vertices that may disagree)
   Color emission{0.0f};      ///< Emissive: its colour
-  bool lit = false;          ///< Phong / Diffuse: lit by the scene's light with `surface`
+  bool lit = false;          ///< Phong / Diffuse: lit by the scene's light with `surface`, and by
+                             ///< the environment through `bsdf` (Lambert, albedo = the colour)
   LitSurface surface;        ///< the lighting equation's reflectances (lighting.h)
   TextureStage texture;      ///< Phong: applied to the lit colour by texture_stage()
   bool rough = false;        ///< RoughMirror / RoughGlass with alpha > 0: `bsdf` describes them
-  RoughBsdf bsdf;            ///< rough: the BSDF the ray tracer samples (about frame.normal)
+  RoughBsdf bsdf;            ///< rough or lit: the BSDF the ray tracer samples (about frame.normal)
 };
 
 /// The interaction of a ray travelling along `incident` (unit) with `material` at `frame`,
@@ -131,6 +133,15 @@ struct Interaction {
 /// rough_spread().
 Interaction interact(const Material& material, const ShadingFrame& frame, const Vec3& incident,
                      const RayCone& cone, GlassTint glass_tint = GlassTint::EveryInterface);
+
+/// Whether `material` is lit (Phong, Diffuse): by the Light, and by the environment through
+/// its Lambert lobe (Interaction::lit).
+bool is_lit(const Material& material);
+
+/// The environment's share of a lit surface's radiance in the envmap and fixed-function modes:
+/// albedo E(n) / pi, E the SH9 irradiance `sh` (environment/sh_irradiance.h) at unit world
+/// normal n (the radiance of a Lambertian of albedo rho under irradiance E is rho E / pi).
+Color sh_diffuse(const RoughBsdf& lambert, const std::vector<std::array<double, 3>>& sh, const Vec3& n);
 
 /// Whether shading `material` reads a surface texture mapping (needs object-space data at the
 /// hit: Phong with a texture and texgen None).

@@ -1,5 +1,6 @@
 #include "envmap/render/envmap_renderer.h"
 
+#include "envmap/environment/sh_irradiance.h"
 #include "envmap/material/lighting.h"
 #include "envmap/material/shading.h"
 #include "envmap/scene/surface.h"
@@ -14,7 +15,11 @@ EnvmapRenderer::EnvmapRenderer(const Scene& scene, const Camera& camera, const R
       m_environment(*scene.environment()),
       m_latlong(m_environment.as_lat_long()),
       m_eye_from_world(camera.eye_from_world()),
-      m_spread(camera.pixel_spread_angle()) {}
+      m_spread(camera.pixel_spread_angle()) {
+  for (const SceneObject& object : scene.objects()) {
+    if (is_lit(object.material)) m_sh = sh_projection(scene.environment());
+  }
+}
 
 Color EnvmapRenderer::environment(const Vec3& direction, float cone_angle) const {
   // Nearest and Bilinear read level 0 whatever the cone (environment_map.h): the inline path.
@@ -72,6 +77,9 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
       out.color = texture_stage(stage, lit, sample_stage(stage, out.uv));
       break;
   }
+  // The environment's diffuse light, after the texture stage (untextured): SH9 irradiance of
+  // the map (not of a probe), unoccluded, at the shading normal.
+  out.color += sh_diffuse(in.bsdf, *m_sh, sp.normal);
   return out;
 }
 

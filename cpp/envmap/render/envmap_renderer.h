@@ -2,18 +2,22 @@
 /// Classic per-pixel environment mapping (docs/architecture.md, step 4): the primary ray's hit is shaded from
 /// the environment map in the reflected / refracted direction, with no occlusion, no
 /// inter-reflection and no second interface; Phong, Diffuse and Emissive surfaces are shaded
-/// directly (per pixel) with the scene's light. Misses show the environment (background).
+/// directly (per pixel) with the scene's light, and Phong / Diffuse also by the environment:
+/// albedo E(n) / pi with E the SH9 irradiance of the map (sh_projection(), once per map) at the
+/// shading normal, added after the texture stage. Misses show the environment (background).
 ///
 /// Lookups along reflected / refracted lobes use the ray-cone spread of material/shading.h
 /// (reflected_spread, refracted_spread) as the Trilinear cone angle, so a curved mirror reads a
 /// coarser level instead of aliasing. Glass tints its transmitted lobe at every hit
 /// (GlassTint::EveryInterface: the one interface stands for the whole passage).
 
+#include <memory>
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
 #include "envmap/core/rng.h"
 #include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/sh_irradiance.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/scene/scene.h"
@@ -44,6 +48,7 @@ class EnvmapRenderer {
   const LatLongMap* m_latlong;  ///< m_environment.as_lat_long(): the inline lat-long fast path, or null
   Mat4 m_eye_from_world;
   float m_spread;
+  std::shared_ptr<const ShCoeffs> m_sh;  ///< the map's SH9 radiance (scenes with Diffuse / Phong)
 };
 
 }  // namespace envmap

@@ -1,6 +1,7 @@
 #include "envmap/render/fixed_function_renderer.h"
 
 #include "envmap/core/transform.h"
+#include "envmap/environment/sh_irradiance.h"
 #include "envmap/material/lighting.h"
 #include "envmap/material/optics.h"
 #include "envmap/material/shading.h"
@@ -38,7 +39,11 @@ FixedFunctionRenderer::FixedFunctionRenderer(const Scene& scene, const Camera& c
       m_eye_from_world(camera.eye_from_world()),
       m_world_from_eye_rotation(glm::transpose(Mat3(m_eye_from_world))),
       m_light_eye(transform_point(m_eye_from_world, scene.light().position)),
-      m_spread(camera.pixel_spread_angle()) {}
+      m_spread(camera.pixel_spread_angle()) {
+  for (const SceneObject& object : scene.objects()) {
+    if (is_lit(object.material)) m_sh = sh_projection(scene.environment());
+  }
+}
 
 // Deterministic: the sample key (for the ray tracer's random choices) is not needed.
 ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey&) const {
@@ -106,6 +111,11 @@ ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hi
     lit[k] = clamp01(fixed_function_lighting(first.surface, m_scene.light(), m_light_eye, vertex[k].eye_position,
                                              vertex[k].eye_normal, Vec3(0.0f, 0.0f, 1.0f)));
   }
+  // The environment's diffuse light per vertex (SH9 irradiance at the world normal), added
+  // after the texture stage and unclamped (an irradiance vertex attribute, not GL lighting).
+  Color env[3];
+  for (int k = 0; k < 3; ++k) env[k] = sh_diffuse(first.bsdf, *m_sh, glm::normalize(m_world_from_eye_rotation * vertex[k].eye_normal));
+  const Color env_color = interpolate(env, w);
   const Color lit_color = interpolate(lit, w);
   const TextureStage& stage = first.texture;
   out.color = lit_color;
@@ -128,6 +138,7 @@ ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hi
     out.uv = interpolate(st, w);
     out.color = texture_stage(stage, lit_color, sample_stage(stage, out.uv));
   }
+  out.color += env_color;
   return out;
 }
 

@@ -9,7 +9,10 @@
 /// transformed by it, as glLightfv after gluLookAt):
 /// - Phong / Diffuse: the lighting of lighting.h with GL's default non-local viewer
 ///   (v = (0, 0, 1)), clamped to [0, 1] as OpenGL clamps vertex colours; one-sided (no flip for
-///   back faces, GL_LIGHT_MODEL_TWO_SIDE off).
+///   back faces, GL_LIGHT_MODEL_TWO_SIDE off); plus the environment's diffuse light
+///   albedo E(n) / pi (SH9 irradiance of the map at the world-space vertex normal, as a
+///   per-vertex irradiance attribute of a real-time renderer), interpolated, unclamped and
+///   added after the texture stage.
 /// - Phong texgen Sphere: (s, t) = sphere_map_texgen(vertex, normal); texgen None: the surface
 ///   mapping at the vertex (mesh uvs or texture_mapping.h at the object-space vertex);
 ///   texgen Reflection: the eye-space reflection vector, turned back to world space.
@@ -24,10 +27,12 @@
 /// normals at the vertices. Environment lookups use the chosen filter with the primary pixel
 /// cone (no ray-cone growth: the fixed-function pipeline knows no curvature).
 
+#include <memory>
 #include <optional>
 
 #include "envmap/accel/embree_scene.h"
 #include "envmap/core/rng.h"
+#include "envmap/environment/sh_irradiance.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
 #include "envmap/scene/scene.h"
@@ -54,6 +59,7 @@ class FixedFunctionRenderer {
   Mat3 m_world_from_eye_rotation;
   Vec3 m_light_eye;
   float m_spread;
+  std::shared_ptr<const ShCoeffs> m_sh;  ///< the map's SH9 radiance (scenes with Diffuse / Phong)
 };
 
 }  // namespace envmap

@@ -99,7 +99,8 @@ RaytraceRenderer::RaytraceRenderer(const Scene& scene, const RenderOptions& opti
     : m_scene(scene), m_options(options), m_spread(primary_spread) {
   validate(options);
   for (const SceneObject& object : scene.objects()) {
-    if (is_rough(object.material) && scene.environment()) m_env_sampler = environment_sampler(scene.environment());
+    const bool lit = std::holds_alternative<Diffuse>(object.material) || std::holds_alternative<Phong>(object.material);
+    if ((is_rough(object.material) || lit) && scene.environment()) m_env_sampler = environment_sampler(scene.environment());
   }
   if (!exclude_objects && !scene.objects().empty()) {
     m_accel = &scene.embree_scene(false);
@@ -235,8 +236,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (event == Label::Refraction && in.tir) event = Label::Tir;
     if (event != Label::Agree) classifier.event(event, f.dominant);
 
-    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
-      const float scale = transmission_scale(object.material, frame);
+    // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
+    // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
+    auto sampled_step = [&](float scale) {
       const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, key);
       out.color += weight * f.radiance_scale * next.direct;
       if (next.continues) {
@@ -258,6 +260,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         child.bsdf_pdf = next.pdf;
         push(child);
       }
+    };
+    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
+      sampled_step(transmission_scale(object.material, frame));
       continue;
     }
     if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
@@ -331,6 +336,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       }
     }
     out.color += weight * f.radiance_scale * c;
+    // Diffuse / Phong are lit by the environment too, after the texture stage (untextured):
+    // Lambert of the colour, sampled as a rough surface, the path going on (inter-reflection).
+    if (in.lit && m_env_sampler) sampled_step(1.0f);
   }
   out.label = classifier.result;
   if (!classify) out.label.flags = 0;

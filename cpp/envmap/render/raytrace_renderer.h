@@ -17,7 +17,11 @@
 ///     the scene's Light (ambient always; diffuse and specular only if a shadow ray from the
 ///     point to the light is unoccluded), textured as in the envmap mode (surface mappings;
 ///     texgen Sphere with the camera's eye space; texgen Reflection reads the environment map,
-///     it being a texture lookup, not a ray). The path ends there.
+///     it being a texture lookup, not a ray). Then the environment (and whatever else the
+///     path finds) through the Lambert lobe of the colour (Phong: `color`), sampled as a rough
+///     surface (rough_hit(): next-event estimation of the map with a shadow ray, MIS with one
+///     cosine-sampled child that goes on: inter-reflection within max_depth), added after
+///     the texture stage (untextured).
 ///   - RoughMirror / RoughGlass with alpha > 0: sampled, not split (raytrace_rough.cpp,
 ///     rough_sampling.h): next-event estimation of the map with a shadow ray plus one
 ///     BSDF-sampled child whose map lookup, where it escapes, is MIS-weighted.
