@@ -55,7 +55,7 @@ class _LabelCode(IntEnum):
 
 # The members come from the core's path-label table (cpp/envmap/render/path_label.h), in code
 # order, upper-cased: BACKGROUND = 0, AGREE, SELF, INTER, PARALLAX, REFRACTION, TIR, DEPTH,
-# PROXY = 8.
+# PROXY = 8, IRRADIANCE = 9.
 Label = _LabelCode("Label", [(name.upper(), code) for code, name in enumerate(names("label"))])
 Label.__doc__ = (
     "Per-pixel label codes: the first assumption of environment mapping the true path breaks."
@@ -75,6 +75,8 @@ LABEL_MEANINGS: dict[Label, str] = {
     Label.DEPTH: "the true path was cut by max_depth",
     Label.PROXY: "the probe's parallax proxy disagrees with the scene along the reflected ray: "
     "the lookup reads the wrong texels",
+    Label.IRRADIANCE: "a Diffuse / Phong object lit by the map: SH9 irradiance (truncated, "
+    "unoccluded) against the map's true, shadowed and inter-reflected light",
 }
 """What each label means (docs/compare.md)."""
 

@@ -53,8 +53,9 @@ LABEL_COLORS: tuple[tuple[int, int, int], ...] = (
     (250, 215, 50),  # TIR: yellow
     (240, 240, 240),  # DEPTH: white
     (150, 40, 45),  # PROXY: dark red
+    (150, 110, 70),  # IRRADIANCE: brown
 )
-"""8-bit sRGB display colour of each label code 0..8 (BACKGROUND ... PROXY)."""
+"""8-bit sRGB display colour of each label code 0..9 (BACKGROUND ... IRRADIANCE)."""
 
 
 def srgb_encode(linear: np.ndarray) -> np.ndarray:

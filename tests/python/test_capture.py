@@ -32,13 +32,15 @@ def test_room_face_centres_show_diffuse_walls() -> None:
     color = np.array([0.7, 0.5, 0.3])
     light_pos = np.array([1.0, 2.5, 0.5])
     ambient, diffuse = np.array([0.1, 0.2, 0.15]), np.array([0.9, 0.8, 1.0])
-    scene = envmap.Scene(sky_latlong(64))
+    # The point light's lighting equation alone: a black map and one interaction (Diffuse is
+    # lit by the environment and inter-reflects; with max_depth 1 its path reads the black map).
+    scene = envmap.Scene(np.zeros((8, 16, 3), np.float32))
     scene.add_box(tuple(lo), tuple(hi), envmap.Diffuse(tuple(color)), role="environment")
     scene.light = envmap.Light(
         position=tuple(light_pos), ambient=tuple(ambient), diffuse=tuple(diffuse)
     )
     n = 9  # odd: the centre texel looks along the face axis exactly
-    cube = envmap.capture(scene, tuple(at), n)
+    cube = envmap.capture(scene, tuple(at), n, max_depth=1)
     # Face axes of the OpenGL table (+X -X +Y -Y +Z -Z), written out.
     axes = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], float)
     for face, axis in enumerate(axes):

@@ -78,7 +78,8 @@ EnvironmentSampler::EnvironmentSampler(const EnvironmentMap& map)
   }
   double total = 0.0;
   for (double r : row_weight) total += r;
-  if (!(total > 0.0)) {  // black: uniform over the sphere (every cell weighted by its solid angle)
+  m_black = !(total > 0.0);
+  if (m_black) {  // black: uniform over the sphere (every cell weighted by its solid angle)
     for (int j = 0; j < h; ++j) {
       row_weight[j] = double(m_cos_edge[j]) - double(m_cos_edge[j + 1]);
       for (int i = 0; i <= w; ++i) m_column_cdf[std::size_t(j) * (w + 1) + i] = float(i) / float(w);

@@ -40,11 +40,14 @@ class EnvironmentSampler {
 
   int width() const { return m_width; }
   int height() const { return m_height; }
+  /// Whether the map is black (the sampler is then uniform; the map lights nothing).
+  bool black() const { return m_black; }
   /// P_ij above (for tests).
   float cell_probability(int i, int j) const;
 
  private:
   int m_width = 0, m_height = 0;
+  bool m_black = false;
   Mat3 m_to_world{1.0f}, m_map_from_world{1.0f};
   std::vector<float> m_row_cdf;     // height + 1 entries, 0 .. 1
   std::vector<float> m_column_cdf;  // height rows of width + 1 entries, 0 .. 1

@@ -7,9 +7,13 @@
 /// CLASSIFICATION RULES. Let A be the object the primary ray hits first.
 ///   - The primary ray hits no role=object geometry (it misses, or hits environment geometry
 ///     first): BACKGROUND, flags 0.
-///   - A is not specular (Diffuse, Phong, Emissive): AGREE, flags 0 — both modes shade it
-///     directly. (The raytrace mode casts a shadow ray the envmap mode does not; that
-///     difference is not labelled.)
+///   - A is Diffuse or Phong and the environment map is not black: IRRADIANCE, flags its bit —
+///     the envmap mode lights it by the map's SH9 irradiance (truncated, unoccluded), the ray
+///     tracer by the map itself through the Lambert lobe with shadow rays and inter-reflection;
+///     the two agree only where SH9 is exact and nothing occludes (render/raytrace_renderer.h).
+///   - A is otherwise not specular (Emissive; Diffuse, Phong under a black map): AGREE,
+///     flags 0 — both modes shade it directly. (The raytrace mode casts a shadow ray to the
+///     point light the envmap mode does not; that difference is not labelled.)
 ///   - A is a Mirror or Glass: the path is followed through every branch. Each later hit of a
 ///     branch is an EVENT, classified by where the ray travels before the hit:
 ///       outside every object (A's reflected branch, or any ray after it left a glass):
@@ -33,7 +37,7 @@
 ///     child of larger weight, ties to the reflected one), AGREE if it has none.
 ///   - FLAGS: bit (1 << code) of every event on every branch of weight >= 1e-3, at any depth
 ///     (so light that leaves a glass sphere and then hits a wall sets REFRACTION | PARALLAX).
-///     Only the bits of SELF..DEPTH are ever set by the raytrace renderer. BACKGROUND pixels and non-specular object
+///     Only the bits of SELF..DEPTH and IRRADIANCE are ever set by the raytrace renderer. BACKGROUND pixels and other non-specular object
 ///     pixels have flags 0; an AGREE label may carry flags of non-dominant branches (a glass
 ///     seen at grazing incidence: the reflection dominates and escapes, the transmitted part
 ///     sets REFRACTION).
@@ -63,8 +67,9 @@ enum class Label : std::uint8_t {
   Tir = 6,         ///< total internal reflection at a second interface
   Depth = 7,       ///< the true path was cut by max_depth
   Proxy = 8,       ///< a probe lookup's parallax proxy disagrees with the scene (compare/proxy_check.h)
+  Irradiance = 9,  ///< a Diffuse / Phong object lit by a non-black map: SH9 truncation and visibility
 };
-constexpr int kLabelCount = 9;
+constexpr int kLabelCount = 10;
 /// Names in code order (Python's envmap.Label and stats.json use them, upper-cased there).
 inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
                                                            {{{"background", Label::Background},
@@ -75,7 +80,8 @@ inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
                                                              {"refraction", Label::Refraction},
                                                              {"tir", Label::Tir},
                                                              {"depth", Label::Depth},
-                                                             {"proxy", Label::Proxy}}}};
+                                                             {"proxy", Label::Proxy},
+                                                             {"irradiance", Label::Irradiance}}}};
 
 /// The flag bit of a label: 1 << code.
 constexpr std::uint32_t label_bit(Label label) { return 1u << unsigned(label); }

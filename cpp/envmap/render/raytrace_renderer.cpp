@@ -157,6 +157,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
 
   Classifier classifier;
   bool classify = false;
+  bool irradiance = false;  // the primary hit is labelled IRRADIANCE (path_label.h)
 
   // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
   // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
@@ -202,6 +203,11 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == 0) {
       classify = object.role == Role::Object && is_specular(object.material);
       classifier.result.label = object.role == Role::Object ? Label::Agree : Label::Background;
+      if (object.role == Role::Object && is_lit(object.material) && m_env_sampler && !m_env_sampler->black()) {
+        classifier.result.label = Label::Irradiance;
+        classifier.result.flags = label_bit(Label::Irradiance);
+        irradiance = true;
+      }
     } else if (classify) {
       const bool is_object = object.role == Role::Object;
       if (f.inside != kOutside) {
@@ -341,7 +347,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (in.lit && m_env_sampler) sampled_step(1.0f);
   }
   out.label = classifier.result;
-  if (!classify) out.label.flags = 0;
+  if (!classify && !irradiance) out.label.flags = 0;
   return out;
 }
 
