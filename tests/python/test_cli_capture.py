@@ -22,7 +22,9 @@ AXES = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0,
 def _scene_file(folder: Path) -> Path:
     scene = {
         "camera": {"eye": [0.0, 1.0, 0.5], "target": [0.0, 1.0, -1.0], "width": 8, "height": 8},
-        "environment": {"builtin": "sky", "width": 64},
+        # Black (scale 0), captured with --max-depth 1: the walls show the point light's
+        # lighting equation alone (Diffuse is lit by the map too, and inter-reflects).
+        "environment": {"builtin": "sky", "width": 64, "scale": 0.0},
         "light": LIGHT,
         "objects": [
             {
@@ -52,7 +54,10 @@ def test_capture_writes_a_cross_of_the_lit_room(
     out = tmp_path / "probe.exr"
     at = ",".join(str(v) for v in AT)
     assert (
-        main(["capture", str(_scene_file(tmp_path)), "--at", at, "--size", str(n), "-o", str(out)])
+        main(
+            ["capture", str(_scene_file(tmp_path)), "--at", at, "--size", str(n)]
+            + ["--max-depth", "1", "-o", str(out)]
+        )
         == 0
     )
     assert str(out) in capsys.readouterr().out

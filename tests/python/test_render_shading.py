@@ -69,7 +69,8 @@ def _gl_lighting(
 
 
 def _scene(material: envmap.Phong) -> envmap.Scene:
-    scene = envmap.Scene(envmap.LatLongMap(np.full((4, 8, 3), 0.25, np.float32)))
+    # A black map: these check the point light's lighting equation (Phong is lit by the map too).
+    scene = envmap.Scene(envmap.LatLongMap(np.zeros((4, 8, 3), np.float32)))
     scene.add_mesh(TRI, [[0, 1, 2]], material, normals=TRI_NORMALS)
     scene.light = LIGHT
     return scene
