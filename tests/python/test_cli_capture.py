@@ -55,8 +55,10 @@ def test_capture_writes_a_cross_of_the_lit_room(
     at = ",".join(str(v) for v in AT)
     assert (
         main(
-            ["capture", str(_scene_file(tmp_path)), "--at", at, "--size", str(n)]
-            + ["--max-depth", "1", "-o", str(out)]
+            [
+                *("capture", str(_scene_file(tmp_path)), "--at", at, "--size", str(n)),
+                *("--max-depth", "1", "-o", str(out)),
+            ]
         )
         == 0
     )
