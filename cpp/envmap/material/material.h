@@ -8,6 +8,10 @@
 /// - Phong:    lit by the scene's Light with the OpenGL fixed-function lighting equation
 ///             (see material/lighting.h), optionally textured: the texture colour Ct (from the
 ///             surface `mapping`, or from `texgen`) is combined with the lit colour Cf by `texenv`.
+///             Plus, after the texture stage, the environment through a Lambert lobe of albedo
+///             `color`: raytrace: sampled with MIS and shadow rays, the path going on
+///             (inter-reflection); envmap: color * E_SH9(n) / pi per pixel; fixed-function: the
+///             same per vertex (docs/rough-materials.md).
 /// - Diffuse:  Phong with no specular and no texture.
 /// - Emissive: `color`, whatever the light and the environment.
 /// - RoughMirror / RoughGlass: GGX microfacet conductor / dielectric (material/rough_bsdf.h);
