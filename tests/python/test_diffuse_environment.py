@@ -153,3 +153,26 @@ def test_raytrace_diffuse_bit_identical_for_thread_counts() -> None:
     ]
     assert np.array_equal(images[0], images[1])
     assert np.all(np.isfinite(images[0]))
+
+
+def test_irradiance_label_rule() -> None:
+    lit = _sphere_scene(np.full((8, 16, 3), 0.5, np.float32), envmap.Diffuse(tuple(ALBEDO)))
+    black = _sphere_scene(np.zeros((8, 16, 3), np.float32), envmap.Diffuse(tuple(ALBEDO)))
+    for scene, label in ((lit, envmap.Label.IRRADIANCE), (black, envmap.Label.AGREE)):
+        r = envmap.render(scene, _camera(16), mode="raytrace", aovs=["depth", "label", "flags"])
+        hit = np.isfinite(r.aovs["depth"])
+        assert np.all(r.aovs["label"][hit] == int(label))
+        assert np.all(r.aovs["label"][~hit] == int(envmap.Label.BACKGROUND))
+        assert np.all(r.aovs["flags"][hit] == (label.bit if label == envmap.Label.IRRADIANCE else 0))
+
+
+def test_mirror_seeing_a_diffuse_object_is_inter_only() -> None:
+    # The diffuse sphere's own (continued) environment paths add no events to the mirror's pixel:
+    # INTER, and no DEPTH even when those paths are cut by max_depth.
+    scene = envmap.Scene(np.full((8, 16, 3), 0.5, np.float32))
+    scene.add_sphere((0, 0, 0), 1.0, envmap.Mirror())
+    scene.add_sphere((0, 0, 3.0), 1.0, envmap.Diffuse(tuple(ALBEDO)))
+    camera = envmap.Camera.look_at((0, 0, 1.5), (0, 0, 0), (0, 1, 0), 10.0, 8, 8)
+    r = envmap.render(scene, camera, mode="raytrace", max_depth=2, aovs=["label", "flags"])
+    assert np.all(r.aovs["label"] == int(envmap.Label.INTER))
+    assert np.all(r.aovs["flags"] == envmap.Label.INTER.bit)

@@ -33,6 +33,9 @@
 ///     (A cut ray that escapes anyway is no DEPTH event: reading the map there is exact.)
 ///     Branches of weight < 1e-3 (max RGB component of the product of tints and Fresnel
 ///     factors) are not traced, read the map, and take part in no classification.
+///     A Diffuse / Phong hit is an event as above, but the path it continues along (its
+///     environment lighting, render/raytrace_renderer.h) classifies nothing further: the
+///     assumption broken is that hit's (a mirror reflecting a diffuse wall: PARALLAX).
 ///   - LABEL: the code of the first event along the DOMINANT branch (at each glass split the
 ///     child of larger weight, ties to the reflected one), AGREE if it has none.
 ///   - FLAGS: bit (1 << code) of every event on every branch of weight >= 1e-3, at any depth

@@ -87,6 +87,7 @@ struct RaytraceRenderer::Frame {
   int depth = 0;                    // interactions before this ray
   bool dominant = true;
   float bsdf_pdf = 0.0f;            // sampled from a rough BSDF with this density (0: not), for MIS
+  bool labelled = true;             // takes part in the classification (not after a lit hit)
 };
 
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
@@ -180,7 +181,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const Frame f = stack[--top];
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
-    if (f.depth == max_depth && !classify) {
+    if (f.depth == max_depth && !(classify && f.labelled)) {
       out.color += escape(f);
       continue;
     }
@@ -208,7 +209,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         classifier.result.flags = label_bit(Label::Irradiance);
         irradiance = true;
       }
-    } else if (classify) {
+    } else if (classify && f.labelled) {
       const bool is_object = object.role == Role::Object;
       if (f.inside != kOutside) {
         event = id == f.inside ? Label::Refraction : is_object ? Label::Inter : Label::Parallax;
@@ -264,6 +265,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         child.depth = f.depth + 1;
         child.dominant = f.dominant;
         child.bsdf_pdf = next.pdf;
+        child.labelled = f.labelled && !in.lit;
         push(child);
       }
     };
@@ -295,6 +297,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         c.inside = !has_interior(object.material) ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
         c.from = id;
         c.depth = f.depth + 1;
+        c.labelled = f.labelled;
         if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
       }
       if (in.lobe_count == 2 && m_options.fresnel == FresnelMode::Sample) {
