@@ -1,4 +1,5 @@
-// The ray tracer at a rough surface (RaytraceRenderer::rough_hit; the maths in rough_sampling.h).
+// The ray tracer at a sampled surface: rough, or the Lambert lobe of Diffuse / Phong
+// (RaytraceRenderer::rough_hit; the maths in rough_sampling.h).
 #include <cstdint>
 
 #include "envmap/render/raytrace_renderer.h"

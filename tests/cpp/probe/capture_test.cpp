@@ -55,11 +55,12 @@ TEST(Capture, WithNothingLocalEqualsToCube) {
 
 // A room [-2, 2] x [-1, 3] x [-3, 1] of Diffuse walls lit by a light inside, seen from (0, 1, -1):
 // the texel at each face centre looks straight at a wall, whose shading is, in closed form,
-// color * (ambient + diffuse * max(n . l, 0)) with n the wall's inward normal.
+// color * (ambient + diffuse * max(n . l, 0)) with n the wall's inward normal. The point light's
+// equation alone: a black map and max_depth 1 (Diffuse is lit by the map too, and inter-reflects).
 TEST(Capture, RoomFaceCentresShowTheLitWallsThere) {
   const Vec3 lo(-2, -1, -3), hi(2, 3, 1), at(0, 1, -1);
   const Color wall(0.7f, 0.5f, 0.3f);
-  Scene scene(sky(64));
+  Scene scene(std::make_shared<LatLongMap>(Image(16, 8, 3)));
   scene.add_box(lo, hi, Diffuse{wall}, Role::Environment);
   scene.add_sphere(at, 0.5f, Mirror{});  // an object at the probe: excluded
   Light light;
@@ -68,7 +69,9 @@ TEST(Capture, RoomFaceCentresShowTheLitWallsThere) {
   light.diffuse = Color(0.9f, 0.8f, 1.0f);
   scene.set_light(light);
   const int n = 9;  // odd: the centre texel's direction is the face axis exactly
-  const auto cube = capture(scene, at, n, true, RenderOptions());
+  RenderOptions one_interaction;
+  one_interaction.max_depth = 1;
+  const auto cube = capture(scene, at, n, true, one_interaction);
   for (int face = 0; face < 6; ++face) {
     const DVec3 axis = glm::normalize(DVec3(cube_point(face, DVec2(0.5, 0.5))));
     // Where the axis from `at` meets the wall.
