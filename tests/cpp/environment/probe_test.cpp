@@ -123,9 +123,11 @@ TEST(Probe, EnvmapModeReadsTheProbe) {
 // ten-fold (what remains is the capture's resolution and the walls the sphere hides).
 TEST(Probe, BoxParallaxCorrectionFixesAMirrorInARoom) {
   const Vec3 lo(-3, -1, -3), hi(3, 3, 3), centre = 0.5f * (lo + hi);
-  Scene scene(sky(64));
   // Walls with a checker texture under ambient light only, so the sphere's shadow (which the
-  // probe, capturing without objects, cannot see) changes nothing.
+  // probe, capturing without objects, cannot see) changes nothing: a black map, and paths cut
+  // after the wall (max_depth 2 for the mirror's path, 1 for the capture), so the walls are not
+  // lit by the map or by each other either (Phong is lit by the environment, and inter-reflects).
+  Scene scene(std::make_shared<LatLongMap>(Image(16, 8, 3)));
   auto checker = std::make_shared<Image>(8, 8, 3);
   for (int j = 0; j < 8; ++j) {
     for (int i = 0; i < 8; ++i)
@@ -147,8 +149,11 @@ TEST(Probe, BoxParallaxCorrectionFixesAMirrorInARoom) {
   options.aovs.add(Aov::ObjectId);
   RenderOptions raytrace_options = options;
   raytrace_options.mode = Mode::Raytrace;
+  raytrace_options.max_depth = 2;
   const RenderResult truth = render(scene, camera, raytrace_options);
-  const std::shared_ptr<const EnvironmentMap> cube = capture(scene, centre, 128, true, RenderOptions());
+  RenderOptions capture_options;
+  capture_options.max_depth = 1;
+  const std::shared_ptr<const EnvironmentMap> cube = capture(scene, centre, 128, true, capture_options);
   auto mean_error = [&](std::shared_ptr<const Probe> probe) {
     options.probe = std::move(probe);
     const RenderResult r = render(scene, camera, options);
