@@ -87,6 +87,7 @@ struct RaytraceRenderer::Frame {
   int depth = 0;                    // interactions before this ray
   bool dominant = true;
   float bsdf_pdf = 0.0f;            // sampled from a rough BSDF with this density (0: not), for MIS
+  bool labelled = true;             // takes part in the classification (not after a lit hit)
 };
 
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
@@ -99,7 +100,8 @@ RaytraceRenderer::RaytraceRenderer(const Scene& scene, const RenderOptions& opti
     : m_scene(scene), m_options(options), m_spread(primary_spread) {
   validate(options);
   for (const SceneObject& object : scene.objects()) {
-    if (is_rough(object.material) && scene.environment()) m_env_sampler = environment_sampler(scene.environment());
+    const bool lit = std::holds_alternative<Diffuse>(object.material) || std::holds_alternative<Phong>(object.material);
+    if ((is_rough(object.material) || lit) && scene.environment()) m_env_sampler = environment_sampler(scene.environment());
   }
   if (!exclude_objects && !scene.objects().empty()) {
     m_accel = &scene.embree_scene(false);
@@ -156,6 +158,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
 
   Classifier classifier;
   bool classify = false;
+  bool irradiance = false;  // the primary hit is labelled IRRADIANCE (path_label.h)
 
   // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
   // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
@@ -178,7 +181,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const Frame f = stack[--top];
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
-    if (f.depth == max_depth && !classify) {
+    if (f.depth == max_depth && !(classify && f.labelled)) {
       out.color += escape(f);
       continue;
     }
@@ -201,7 +204,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == 0) {
       classify = object.role == Role::Object && is_specular(object.material);
       classifier.result.label = object.role == Role::Object ? Label::Agree : Label::Background;
-    } else if (classify) {
+      if (object.role == Role::Object && is_lit(object.material) && m_env_sampler && !m_env_sampler->black()) {
+        classifier.result.label = Label::Irradiance;
+        classifier.result.flags = label_bit(Label::Irradiance);
+        irradiance = true;
+      }
+    } else if (classify && f.labelled) {
       const bool is_object = object.role == Role::Object;
       if (f.inside != kOutside) {
         event = id == f.inside ? Label::Refraction : is_object ? Label::Inter : Label::Parallax;
@@ -235,8 +243,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (event == Label::Refraction && in.tir) event = Label::Tir;
     if (event != Label::Agree) classifier.event(event, f.dominant);
 
-    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
-      const float scale = transmission_scale(object.material, frame);
+    // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
+    // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
+    auto sampled_step = [&](float scale) {
       const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, key);
       out.color += weight * f.radiance_scale * next.direct;
       if (next.continues) {
@@ -256,8 +265,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         child.depth = f.depth + 1;
         child.dominant = f.dominant;
         child.bsdf_pdf = next.pdf;
+        child.labelled = f.labelled && !in.lit;
         push(child);
       }
+    };
+    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
+      sampled_step(transmission_scale(object.material, frame));
       continue;
     }
     if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
@@ -284,6 +297,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         c.inside = !has_interior(object.material) ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
         c.from = id;
         c.depth = f.depth + 1;
+        c.labelled = f.labelled;
         if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
       }
       if (in.lobe_count == 2 && m_options.fresnel == FresnelMode::Sample) {
@@ -331,9 +345,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       }
     }
     out.color += weight * f.radiance_scale * c;
+    // Diffuse / Phong are lit by the environment too, after the texture stage (untextured):
+    // Lambert of the colour, sampled as a rough surface, the path going on (inter-reflection).
+    if (in.lit && m_env_sampler) sampled_step(1.0f);
   }
   out.label = classifier.result;
-  if (!classify) out.label.flags = 0;
+  if (!classify && !irradiance) out.label.flags = 0;
   return out;
 }
 
