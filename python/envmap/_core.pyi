@@ -819,7 +819,7 @@ def detect_layout(
 def dfg_integral(
     n_dot_v: typing.SupportsFloat | typing.SupportsIndex,
     alpha: typing.SupportsFloat | typing.SupportsIndex,
-) -> tuple:
+) -> tuple[float, float]:
     """
     (scale, bias) by the table's quadrature at one point.
     """
@@ -1179,6 +1179,7 @@ NAMES: dict = {
         "tir",
         "depth",
         "proxy",
+        "irradiance",
     ),
     "map_layout": ("latlong", "cube", "sphere", "angular", "fisheye", "dual-fisheye"),
     "material": ("mirror", "glass", "phong", "diffuse", "emissive", "roughmirror", "roughglass"),

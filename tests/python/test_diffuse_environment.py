@@ -43,14 +43,18 @@ def test_white_furnace_sh_modes(mode: str, material: object) -> None:
     r = envmap.render(scene, _camera(), mode=mode, aovs=["depth"])
     hit = _object_pixels(r)
     assert hit.sum() > 80
-    np.testing.assert_allclose(r.image[hit], np.broadcast_to(ALBEDO * radiance, r.image[hit].shape), rtol=1e-5)
+    np.testing.assert_allclose(
+        r.image[hit], np.broadcast_to(ALBEDO * radiance, r.image[hit].shape), rtol=1e-5
+    )
 
 
 @pytest.mark.parametrize("max_depth", [1, 8])
 def test_white_furnace_raytrace(max_depth: int) -> None:
     radiance = np.array([0.7, 1.3, 2.0], np.float32)
     scene = _sphere_scene(np.ones((8, 16, 3), np.float32) * radiance, envmap.Diffuse(tuple(ALBEDO)))
-    r = envmap.render(scene, _camera(), mode="raytrace", spp=64, max_depth=max_depth, aovs=["depth"])
+    r = envmap.render(
+        scene, _camera(), mode="raytrace", spp=64, max_depth=max_depth, aovs=["depth"]
+    )
     hit = _object_pixels(r)
     pixels = r.image[hit] / (ALBEDO * radiance)
     # The mean of ~450 pixels x 64 samples, each estimate ~ 1 with a spread well below 1.
@@ -100,7 +104,13 @@ def _exact_radiance(normals: np.ndarray) -> np.ndarray:
 def test_one_texel_raytrace_matches_quadrature() -> None:
     scene = _sphere_scene(_texel_map(), envmap.Diffuse(tuple(ALBEDO)))
     r = envmap.render(
-        scene, _camera(), mode="raytrace", filter="nearest", spp=1024, max_depth=1, aovs=["depth", "normal"]
+        scene,
+        _camera(),
+        mode="raytrace",
+        filter="nearest",
+        spp=1024,
+        max_depth=1,
+        aovs=["depth", "normal"],
     )
     hit = _object_pixels(r)
     expected = _exact_radiance(r.aovs["normal"][hit].astype(np.float64))
@@ -149,7 +159,8 @@ def test_raytrace_diffuse_bit_identical_for_thread_counts() -> None:
     scene.add_sphere((0, 0, 0), 1.0, envmap.Diffuse(tuple(ALBEDO)))
     scene.add_sphere((1.5, 0, 0), 0.6, envmap.Phong((0.6, 0.6, 0.2), specular=(0.5, 0.5, 0.5)))
     images = [
-        envmap.render(scene, _camera(16), mode="raytrace", spp=16, threads=t, seed=3).image for t in (1, 2)
+        envmap.render(scene, _camera(16), mode="raytrace", spp=16, threads=t, seed=3).image
+        for t in (1, 2)
     ]
     assert np.array_equal(images[0], images[1])
     assert np.all(np.isfinite(images[0]))
@@ -163,7 +174,9 @@ def test_irradiance_label_rule() -> None:
         hit = np.isfinite(r.aovs["depth"])
         assert np.all(r.aovs["label"][hit] == int(label))
         assert np.all(r.aovs["label"][~hit] == int(envmap.Label.BACKGROUND))
-        assert np.all(r.aovs["flags"][hit] == (label.bit if label == envmap.Label.IRRADIANCE else 0))
+        assert np.all(
+            r.aovs["flags"][hit] == (label.bit if label == envmap.Label.IRRADIANCE else 0)
+        )
 
 
 def test_mirror_seeing_a_diffuse_object_is_inter_only() -> None:
