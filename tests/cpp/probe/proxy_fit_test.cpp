@@ -31,7 +31,9 @@ TEST(ProxyFit, BoxRoomWithoutCeiling) {
     for (int i = 0; i < 8; ++i) image.set_rgb(i, j, Color(1.0f));
   }
   Scene scene(std::make_shared<LatLongMap>(std::move(image)));
-  const Material wall = Emissive{Color(1.0f)};
+  // An Emissive, converted at each call: copying a Material here trips GCC 12's
+  // -Wmaybe-uninitialized (a false positive in the variant's copy under ASan).
+  const Emissive wall{Color(1.0f)};
   // Floor and four walls of [-1, 1]^3, 0.1 thick outside it; no ceiling.
   scene.add_box(Vec3(-1.0f, -1.1f, -1.0f), Vec3(1.0f, -1.0f, 1.0f), wall, Role::Environment);
   scene.add_box(Vec3(-1.1f, -1.0f, -1.0f), Vec3(-1.0f, 1.0f, 1.0f), wall, Role::Environment);
