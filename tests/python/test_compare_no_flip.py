@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import re
 import shutil
-from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -21,7 +20,7 @@ import numpy as np
 import pytest
 from envmap.cli import main
 from envmap.compare import STAT_FIELDS
-from helpers import launch_chromium, wheel_read
+from helpers import wheel_read
 
 W, H = 48, 36
 SCENE = {
@@ -135,16 +134,6 @@ def test_report_page_data_has_no_flip(saved: Path) -> None:
     data = _report_data(saved / "report.html")
     assert data["hasFlip"] is False and "flip" not in data["arrays"]
     assert data["statFields"] == ["pixels", "fraction", "mean_error", "max_error"]
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = launch_chromium(p)
-        yield b
-        b.close()
 
 
 def test_report_page_works_without_flip(browser: Any, pair, saved: Path) -> None:

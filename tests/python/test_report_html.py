@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 from envmap.plot import LABEL_COLORS
 from envmap.plot import tonemap as display
-from helpers import launch_chromium, wheel_read
+from helpers import wheel_read
 
 
 @pytest.fixture(scope="module")
@@ -29,16 +29,6 @@ def saved(tmp_path_factory: pytest.TempPathFactory) -> tuple[envmap.Comparison, 
     folder = tmp_path_factory.mktemp("report")
     result.save(folder, title="glass <sphere>")
     return result, folder
-
-
-@pytest.fixture(scope="module")
-def browser() -> Iterator[Any]:
-    from playwright.sync_api import sync_playwright
-
-    with sync_playwright() as p:
-        b = launch_chromium(p)
-        yield b
-        b.close()
 
 
 @pytest.fixture

@@ -1,5 +1,5 @@
 """A sweep's report.html in a real browser (Debian's Chromium driven by Playwright, as
-test_report_html.py, whose browser fixture this module reuses): loaded from file://, it asks for
+test_report_html.py, with conftest.py's browser fixture): loaded from file://, it asks for
 nothing but itself, shows plot.png's very bytes, holds every row's grid values and statistics,
 sorts by a column, and links each row to its point's report, which opens."""
 
@@ -16,7 +16,6 @@ from urllib.parse import unquote
 import envmap
 import pytest
 from envmap.cli import main
-from test_report_html import browser  # noqa: F401  (the module's Chromium fixture)
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 IOR = "/objects/0/material/ior"
@@ -45,7 +44,7 @@ def swept(tmp_path_factory: pytest.TempPathFactory) -> tuple[envmap.Sweep, Path]
     return expected, out
 
 
-def _open(browser: Any, url: str, allowed: str) -> tuple[Any, list[str], list[str]]:  # noqa: F811
+def _open(browser: Any, url: str, allowed: str) -> tuple[Any, list[str], list[str]]:
     """A page at ``url`` that refuses every request outside the folder URL ``allowed``; the
     requests it made and its script errors are recorded."""
     context = browser.new_context(viewport={"width": 1200, "height": 900})
@@ -62,7 +61,7 @@ def _open(browser: Any, url: str, allowed: str) -> tuple[Any, list[str], list[st
 
 
 @pytest.fixture
-def page(browser: Any, swept: tuple[envmap.Sweep, Path]) -> Iterator[Any]:  # noqa: F811
+def page(browser: Any, swept: tuple[envmap.Sweep, Path]) -> Iterator[Any]:
     _, out = swept
     url = (out / "report.html").as_uri()
     page, requests, errors = _open(browser, url, out.as_uri() + "/")
@@ -133,7 +132,7 @@ def test_sorting_by_a_column_orders_the_rows(page: Any, swept: tuple[envmap.Swee
 
 
 def test_each_row_links_to_its_points_report(
-    browser: Any,  # noqa: F811
+    browser: Any,
     swept: tuple[envmap.Sweep, Path],
 ) -> None:
     _, out = swept
