@@ -96,7 +96,7 @@ bench: install
 	$(PY) bench/convert.py
 	$(PY) bench/render.py
 	$(PY) bench/prefilter.py
-	$(PY) bench/sweep.py
+	$(PY) bench/sweep.py --points 80
 	DRJIT_LIBLLVM_PATH="$(LIBLLVM19)" $(PY) bench/raytrace.py
 	DRJIT_LIBLLVM_PATH="$(LIBLLVM19)" $(PY) bench/glossy.py
 
