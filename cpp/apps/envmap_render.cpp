@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   app.add_option("scene", flags.scene, "scene file (JSON)")->required();
   app.add_option("-o,--output", flags.output, "output image: .exr (linear) or .png (sRGB)")->required();
   app.add_option("--mode", flags.mode, "envmap | fixed-function | raytrace");
-  app.add_option("--filter", flags.filter, "nearest | bilinear | trilinear");
+  app.add_option("--filter", flags.filter, "nearest | bilinear | trilinear | area");
   app.add_option("--width", flags.width, "image width in pixels");
   app.add_option("--height", flags.height, "image height in pixels");
   app.add_option("--spp", flags.spp, "samples per pixel");

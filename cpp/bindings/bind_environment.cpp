@@ -210,6 +210,7 @@ py::array read_only(py::array a) {
 py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const std::string& filter_name_in,
                      const py::object& lod_in, const py::object& cone_in) {
   const Filter filter = parse_filter(filter_name_in);
+  map.check_filter(filter);
   is_float32(dirs_in, "dirs");
   CArray<float> dirs = last_dim<float>(dirs_in, 3, "dirs");
   const std::size_t n = std::size_t(dirs.size()) / 3;

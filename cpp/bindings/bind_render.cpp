@@ -385,7 +385,7 @@ void bind_render_options(py::module_& m) {
       .def_property(
           "filter", [](const RenderOptions& o) { return std::string(filter_name(o.filter)); },
           [](RenderOptions& o, const py::object& v) { set_render_option(o, "filter", v); },
-          "Environment-map filter: \"nearest\", \"bilinear\" or \"trilinear\".")
+          "Environment-map filter: \"nearest\", \"bilinear\", \"trilinear\" or \"area\".")
       .def_property(
           "spp", [](const RenderOptions& o) { return o.spp; },
           [](RenderOptions& o, const py::object& v) { set_render_option(o, "spp", v); },

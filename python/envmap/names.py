@@ -5,7 +5,7 @@ Each enum's names are written once, in its table beside the enum in the C++ core
 all read them from there. :data:`NAMES` maps a kind to its names in table order::
 
     >>> envmap.names.NAMES["filter"]
-    ('nearest', 'bilinear', 'trilinear')
+    ('nearest', 'bilinear', 'trilinear', 'area')
 
 :func:`check` raises :class:`envmap.InvalidInputError` in the one message style every parser of
 envmap uses: ``unknown filter "bilnear" (did you mean "bilinear"?); expected one of ...``.

@@ -134,7 +134,7 @@ def test_compare_sees_the_turn(data: np.ndarray) -> None:
 
 
 @pytest.mark.parametrize("mode", MODES)
-@pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])
+@pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear", "area"])
 def test_scale_multiplies_exactly(data: np.ndarray, mode: str, filter: str) -> None:
     camera = _camera()
     one = envmap.render(

@@ -47,7 +47,7 @@ def test_unknown_names_get_one_message_style() -> None:
         names.check("filter", "bilnear", "filter: ")
     assert str(info.value) == (
         'filter: unknown filter "bilnear" (did you mean "bilinear"?); '
-        'expected one of "nearest", "bilinear", "trilinear"'
+        'expected one of "nearest", "bilinear", "trilinear", "area"'
     )
     with pytest.raises(InvalidInputError, match=r'^parallax: expected one of "none", .*got 3$'):
         names.check("parallax", 3, "parallax: ")

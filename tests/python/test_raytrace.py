@@ -44,7 +44,7 @@ def test_white_furnace_renders_one(shape: str, material: object) -> None:
     assert err.max() < 1e-4, f"max |pixel - 1| = {err.max()}"
 
 
-@pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear"])
+@pytest.mark.parametrize("filter", ["nearest", "bilinear", "trilinear", "area"])
 def test_convex_mirror_sphere_agrees_with_envmap_mode(filter: str) -> None:
     scene = envmap.Scene(sky_latlong())
     scene.add_sphere((0.1, -0.1, 0), 1.0, envmap.Mirror((0.9, 1.0, 0.8)))

@@ -1,6 +1,7 @@
 #include "envmap/environment/cube_map.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <memory>
 #include <utility>
@@ -99,7 +100,21 @@ void CubeMap::sample_at(int face, Vec2 st, Filter filter, float lod, float* out)
   }
 }
 
+template <int C>
+void CubeMap::area_at(int face, Vec2 st, float cone_angle, float* out) const {
+  TexelRect rect;
+  if (!cube_area_footprint(st.x, st.y, cone_angle, m_size, rect)) {
+    m_texels->level0->bilinear<C>(face, st.x, st.y, out);
+    return;
+  }
+  cube_area_average(m_texels->area, data(), m_size, C, face, rect, out);
+}
+
 void CubeMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
+  if (filter == Filter::Area) {  // the cone the lod stands for (area_filter.h)
+    map_cone_into(dir, filter, map_texel_angle_at(dir) * std::exp2(lod), out);
+    return;
+  }
   if (!valid_direction(dir)) {
     std::fill(out, out + m_channels, 0.0f);
     return;
@@ -114,6 +129,10 @@ void CubeMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle, fl
     return;
   }
   const CubeCoord<float> cc = cube_face_uv(dir);
+  if (filter == Filter::Area) {
+    with_channels(m_channels, [&](auto c) { area_at<decltype(c)::value>(cc.face, cc.st, cone_angle, out); });
+    return;
+  }
   float lod = 0.0f;
   if (filter == Filter::Trilinear) {
     const float angle = cube_texel_angle(m_size, 2.0f * cc.st.x - 1.0f, 2.0f * cc.st.y - 1.0f);

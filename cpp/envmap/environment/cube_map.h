@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "envmap/environment/area_filter.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/sampling.h"
 
@@ -47,6 +48,9 @@ class CubeMap final : public EnvironmentMap {
   std::shared_ptr<EnvironmentMap> clone() const override { return std::make_shared<CubeMap>(*this); }
 
  private:
+  /// The Area read at (s, t) of `face` for a cone of apex angle cone_angle (area_filter.h).
+  template <int C>
+  void area_at(int face, Vec2 st, float cone_angle, float* out) const;
   template <int C>
   void sample_at(int face, Vec2 st, Filter filter, float lod, float* out) const;
   const CubeLevel& level_view(int l) const {
@@ -62,6 +66,7 @@ class CubeMap final : public EnvironmentMap {
     mutable std::once_flag mips_once;
     mutable std::vector<std::unique_ptr<CubeLevel>> mips;  // levels 1..
     mutable std::array<const CubeLevel*, 32> view{};
+    std::array<LazySummedAreaTable, 6> area;  // per face of level 0, for Filter::Area
   };
   int m_size, m_channels, m_levels;
   std::shared_ptr<Texels> m_texels;

@@ -16,6 +16,13 @@ namespace {
 Color to_color(const float* v, int channels) { return channels >= 3 ? Color(v[0], v[1], v[2]) : Color(v[0]); }
 }  // namespace
 
+void EnvironmentMap::check_filter(Filter filter) const {
+  if (filter != Filter::Area || layout() == Layout::LatLong || layout() == Layout::Cube) return;
+  throw InvalidArgument(concat("filter \"area\" needs a latlong or cube map (its summed-area tables are per "
+                               "lat-long image and per cube face), got a ", layout_name(layout()),
+                               " map: convert it (envmap convert, to_latlong / to_cube) or use \"trilinear\""));
+}
+
 Color EnvironmentMap::sample(const Vec3& dir, Filter filter, float cone_angle) const {
   float out[kMaxMapChannels];
   sample_cone_into(dir, filter, cone_angle, out);

@@ -21,9 +21,15 @@
 
 namespace envmap {
 
-enum class Filter { Nearest, Bilinear, Trilinear };
-inline constexpr NameTable<Filter, 3> kFilterNames{
-    "filter", {{{"nearest", Filter::Nearest}, {"bilinear", Filter::Bilinear}, {"trilinear", Filter::Trilinear}}}};
+/// Area: the box average over the cone's texel footprint from summed-area tables (area_filter.h).
+enum class Filter { Nearest, Bilinear, Trilinear, Area };
+inline constexpr NameTable<Filter, 4> kFilterNames{"filter",
+                                                   {{{"nearest", Filter::Nearest},
+                                                     {"bilinear", Filter::Bilinear},
+                                                     {"trilinear", Filter::Trilinear},
+                                                     {"area", Filter::Area}}}};
+/// True for the filters that read a lookup's cone angle (or lod): Trilinear and Area.
+inline bool reads_footprint(Filter filter) { return filter == Filter::Trilinear || filter == Filter::Area; }
 /// The kinds of map (not file layouts: map_io.h's FileLayout).
 /// Angular, Fisheye and DualFisheye are flat projections like Sphere (flat_map.h).
 enum class Layout { LatLong, Cube, Sphere, Angular, Fisheye, DualFisheye };
@@ -75,13 +81,18 @@ class EnvironmentMap {
   /// For Trilinear, the mip level is chosen from `cone_angle`: the full apex angle in radians
   /// of the cone of directions the lookup stands for (0 = the finest level), as
   /// lod = log2(cone_angle / texel angle at the looked-up texel) (texel angles: mapping.h).
-  /// Nearest and Bilinear ignore it and read level 0.
+  /// Nearest and Bilinear ignore it and read level 0. Area averages the map over the cone's
+  /// footprint (area_filter.h; lat-long and cube maps only, see check_filter()).
   /// Not virtual: every map answers through map_cone_into().
   Color sample(const Vec3& dir, Filter filter, float cone_angle = 0.0f) const;
   /// As sample(), with an explicit mip level (fractional levels blend two levels; clamped to
   /// [0, mip_levels() - 1]). Nearest and Bilinear read the nearest / bilinear texels of
   /// level round-down(lod).
   Color sample_lod(const Vec3& dir, Filter filter, float lod) const;
+  /// Throws InvalidArgument naming the filter and the layout if this map cannot be read with
+  /// `filter` (Area needs a lat-long or cube map; flat projections reject it). Lookups with
+  /// such a filter throw the same; callers check once up front.
+  void check_filter(Filter filter) const;
   /// Number of mip levels (1 + floor(log2(max size))).
   virtual int mip_levels() const = 0;
   /// Builds the mip levels now (otherwise built on first need). A parallel loop calls it first:

@@ -120,6 +120,7 @@ void FlatMap::sample_impl(const Vec3& dir, Filter filter, float lod, float* out)
 }
 
 void FlatMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
+  check_filter(filter);  // Area: no summed-area tables for flat projections
   if (!valid_direction(dir)) {
     std::fill(out, out + channels(), 0.0f);
     return;

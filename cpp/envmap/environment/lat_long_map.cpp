@@ -39,7 +39,23 @@ void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const 
   }
 }
 
+template <int C>
+void LatLongMap::area_uv(Vec2 uv, float cone_angle, float* out) const {
+  const Image& image = m_texels->image;
+  TexelRect rect;
+  if (!latlong_area_footprint(uv.x, uv.y, cone_angle, image.width(), image.height(), rect)) {
+    sample_uv<C>(uv, Filter::Bilinear, 0.0f, out);
+    return;
+  }
+  const SummedAreaTable& table = m_area->get(image.data(), image.width(), image.height(), C);
+  box_average_wrap_x(table, rect.x0, rect.y0, rect.x1, rect.y1, out);
+}
+
 void LatLongMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* out) const {
+  if (filter == Filter::Area) {  // the cone the lod stands for (area_filter.h)
+    map_cone_into(dir, filter, texel_angle() * std::exp2(lod), out);
+    return;
+  }
   if (!valid_direction(dir)) {
     std::fill(out, out + channels(), 0.0f);
     return;
@@ -49,6 +65,15 @@ void LatLongMap::map_lod_into(const Vec3& dir, Filter filter, float lod, float* 
 }
 
 void LatLongMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle, float* out) const {
+  if (filter == Filter::Area) {
+    if (!valid_direction(dir)) {
+      std::fill(out, out + channels(), 0.0f);
+      return;
+    }
+    const Vec2 uv = latlong_uv_fast(dir);
+    with_channels(channels(), [&](auto c) { area_uv<decltype(c)::value>(uv, cone_angle, out); });
+    return;
+  }
   const float lod =
       filter == Filter::Trilinear ? lod_from_cone(cone_angle, texel_angle(), mip_levels()) : 0.0f;
   map_lod_into(dir, filter, lod, out);
@@ -94,6 +119,10 @@ void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filt
 
 void LatLongMap::map_batch_into(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
                                 const float* level, float* out) const {
+  if (filter == Filter::Area) {  // one lookup at a time (its reads are not the batch's bilinear ones)
+    EnvironmentMap::map_batch_into(dirs, count, filter, by, level, out);
+    return;
+  }
   with_channels(channels(), [&](auto c) { batch_impl<decltype(c)::value>(dirs, count, filter, by, level, out); });
 }
 

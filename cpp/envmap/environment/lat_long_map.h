@@ -8,6 +8,7 @@
 #include <memory>
 #include <utility>
 
+#include "envmap/environment/area_filter.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/fast_latlong.h"
 #include "envmap/environment/sampling.h"
@@ -35,7 +36,7 @@ class LatLongMap final : public EnvironmentMap {
   /// without dispatch (the renderers' common case), to_world and scale applied; other maps or
   /// filters go the general way.
   Color sample_level0_rgb(const Vec3& world_dir, Filter filter) const {
-    if (channels() != 3 || filter == Filter::Trilinear) return sample_lod(world_dir, filter, 0.0f);
+    if (channels() != 3 || reads_footprint(filter)) return sample_lod(world_dir, filter, 0.0f);
     const Vec3 dir = map_direction(world_dir);
     if (!valid_direction(dir)) return Color(0.0f);
     const Vec2 uv = latlong_uv_fast(dir);
@@ -68,11 +69,15 @@ class LatLongMap final : public EnvironmentMap {
   /// The read at (u, v) (latlong_uv_fast of a valid direction) at mip level lod.
   template <int C>
   void sample_uv(Vec2 uv, Filter filter, float lod, float* out) const;
+  /// The Area read at (u, v) for a cone of apex angle cone_angle (area_filter.h).
+  template <int C>
+  void area_uv(Vec2 uv, float cone_angle, float* out) const;
   template <int C>
   void batch_impl(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by, const float* level,
                   float* out) const;
 
   std::shared_ptr<const FlatTexels> m_texels;  ///< shared by every transformed view
+  std::shared_ptr<const LazySummedAreaTable> m_area = std::make_shared<const LazySummedAreaTable>();  ///< likewise
 };
 
 }  // namespace envmap

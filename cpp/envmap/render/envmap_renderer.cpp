@@ -23,7 +23,7 @@ EnvmapRenderer::EnvmapRenderer(const Scene& scene, const Camera& camera, const R
 
 Color EnvmapRenderer::environment(const Vec3& direction, float cone_angle) const {
   // Nearest and Bilinear read level 0 whatever the cone (environment_map.h): the inline path.
-  if (m_latlong && m_options.filter != Filter::Trilinear)
+  if (m_latlong && !reads_footprint(m_options.filter))
     return m_latlong->sample_level0_rgb(direction, m_options.filter);
   return m_environment.sample(direction, m_options.filter, cone_angle);
 }
@@ -43,8 +43,8 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
     return out;
   }
   const SceneObject& object = m_scene.objects()[hit->geometry_id];
-  // Only trilinear lookups read the cone angle (environment_map.h), so only they need curvature.
-  const bool need_curvature = m_options.filter == Filter::Trilinear;
+  // Only trilinear and area lookups read the cone angle (environment_map.h), so only they need curvature.
+  const bool need_curvature = reads_footprint(m_options.filter);
   const SurfacePoint sp =
       surface_point(object, ray, *hit, true, uses_surface_mapping(object.material), need_curvature);
   out.depth = hit->t;

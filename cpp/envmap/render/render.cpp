@@ -127,6 +127,7 @@ void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOp
 
 RenderResult render(const Scene& scene, const Camera& camera, const RenderOptions& options, Progress* progress) {
   validate(options);
+  if (scene.environment()) scene.environment()->check_filter(options.filter);
   const Scene::InUse in_use(scene);  // the scene may not change under the render
   int floats_per_pixel = 3;
   for (int a = 0; a < kAovCount; ++a)

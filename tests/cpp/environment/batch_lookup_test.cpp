@@ -53,7 +53,8 @@ Directions test_directions(std::size_t random_count, float max_level) {
 void expect_batch_equals_single(const EnvironmentMap& map, const char* what) {
   const Directions d = test_directions(3000, float(map.mip_levels()));
   const std::size_t n = d.x.size(), c = std::size_t(map.channels());
-  for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear}) {
+  for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area}) {
+    if (filter == Filter::Area && map.layout() != Layout::LatLong && map.layout() != Layout::Cube) continue;
     for (LevelBy by : {LevelBy::Lod, LevelBy::Cone}) {
       for (bool levels : {false, true}) {
         // Cones from lods: lod l is the cone texel_angle 2^l (0 and beyond the last level included).

@@ -72,7 +72,7 @@ TEST(EnvSampling, ConstantMapIsConstantAtEveryLevelAndFilter) {
   for (int k = 0; k < 500; ++k) {
     const Vec3 d(g(rng), g(rng), g(rng));
     for (float lod = 0.0f; lod <= 7.0f; lod += 0.37f) {
-      for (Filter f : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear}) {
+      for (Filter f : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area}) {
         const Color c = map.sample_lod(d, f, lod);
         ASSERT_NEAR(c.r, 0.75f, 1e-6f);
         ASSERT_NEAR(c.b, 0.75f, 1e-6f);

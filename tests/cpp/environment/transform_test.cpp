@@ -62,7 +62,7 @@ TEST(MapTransform, IdentityAndUnitScaleAreBitIdentical) {
   EXPECT_FALSE(same->scaled());
   for (int k = 0; k < 200; ++k) {
     const Vec3 d(std::sin(0.37f * k), std::cos(0.91f * k), std::sin(1.3f * k + 0.2f));
-    for (Filter f : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear}) {
+    for (Filter f : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area}) {
       EXPECT_EQ(same->sample(d, f, 0.1f), plain.sample(d, f, 0.1f));
       EXPECT_EQ(same->as_lat_long()->sample_level0_rgb(d, f), plain.sample_level0_rgb(d, f));
     }

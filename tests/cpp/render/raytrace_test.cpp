@@ -133,7 +133,7 @@ TEST_P(ConvexMirror, AgreesWithEnvmapModeAndIsLabelledAgree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Raytrace, ConvexMirror,
-                         ::testing::Values(Filter::Nearest, Filter::Bilinear, Filter::Trilinear));
+                         ::testing::Values(Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area));
 
 // The ray offset is scale-free: a mirror sphere a millimetre or a kilometre across, seen from
 // four radii away, never reflects onto itself (a self-hit would label the pixel SELF).

@@ -92,7 +92,7 @@ TEST(RenderFurnace, MirrorAndGlassInUniformRadianceRenderOne) {
   scene.add_teapot(3, Glass{2.417f, Color(1.0f)}, Role::Object, scale(Vec3(0.2f)));
   const Camera camera = Camera::look_at({0, 0.5f, 3}, {0, 0, 0}, {0, 1, 0}, 45.0f, 32, 24);
   for (Mode mode : {Mode::EnvMap, Mode::FixedFunction}) {
-    for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear}) {
+    for (Filter filter : {Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area}) {
       RenderOptions options;
       options.mode = mode;
       options.filter = filter;
