@@ -5,11 +5,17 @@ near a pole where trilinear aliases and area does not (truth: the mean over the 
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
 import envmap
 import numpy as np
 import pytest
+from envmap import builtin_scenes
+from envmap.scene_io import load_scene
 from helpers import latlong_dir
 
+from tests.python.test_cli_render import envmap_render_binary, python_cli, run, wheel_read
 from tests.python.test_mapping_conventions import gl_dir
 
 
@@ -242,3 +248,29 @@ def test_area_ray_cones_stop_a_curved_mirror_sparkling_like_trilinear(
     }
     print(errors)
     assert errors["area"] < 0.5 * errors["bilinear"], errors
+
+
+def test_scene_files_cli_and_envmap_render_take_area(tmp_path: Path) -> None:
+    # "filter": "area" in a scene file, --filter area on both command lines: the same EXR as an
+    # in-process filter="area" render, which differs from trilinear (so the filter reached the
+    # lookups), and the flat-map rejection reaches the command line as a message.
+    description = builtin_scenes.scene_description("mirror_teapot", 40, 30, env_width=128)
+    description["render"]["filter"] = "area"
+    scene_file = tmp_path / "teapot.json"
+    scene_file.write_text(json.dumps(description))
+    scene, camera, options = load_scene(scene_file)
+    assert options["filter"] == "area"
+    expected = envmap.render(scene, camera, **options).image
+    assert not np.array_equal(
+        expected, envmap.render(scene, camera, **{**options, "filter": "trilinear"}).image
+    )
+    cpp = run([envmap_render_binary(), str(scene_file), "-o", "cpp.exr"], tmp_path)
+    assert cpp.returncode == 0, cpp.stderr
+    description["render"]["filter"] = "bilinear"
+    scene_file.write_text(json.dumps(description))
+    py = run(
+        [*python_cli(), "render", str(scene_file), "-o", "py.exr", "--filter", "area"], tmp_path
+    )
+    assert py.returncode == 0, py.stderr
+    for name in ("cpp.exr", "py.exr"):
+        np.testing.assert_array_equal(wheel_read(tmp_path / name)[0], expected)
