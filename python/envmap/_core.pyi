@@ -646,7 +646,7 @@ class RenderOptions:
     @property
     def filter(self) -> str:
         """
-        Environment-map filter: "nearest", "bilinear" or "trilinear".
+        Environment-map filter: "nearest", "bilinear", "trilinear" or "area".
         """
     @filter.setter
     def filter(self, arg1: typing.Any) -> None: ...
@@ -1167,7 +1167,7 @@ NAMES: dict = {
         "fisheye",
         "dual-fisheye",
     ),
-    "filter": ("nearest", "bilinear", "trilinear"),
+    "filter": ("nearest", "bilinear", "trilinear", "area"),
     "fresnel": ("split", "sample"),
     "label": (
         "background",
