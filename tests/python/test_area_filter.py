@@ -274,3 +274,19 @@ def test_scene_files_cli_and_envmap_render_take_area(tmp_path: Path) -> None:
     assert py.returncode == 0, py.stderr
     for name in ("cpp.exr", "py.exr"):
         np.testing.assert_array_equal(wheel_read(tmp_path / name)[0], expected)
+
+
+def test_a_table_over_the_memory_budget_is_refused_with_its_size(
+    rng: np.random.Generator, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    m = envmap.LatLongMap(rng.uniform(size=(256, 512, 3)).astype(np.float32))
+    d = rng.normal(size=(100, 3)).astype(np.float32)
+    monkeypatch.setenv(
+        "ENVMAP_MEMORY_BUDGET", "1M"
+    )  # the table needs 513 x 257 x 3 doubles, 3.0 MiB
+    with pytest.raises(
+        envmap.InvalidInputError, match=r"summed-area table of a 512x256x3 map.*3\.0 MiB"
+    ):
+        m.sample(d, "area", cone_angle=0.1)
+    monkeypatch.setenv("ENVMAP_MEMORY_BUDGET", "none")  # a failed build is tried again
+    np.testing.assert_allclose(m.sample(d, "area", cone_angle=4.0)[:, 0].std(), 0.0, atol=0.05)
