@@ -16,7 +16,7 @@ from envmap.scene_io import load_scene
 from helpers import latlong_dir
 
 from tests.python.test_cli_render import envmap_render_binary, python_cli, run, wheel_read
-from tests.python.test_mapping_conventions import gl_dir
+from tests.python.test_mapping_conventions import gl_dir, gl_face_st
 
 
 def overlap(lo: float, hi: float, n: int, wrap: bool) -> np.ndarray:
@@ -98,6 +98,54 @@ def test_cube_area_inside_a_face_is_the_box_of_the_documented_footprint(
                 np.testing.assert_allclose(
                     got[k], np_box(faces[face], *rect, wrap=False), rtol=2e-4
                 )
+
+
+def np_cube_rect(s: float, t: float, cone: float, n: int) -> tuple[float, float, float, float]:
+    """docs/glossy.md's cube footprint, written again (cones wide enough to be super-texel)."""
+    sc, tc = 2 * s - 1, 2 * t - 1
+    l2 = 1 + sc * sc + tc * tc
+    hx = max(cone / 2 * l2 / np.sqrt(1 + tc * tc) * n / 2, 0.5)
+    hy = max(cone / 2 * l2 / np.sqrt(1 + sc * sc) * n / 2, 0.5)
+    return (s * n - hx, t * n - hy, s * n + hx, t * n + hy)
+
+
+def test_cube_area_over_an_edge_adds_the_neighbours_strip(rng: np.random.Generator) -> None:
+    # The part of the rectangle beyond s = 1 becomes, on the face across (found here from the
+    # OpenGL table in numpy), a strip as deep as the overhang along the shared edge.
+    n = 40
+    faces = rng.uniform(0.0, 2.0, size=(6, n, n, 3)).astype(np.float32)
+    m = envmap.CubeMap(faces)
+    for face in range(6):
+        for _ in range(4):
+            while True:  # a rectangle over the s = 1 edge only
+                s, t, cone = rng.uniform(0.9, 0.98), rng.uniform(0.3, 0.7), rng.uniform(0.1, 0.4)
+                x0, y0, x1, y1 = np_cube_rect(s, t, cone, n)
+                if x1 > n and x0 < n and y0 > 0 and y1 < n:
+                    break
+            # The shared edge's end points as seen from the neighbour.
+            across, ends = gl_face_st(
+                gl_dir(face, np.array([[1 + 1e-6, y0 / n], [1 + 1e-6, y1 / n]]))
+            )
+            g = int(across[0])
+            assert across[1] == g and g != face
+            on_s_edge = abs(ends[0, 0] - round(ends[0, 0])) < 1e-4  # the edge is s' = 0 or 1
+            along = np.sort(ends[:, 1] if on_s_edge else ends[:, 0]) * n
+            depth = x1 - n
+            edge_at = round(ends[0, 0] if on_s_edge else ends[0, 1])
+            inward = (0.0, depth) if edge_at == 0 else (n - depth, float(n))
+            if on_s_edge:
+                sx0, sy0, sx1, sy1 = inward[0], along[0], inward[1], along[1]
+            else:
+                sx0, sy0, sx1, sy1 = along[0], inward[0], along[1], inward[1]
+            main_area, strip_area = (n - x0) * (y1 - y0), depth * (along[1] - along[0])
+            want = (
+                np_box(faces[face], x0, y0, n, y1, wrap=False) * main_area
+                + np_box(faces[g], sx0, sy0, sx1, sy1, wrap=False) * strip_area
+            ) / (main_area + strip_area)
+            got = m.sample(
+                gl_dir(face, np.array([[s, t]])).astype(np.float32), "area", cone_angle=cone
+            )[0]
+            np.testing.assert_allclose(got, want, rtol=2e-4, err_msg=f"face {face} -> {g}")
 
 
 def test_a_constant_map_stays_constant_for_any_cone(rng: np.random.Generator) -> None:
