@@ -127,8 +127,10 @@ def render(
 
     Args:
         mode: ``"envmap"`` (default), ``"fixed-function"`` or ``"raytrace"``.
-        filter: environment-map filter, ``"nearest"``, ``"bilinear"`` (default) or
-            ``"trilinear"`` (mip level from a ray-cone footprint, so curved mirrors do not sparkle).
+        filter: environment-map filter, ``"nearest"``, ``"bilinear"`` (default),
+            ``"trilinear"`` (mip level from a ray-cone footprint, so curved mirrors do not sparkle)
+            or ``"area"`` (the box average over that footprint from summed-area tables; lat-long
+            and cube maps; docs/glossy.md).
         spp: samples per pixel, 1..4096 (1, the default = the pixel centre; more: a fixed
             stratified pattern).
         threads: worker threads, 0 (default) = all hardware threads.
