@@ -9,6 +9,7 @@ void bind_image(pybind11::module_& m);
 void bind_material(pybind11::module_& m);
 void bind_dfg(pybind11::module_& m);
 void bind_environment(pybind11::module_& m);
+void bind_prefilter(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_render(pybind11::module_& m);
 void bind_scene_file(pybind11::module_& m);

@@ -11,6 +11,7 @@ PYBIND11_MODULE(_core, m) {
   envmap::bindings::bind_material(m);
   envmap::bindings::bind_dfg(m);
   envmap::bindings::bind_environment(m);
+  envmap::bindings::bind_prefilter(m);
   envmap::bindings::bind_geometry(m);
   // Types before the functions that name them, so docstrings show Python types: Probe (an
   // argument of render) before render; capture (which takes a Scene) after it.

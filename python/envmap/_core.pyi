@@ -28,12 +28,14 @@ __all__: list[str] = [
     "Light",
     "Mirror",
     "Phong",
+    "PrefilteredMap",
     "Probe",
     "RenderOptions",
     "RoughGlass",
     "RoughMirror",
     "Scene",
     "SphereMap",
+    "alpha_for_level",
     "aov_path",
     "apply_overrides",
     "auto_exposure",
@@ -59,6 +61,7 @@ __all__: list[str] = [
     "is_linear_format",
     "latlong_dir",
     "latlong_uv",
+    "level_for_alpha",
     "load_environment",
     "load_mesh",
     "load_scene",
@@ -203,6 +206,18 @@ class LatLongMap(EnvironmentMap):
         to_world: typing.Any = None,
         scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
     ) -> None: ...
+    def prefilter_ggx(
+        self: EnvironmentMap,
+        levels: typing.SupportsInt | typing.SupportsIndex = 6,
+        samples: typing.SupportsInt | typing.SupportsIndex = 1024,
+        size: typing.SupportsInt | typing.SupportsIndex | None = None,
+        threads: typing.SupportsInt | typing.SupportsIndex = 0,
+        filtered: bool = True,
+        progress: typing.Any = None,
+    ) -> PrefilteredMap:
+        """
+        The map convolved with GGX lobes of alpha (k / (levels - 1))^2, k < levels (N = V = R, filtered importance sampling; prefilter.h). size: level-0 face edge (cube) or rows (lat-long), default the map's; level k has max(1, size >> k). filtered=False: no mip selection (plain Karis; for comparison). progress: a callable taking the fraction done, or None.
+        """
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -222,6 +237,18 @@ class CubeMap(EnvironmentMap):
         to_world: typing.Any = None,
         scale: typing.SupportsFloat | typing.SupportsIndex = 1.0,
     ) -> None: ...
+    def prefilter_ggx(
+        self: EnvironmentMap,
+        levels: typing.SupportsInt | typing.SupportsIndex = 6,
+        samples: typing.SupportsInt | typing.SupportsIndex = 1024,
+        size: typing.SupportsInt | typing.SupportsIndex | None = None,
+        threads: typing.SupportsInt | typing.SupportsIndex = 0,
+        filtered: bool = True,
+        progress: typing.Any = None,
+    ) -> PrefilteredMap:
+        """
+        The map convolved with GGX lobes of alpha (k / (levels - 1))^2, k < levels (N = V = R, filtered importance sampling; prefilter.h). size: level-0 face edge (cube) or rows (lat-long), default the map's; level k has max(1, size >> k). filtered=False: no mip selection (plain Karis; for comparison). progress: a callable taking the fraction done, or None.
+        """
     @property
     def data(self) -> numpy.ndarray: ...
     @property
@@ -313,6 +340,33 @@ class DualFisheyeMap(FlatMap):
     def shape(self) -> tuple[int, int, int]: ...
     @property
     def size(self) -> int: ...
+
+class PrefilteredMap:
+    """
+    GGX-prefiltered levels of an environment map (prefilter.h): level k for alpha = (k / (levels - 1))^2.
+    """
+    def alpha(self, k: typing.SupportsInt | typing.SupportsIndex) -> float:
+        """
+        GGX alpha of level k: (k / (levels - 1))^2.
+        """
+    def level(self, k: typing.SupportsInt | typing.SupportsIndex) -> EnvironmentMap:
+        """
+        Level k as a map of the source's layout (CubeMap or LatLongMap).
+        """
+    def lookup(self, dirs: numpy.ndarray, alpha: typing.Any) -> numpy.ndarray:
+        """
+        (..., 3) world directions -> (..., channels) radiance prefiltered for roughness alpha (a number or one per direction, in [0, 1]): levels around sqrt(alpha) (levels - 1), bilinear, blended.
+        """
+    @property
+    def channels(self) -> int:
+        """
+        Channels per texel.
+        """
+    @property
+    def levels(self) -> int:
+        """
+        Number of levels.
+        """
 
 class Probe:
     """
@@ -700,6 +754,14 @@ class RenderOptions:
     @threads.setter
     def threads(self, arg1: typing.Any) -> None: ...
 
+def alpha_for_level(
+    level: typing.SupportsFloat | typing.SupportsIndex,
+    levels: typing.SupportsInt | typing.SupportsIndex,
+) -> float:
+    """
+    GGX alpha of (fractional) level `level` of `levels`: (level / (levels - 1))^2.
+    """
+
 def aov_path(path: str) -> str:
     """
     The AOV file written beside a render's image at `path`: '<path without extension>.aovs.exr'.
@@ -897,6 +959,14 @@ def latlong_dir(uv: numpy.ndarray) -> numpy.ndarray:
 def latlong_uv(d: numpy.ndarray) -> numpy.ndarray:
     """
     (..., 3) directions -> (..., 2) lat-long (u, v) (mapping.h).
+    """
+
+def level_for_alpha(
+    alpha: typing.SupportsFloat | typing.SupportsIndex,
+    levels: typing.SupportsInt | typing.SupportsIndex,
+) -> float:
+    """
+    The level holding roughness alpha: sqrt(alpha) (levels - 1).
     """
 
 def load_environment(

@@ -54,13 +54,16 @@ __all__ = [
     "EnvironmentMap",
     "FisheyeMap",
     "LatLongMap",
+    "PrefilteredMap",
     "SphereMap",
+    "alpha_for_level",
     "cube_dir",
     "cube_face_uv",
     "detect_layout",
     "display_referred_note",
     "latlong_dir",
     "latlong_uv",
+    "level_for_alpha",
     "load_envmap",
     "spheremap_dir",
     "spheremap_uv",
@@ -91,11 +94,31 @@ AngularMap = _core.AngularMap
 FisheyeMap = _core.FisheyeMap
 #: ``DualFisheyeMap(image, fov=190)``: an N x 2N (x C) image of two fisheye lenses.
 DualFisheyeMap = _core.DualFisheyeMap
+#: What ``CubeMap.prefilter_ggx(levels=6, samples=1024, size=None, threads=0, filtered=True, progress=None)``
+#: and ``LatLongMap.prefilter_ggx(...)`` return (docs/glossy.md, "GGX prefiltering"): level k holds the map
+#: convolved with the GGX lobe of alpha = (k / (levels - 1))^2 under N = V = R. ``.levels`` (int),
+#: ``.channels``, ``.alpha(k)`` (float), ``.level(k)`` (the level as a map of the source's layout, with its
+#: ``to_world`` and ``scale``) and ``.lookup(dirs, alpha)`` ((..., 3) world directions and a number or one
+#: alpha in [0, 1] per direction -> (..., C) float32, the two levels around :func:`level_for_alpha` read
+#: bilinearly and blended).
+PrefilteredMap = _core.PrefilteredMap
 
 # Short reprs (kind, shape, layout, value range) and Jupyter thumbnails for every map kind.
 _display.install()
 
 ArrayLike = npt.ArrayLike
+
+
+def alpha_for_level(level: float, levels: int) -> float:
+    """GGX alpha of (fractional) level ``level`` of a :data:`PrefilteredMap` of ``levels`` levels:
+    ``(level / (levels - 1))**2``, perceptual roughness linear in the level (Filament's mapping)."""
+    return float(_core.alpha_for_level(float(level), int(levels)))
+
+
+def level_for_alpha(alpha: float, levels: int) -> float:
+    """The inverse of :func:`alpha_for_level`: ``sqrt(alpha) * (levels - 1)``, alpha clamped to [0, 1]."""
+    return float(_core.level_for_alpha(float(alpha), int(levels)))
+
 
 #: The logger :func:`load_envmap` reports display-referred (8-bit) files to, at INFO level.
 logger = logging.getLogger("envmap")

@@ -1,0 +1,288 @@
+#include "envmap/environment/prefilter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+
+#include "envmap/core/error.h"
+#include "envmap/core/parallel.h"
+#include "envmap/core/rng.h"
+#include "envmap/environment/cube_map.h"
+#include "envmap/environment/fast_latlong.h"
+#include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/mapping.h"
+#include "envmap/environment/sampling.h"
+#include "envmap/image/image.h"
+#include "envmap/material/microfacet.h"
+
+namespace envmap {
+
+double alpha_for_level(double level, int levels) {
+  if (levels <= 1) return 0.0;
+  const double r = std::clamp(level / double(levels - 1), 0.0, 1.0);
+  return r * r;
+}
+
+double level_for_alpha(double alpha, int levels) {
+  if (levels <= 1 || !(alpha > 0.0)) return 0.0;
+  return std::sqrt(std::min(alpha, 1.0)) * double(levels - 1);
+}
+
+PrefilteredMap::PrefilteredMap(std::vector<std::shared_ptr<const EnvironmentMap>> levels)
+    : m_levels(std::move(levels)) {
+  if (m_levels.empty()) throw InvalidArgument("PrefilteredMap: expected at least one level");
+  for (const auto& level : m_levels) {
+    if (!level) throw InvalidArgument("PrefilteredMap: a level is null");
+    if (level->layout() != m_levels.front()->layout() || level->channels() != m_levels.front()->channels()) {
+      throw InvalidArgument("PrefilteredMap: every level must have the layout and channels of level 0");
+    }
+  }
+}
+
+const std::shared_ptr<const EnvironmentMap>& PrefilteredMap::level(int k) const {
+  if (k < 0 || k >= levels()) {
+    throw InvalidArgument(concat("level: expected 0 <= level < ", levels(), ", got ", k));
+  }
+  return m_levels[std::size_t(k)];
+}
+
+void PrefilteredMap::lookup_into(const Vec3& dir, float alpha, float* out) const {
+  const double lod = level_for_alpha(double(alpha), levels());
+  const int l = std::min(int(lod), levels() - 1);
+  const float w = float(lod - double(l));
+  m_levels[std::size_t(l)]->sample_lod_into(dir, Filter::Bilinear, 0.0f, out);
+  if (w > 0.0f && l + 1 < levels()) {
+    float next[kMaxMapChannels];
+    m_levels[std::size_t(l + 1)]->sample_lod_into(dir, Filter::Bilinear, 0.0f, next);
+    for (int c = 0; c < channels(); ++c) out[c] += w * (next[c] - out[c]);
+  }
+}
+
+Color PrefilteredMap::lookup(const Vec3& dir, float alpha) const {
+  float v[kMaxMapChannels] = {};
+  lookup_into(dir, alpha, v);
+  return channels() >= 3 ? Color(v[0], v[1], v[2]) : Color(v[0]);
+}
+
+namespace {
+
+// One GGX sample of a level, in the local frame of the texel's direction (+z = N = V = R):
+// the reflected direction, its weight n.l, and the source mip levels it reads (lod0 and
+// lod0 + 1 blended by frac).
+struct LobeSample {
+  Vec3 l;
+  float weight;
+  int lod0;
+  float frac;
+};
+
+// The header's Hammersley half vectors for roughness alpha, those whose l is above the horizon,
+// with the filtered-importance-sampling lod for source texels of solid angle texel_omega.
+std::vector<LobeSample> lobe_samples(double alpha, int count, double texel_omega, int source_levels, bool filtered,
+                                     double& weight_sum) {
+  std::vector<LobeSample> samples;
+  samples.reserve(std::size_t(count));
+  weight_sum = 0.0;
+  const double a2 = alpha * alpha;
+  for (int i = 0; i < count; ++i) {
+    const double u1 = (double(i) + 0.5) / double(count);
+    const double u2 = double(reverse_bits(std::uint32_t(i))) * 0x1p-32;
+    const double cos2 = (1.0 - u1) / (1.0 + (a2 - 1.0) * u1);
+    const double cos_h = std::sqrt(cos2), sin_h = std::sqrt(std::max(0.0, 1.0 - cos2));
+    const double phi = 2.0 * kPiD * u2;
+    const DVec3 h{sin_h * std::cos(phi), sin_h * std::sin(phi), cos_h};
+    const DVec3 l = 2.0 * cos_h * h - DVec3{0.0, 0.0, 1.0};
+    if (!(l.z > 0.0)) continue;
+    const double denom = cos2 * (a2 - 1.0) + 1.0;
+    const double d = a2 / (kPiD * denom * denom);
+    const double sample_omega = 4.0 / (double(count) * d);  // 1 / (N pdf), pdf = D / 4
+    double lod = filtered ? 0.5 * std::log2(sample_omega / texel_omega) + 1.0 : 0.0;
+    lod = std::clamp(lod, 0.0, double(source_levels - 1));
+    const int lod0 = std::min(int(lod), source_levels - 1);
+    samples.push_back({Vec3(glm::normalize(l)), float(l.z), lod0, float(lod - double(lod0))});
+    weight_sum += l.z;
+  }
+  return samples;
+}
+
+// Bilinear reads of one level of the source pyramid in map space.
+template <int C>
+struct CubeSource {
+  std::vector<const CubeLevel*> levels;
+  explicit CubeSource(const CubeMap& map) {
+    for (int l = 0; l < map.mip_levels(); ++l) levels.push_back(&map.level(l));
+  }
+  void read(int level, const Vec3& d, float* out) const {
+    const CubeCoord<float> c = cube_face_uv(d);
+    levels[std::size_t(level)]->template bilinear<C>(c.face, c.st.x, c.st.y, out);
+  }
+};
+
+template <int C>
+struct LatLongSource {
+  std::vector<FlatLevel> levels;
+  explicit LatLongSource(const LatLongMap& map) {
+    for (int l = 0; l < map.mip_levels(); ++l) {
+      const Image& image = map.level(l);
+      levels.push_back({image.data(), image.width(), image.height()});
+    }
+  }
+  void read(int level, const Vec3& d, float* out) const {
+    const FlatLevel& img = levels[std::size_t(level)];
+    const Vec2 uv = latlong_uv_fast(d);
+    bilinear_flat<C, true>(img, uv.x * float(img.width), uv.y * float(img.height), out);
+  }
+};
+
+template <int C, typename Source>
+void read_trilinear(const Source& source, float lod, const Vec3& d, float* out) {
+  const int levels = int(source.levels.size());
+  trilinear<C>(lod, levels, [&](int l, float* o) { source.read(l, d, o); }, out);
+}
+
+// The lobe-filtered radiance around unit direction n.
+template <int C, typename Source>
+void filter_texel(const Source& source, const std::vector<LobeSample>& samples, double weight_sum,
+                  const Vec3& n, float* out) {
+  const LocalFrame frame(n);
+  double acc[C] = {};
+  for (const LobeSample& s : samples) {
+    const Vec3 d = frame.to_world(s.l);
+    float a[C];
+    source.read(s.lod0, d, a);
+    if (s.frac > 0.0f) {
+      float b[C];
+      source.read(s.lod0 + 1, d, b);
+      for (int c = 0; c < C; ++c) a[c] += s.frac * (b[c] - a[c]);
+    }
+    for (int c = 0; c < C; ++c) acc[c] += double(s.weight) * double(a[c]);
+  }
+  for (int c = 0; c < C; ++c) out[c] = float(acc[c] / weight_sum);
+}
+
+// What differs between layouts: the level sizes, the texel directions, and making a map.
+struct CubeLayout {
+  int size0;
+  int width(int k) const { return std::max(1, size0 >> k); }
+  std::size_t rows(int k) const { return 6 * std::size_t(width(k)); }
+  std::size_t row_width(int k) const { return std::size_t(width(k)); }
+  Vec3 direction(int k, std::size_t row, std::size_t i) const {
+    const int n = width(k);
+    const int face = int(row / std::size_t(n)), j = int(row % std::size_t(n));
+    return cube_dir(face, Vec2((float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n)));
+  }
+  std::shared_ptr<EnvironmentMap> make(int k, int channels, std::vector<float> texels) const {
+    return std::make_shared<CubeMap>(width(k), channels, std::move(texels));
+  }
+};
+
+struct LatLongLayout {
+  int width0, height0;
+  int width(int k) const { return std::max(1, width0 >> k); }
+  int height(int k) const { return std::max(1, height0 >> k); }
+  std::size_t rows(int k) const { return std::size_t(height(k)); }
+  std::size_t row_width(int k) const { return std::size_t(width(k)); }
+  Vec3 direction(int k, std::size_t row, std::size_t i) const {
+    return latlong_dir(Vec2((float(i) + 0.5f) / float(width(k)), (float(row) + 0.5f) / float(height(k))));
+  }
+  std::shared_ptr<EnvironmentMap> make(int k, int channels, std::vector<float> texels) const {
+    Image image(width(k), height(k), channels);
+    std::copy(texels.begin(), texels.end(), image.data());
+    return std::make_shared<LatLongMap>(std::move(image));
+  }
+};
+
+void check_options(const PrefilterOptions& o) {
+  if (o.levels < 1 || o.levels > 16) throw InvalidArgument(concat("levels: expected 1..16, got ", o.levels));
+  if (o.samples < 1 || o.samples > 65536) {
+    throw InvalidArgument(concat("samples: expected 1..65536, got ", o.samples));
+  }
+  if (o.size && (*o.size < 1 || *o.size > 8192)) {
+    throw InvalidArgument(concat("size: expected 1..8192 texels, got ", *o.size));
+  }
+}
+
+// Fills every level. level0_copy: the source texels when level 0 keeps the source's size.
+template <int C, typename Source, typename Layout>
+std::vector<std::shared_ptr<const EnvironmentMap>> prefilter_levels(const EnvironmentMap& map, const Source& source,
+                                                                    const Layout& layout, double texel_omega,
+                                                                    double level0_lod, const float* level0_copy,
+                                                                    const PrefilterOptions& o) {
+  std::size_t total_rows = 0;
+  for (int k = 0; k < o.levels; ++k) total_rows += layout.rows(k);
+  if (o.progress) o.progress->start(total_rows);
+  std::vector<std::shared_ptr<const EnvironmentMap>> out;
+  const int source_levels = int(source.levels.size());
+  for (int k = 0; k < o.levels; ++k) {
+    const std::size_t rows = layout.rows(k), width = layout.row_width(k);
+    std::vector<float> texels(rows * width * C);
+    if (k == 0 && level0_copy) {
+      std::copy(level0_copy, level0_copy + texels.size(), texels.begin());
+      advance(o.progress, rows);
+    } else {
+      double weight_sum = 0.0;
+      const std::vector<LobeSample> samples =
+          k == 0 ? std::vector<LobeSample>{}
+                 : lobe_samples(alpha_for_level(k, o.levels), o.samples, texel_omega, source_levels, o.filtered,
+                                weight_sum);
+      parallel_for(rows, 1, o.threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t r = begin; r < end; ++r) {
+          throw_if_cancelled(o.progress);
+          float* row = texels.data() + r * width * C;
+          for (std::size_t i = 0; i < width; ++i) {
+            const Vec3 n = layout.direction(k, r, i);
+            if (k == 0) {
+              read_trilinear<C>(source, float(level0_lod), n, row + i * C);
+            } else {
+              filter_texel<C>(source, samples, weight_sum, n, row + i * C);
+            }
+          }
+          advance(o.progress, 1);
+        }
+      });
+    }
+    std::shared_ptr<EnvironmentMap> level = layout.make(k, map.channels(), std::move(texels));
+    if (map.rotated() || map.scaled()) level = level->with_transform(map.to_world(), map.scale());
+    out.push_back(std::move(level));
+  }
+  return out;
+}
+
+}  // namespace
+
+PrefilteredMap prefilter_ggx(const EnvironmentMap& source, const PrefilterOptions& options) {
+  check_options(options);
+  source.build_mip_levels();
+  std::vector<std::shared_ptr<const EnvironmentMap>> levels;
+  if (const auto* cube = dynamic_cast<const CubeMap*>(&source)) {
+    const int n = cube->size(), size = options.size.value_or(n);
+    const double texel_omega = 4.0 * kPiD / (6.0 * double(n) * double(n));
+    const double level0_lod = std::max(0.0, std::log2(double(n) / double(size)));
+    const float* copy = size == n ? cube->data() : nullptr;
+    with_channels(cube->channels(), [&](auto c) {
+      constexpr int C = decltype(c)::value;
+      levels = prefilter_levels<C>(source, CubeSource<C>(*cube), CubeLayout{size}, texel_omega, level0_lod, copy,
+                                   options);
+    });
+  } else if (const LatLongMap* latlong = source.as_lat_long()) {
+    const int w = latlong->width(), h = latlong->height();
+    const int height = options.size.value_or(h);
+    const int width = options.size ? std::max(1, int(std::lround(double(height) * double(w) / double(h)))) : w;
+    const double texel_omega = 4.0 * kPiD / (double(w) * double(h));
+    const double level0_lod = std::max(0.0, std::log2(double(h) / double(height)));
+    const float* copy = height == h && width == w ? latlong->image().data() : nullptr;
+    with_channels(latlong->channels(), [&](auto c) {
+      constexpr int C = decltype(c)::value;
+      levels = prefilter_levels<C>(source, LatLongSource<C>(*latlong), LatLongLayout{width, height}, texel_omega,
+                                   level0_lod, copy, options);
+    });
+  } else {
+    throw InvalidArgument(concat("prefilter_ggx: expected a cube or lat-long map, got a ", layout_name(source.layout()),
+                                 " map (convert it with to_cube() first)"));
+  }
+  return PrefilteredMap(std::move(levels));
+}
+
+}  // namespace envmap
