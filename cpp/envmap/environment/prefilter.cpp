@@ -4,11 +4,13 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <mutex>
 #include <utility>
 
 #include "envmap/core/error.h"
 #include "envmap/core/parallel.h"
 #include "envmap/core/rng.h"
+#include "envmap/environment/convert.h"
 #include "envmap/environment/cube_map.h"
 #include "envmap/environment/fast_latlong.h"
 #include "envmap/environment/lat_long_map.h"
@@ -283,6 +285,34 @@ PrefilteredMap prefilter_ggx(const EnvironmentMap& source, const PrefilterOption
                                  " map (convert it with to_cube() first)"));
   }
   return PrefilteredMap(std::move(levels));
+}
+
+}  // namespace envmap
+
+namespace envmap {
+
+std::shared_ptr<const PrefilteredMap> prefiltered_environment(const std::shared_ptr<const EnvironmentMap>& map) {
+  static std::mutex mutex;
+  static std::vector<std::pair<std::weak_ptr<const EnvironmentMap>, std::shared_ptr<const PrefilteredMap>>> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
+              cache.end());
+  for (const auto& entry : cache) {
+    if (entry.first.lock() == map) return entry.second;
+  }
+  PrefilterOptions options;
+  options.levels = kRenderPrefilterLevels;
+  options.samples = kRenderPrefilterSamples;
+  const auto* cube = dynamic_cast<const CubeMap*>(map.get());
+  const LatLongMap* latlong = map->as_lat_long();
+  std::shared_ptr<const PrefilteredMap> result;
+  if ((cube && cube->size() <= kRenderPrefilterSize) || (latlong && latlong->height() <= kRenderPrefilterSize)) {
+    result = std::make_shared<const PrefilteredMap>(prefilter_ggx(*map, options));
+  } else {
+    result = std::make_shared<const PrefilteredMap>(prefilter_ggx(*to_cube(*map, kRenderPrefilterSize), options));
+  }
+  cache.emplace_back(map, result);
+  return result;
 }
 
 }  // namespace envmap

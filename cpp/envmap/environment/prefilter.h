@@ -83,4 +83,18 @@ class PrefilteredMap {
 /// finite; Cancelled if options.progress is cancelled.
 PrefilteredMap prefilter_ggx(const EnvironmentMap& source, const PrefilterOptions& options = {});
 
+/// What the envmap mode's split sum reads (docs/glossy.md, "Split sum in envmap mode"):
+/// kRenderPrefilterLevels levels of kRenderPrefilterSamples samples, level 0 of at most
+/// kRenderPrefilterSize texels per cube face edge (cube maps of that size or less, and lat-long
+/// maps of at most that many rows, are prefiltered as they are; any other map is first converted
+/// to a cube of that size, world space). About 0.1-0.3 s per map on 2 cores.
+constexpr int kRenderPrefilterLevels = 6;
+constexpr int kRenderPrefilterSamples = 256;
+constexpr int kRenderPrefilterSize = 128;
+
+/// The renderers' prefiltered `map`, built on first request and shared while the map lives (a
+/// small thread-safe cache keyed by the map object, as sh_projection(): a changed map is another
+/// object and is prefiltered anew).
+std::shared_ptr<const PrefilteredMap> prefiltered_environment(const std::shared_ptr<const EnvironmentMap>& map);
+
 }  // namespace envmap

@@ -1,9 +1,11 @@
 #include "envmap/material/shading.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <variant>
 
 #include "envmap/environment/sh_irradiance.h"
+#include "envmap/material/dfg_table.h"
 #include "envmap/material/microfacet.h"
 #include "envmap/material/optics.h"
 #include "envmap/material/texturing.h"
@@ -127,6 +129,29 @@ Interaction interact(const Material& material, const ShadingFrame& frame, const 
     rough_mirror(*rm, frame, incident, cone, out);
   } else if (const auto* rg = std::get_if<RoughGlass>(&material)) {
     rough_glass(*rg, frame, incident, cone, glass_tint, out);
+  }
+  return out;
+}
+
+SplitSum split_sum(const Interaction& in, int k, const Vec3& incident) {
+  const Lobe& lobe = in.lobes[std::size_t(k)];
+  SplitSum out;
+  const float smooth_spread = std::max(0.0f, lobe.spread - rough_spread(0.0f, lobe.alpha));
+  out.alpha = std::max(lobe.alpha, std::tan(std::min(smooth_spread, kPi) / 4.0f));
+  if (lobe.kind == LobeKind::Transmission) {
+    out.weight = lobe.weight();
+    return out;
+  }
+  const float n_dot_v = std::max(0.01f, std::abs(glm::dot(in.bsdf.normal, incident)));
+  const DfgValue dfg = dfg_lookup(n_dot_v, lobe.alpha);
+  const float scale = float(dfg.scale), bias = float(dfg.bias);
+  if (in.bsdf.kind == BsdfKind::RoughConductor) {
+    const Color f0 = in.bsdf.conductor_fresnel ? fresnel_conductor(1.0f, in.bsdf.eta_c, in.bsdf.k_c) : Color(1.0f);
+    out.weight = in.bsdf.tint * (f0 * scale + Color(bias));
+  } else {
+    const float r = (in.bsdf.eta - 1.0f) / (in.bsdf.eta + 1.0f);
+    const float f0 = in.tir ? 1.0f : r * r;
+    out.weight = Color(f0 * scale + bias);
   }
   return out;
 }

@@ -10,9 +10,10 @@
 ///
 /// Rough (GGX microfacet) lobes: RoughMirror and RoughGlass fill the same lobes as Mirror and
 /// Glass about the mirror / refracted direction, with the lobe's `alpha` and a spread widened
-/// by rough_spread(), and describe their BSDF in Interaction::bsdf. The envmap mode reads every
-/// lobe at its spread (the interim rule until prefiltered lookups); the ray tracer samples the
-/// BSDF instead (render/rough_sampling.h). alpha = 0 makes exactly Mirror's / Glass's lobes.
+/// by rough_spread(), and describe their BSDF in Interaction::bsdf. The envmap mode reads rough
+/// lobes from the GGX-prefiltered map with split_sum()'s roughness and weight (with a probe, which
+/// is not prefiltered, at the lobe's spread: the interim rule); the ray tracer samples the BSDF
+/// instead (render/rough_sampling.h). alpha = 0 makes exactly Mirror's / Glass's lobes.
 
 /// Conventions are optics.h's: `incident` points toward the surface, the frame's normal faces
 /// against it (dot <= 0; the fixed-function mode, one-sided like OpenGL, passes its
@@ -133,6 +134,23 @@ struct Interaction {
 /// rough_spread().
 Interaction interact(const Material& material, const ShadingFrame& frame, const Vec3& incident,
                      const RayCone& cone, GlassTint glass_tint = GlassTint::EveryInterface);
+
+/// The split sum (Karis 2013) of rough lobe `k` of `in` (lobe alpha > 0) for a ray along
+/// `incident`: the prefiltered radiance at the lobe's direction for `alpha` times `weight`.
+/// alpha = max(lobe alpha, tan(s / 4)), s the lobe's ray-cone spread without rough_spread()'s
+/// term (the roughness whose lobe is as wide as the cone; whichever is blurrier). weight, with
+/// (scale, bias) = dfg_lookup(n.v, lobe alpha), n.v = |n . incident| clamped to >= 0.01:
+///   RoughMirror: tint (F0 scale + bias), F0 = the conductor Fresnel at normal incidence (1
+///   without conductor_fresnel);
+///   RoughGlass reflection: F0 scale + bias, F0 = ((eta - 1) / (eta + 1))^2 (1 under TIR);
+///   RoughGlass transmission: the lobe's own weight, (1 - F(cos_i)) tint (the exact Fresnel at
+///   the macro normal), read at the refracted direction with the lobe's alpha (the refracted
+///   lobe's width is not rescaled by eta: an approximation docs/glossy.md measures).
+struct SplitSum {
+  float alpha = 0.0f;
+  Color weight{0.0f};
+};
+SplitSum split_sum(const Interaction& in, int k, const Vec3& incident);
 
 /// Whether `material` is lit (Phong, Diffuse): by the Light, and by the environment through
 /// its Lambert lobe (Interaction::lit).

@@ -1,5 +1,8 @@
 #include "envmap/render/envmap_renderer.h"
 
+#include <variant>
+
+#include "envmap/environment/prefilter.h"
 #include "envmap/environment/sh_irradiance.h"
 #include "envmap/material/lighting.h"
 #include "envmap/material/shading.h"
@@ -18,6 +21,11 @@ EnvmapRenderer::EnvmapRenderer(const Scene& scene, const Camera& camera, const R
       m_spread(camera.pixel_spread_angle()) {
   for (const SceneObject& object : scene.objects()) {
     if (is_lit(object.material)) m_sh = sh_projection(scene.environment());
+    const auto* rm = std::get_if<RoughMirror>(&object.material);
+    const auto* rg = std::get_if<RoughGlass>(&object.material);
+    // A probe is not prefiltered: its rough lobes keep the interim rule (material/shading.h).
+    if (((rm && rm->alpha > 0.0f) || (rg && rg->alpha > 0.0f)) && !options.probe && !m_prefiltered)
+      m_prefiltered = prefiltered_environment(scene.environment());
   }
 }
 
@@ -59,7 +67,12 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
   out.color = in.emission;
   for (int k = 0; k < in.lobe_count; ++k) {
     const Lobe& lobe = in.lobes[k];
-    out.color += lobe.weight() * lookup(sp.position, lobe.direction, lobe.spread);
+    if (lobe.alpha > 0.0f && m_prefiltered) {
+      const SplitSum s = split_sum(in, k, d);
+      out.color += s.weight * m_prefiltered->lookup(lobe.direction, s.alpha);
+    } else {
+      out.color += lobe.weight() * lookup(sp.position, lobe.direction, lobe.spread);
+    }
   }
   if (!in.lit) return out;
   const Light& light = m_scene.light();

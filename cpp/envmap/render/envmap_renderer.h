@@ -8,7 +8,9 @@
 ///
 /// Lookups along reflected / refracted lobes use the ray-cone spread of material/shading.h
 /// (reflected_spread, refracted_spread) as the Trilinear cone angle, so a curved mirror reads a
-/// coarser level instead of aliasing. Glass tints its transmitted lobe at every hit
+/// coarser level instead of aliasing. RoughMirror / RoughGlass lobes use the split sum instead
+/// (material/shading.h's split_sum(); the map prefiltered once, environment/prefilter.h's
+/// prefiltered_environment()). Glass tints its transmitted lobe at every hit
 /// (GlassTint::EveryInterface: the one interface stands for the whole passage).
 
 #include <memory>
@@ -17,6 +19,7 @@
 #include "envmap/accel/embree_scene.h"
 #include "envmap/core/rng.h"
 #include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/prefilter.h"
 #include "envmap/environment/sh_irradiance.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
@@ -49,6 +52,7 @@ class EnvmapRenderer {
   Mat4 m_eye_from_world;
   float m_spread;
   std::shared_ptr<const ShCoeffs> m_sh;  ///< the map's SH9 radiance (scenes with Diffuse / Phong)
+  std::shared_ptr<const PrefilteredMap> m_prefiltered;  ///< the GGX-prefiltered map (rough materials)
 };
 
 }  // namespace envmap
