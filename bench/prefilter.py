@@ -5,8 +5,16 @@ basis integral in closed form, double sums, on every core) against a vectorised 
 implementation of the usual projection in the same run (the basis at each texel centre times the
 texel's solid angle, float64, in blocks of rows). The two differ by the midpoint rule's
 O(1/H^2) in the l = 2 terms, far below the agreement printed. Goal (issue 13): <= 20 ms on 2
-cores. Times are the best of a few runs; quote them with the machine line (its load average).
-Run: python bench/prefilter.py
+cores.
+
+GGX prefiltering, Filament cmgen's default workload: a 256^2 RGB cube, 6 levels, 1024 samples per
+texel (``CubeMap.prefilter_ggx``; levels 1-5 are 128^2 .. 8^2 faces, 134 M samples) against a
+vectorised numpy implementation of the same filter (the same Hammersley half vectors and
+filtered-importance-sampling mip levels, trilinear reads of per-face 2 x 2 box mips, float64;
+its bilinear reads clamp at face edges instead of crossing them). numpy filters every
+GGX_NUMPY_STRIDE-th texel of each level and its time is scaled by the texel count. Goal (issue 13):
+<= 1 s on 2 cores. Times are the best of a few runs; quote them with the machine line (its load
+average). Run: python bench/prefilter.py
 """
 
 from __future__ import annotations
@@ -21,6 +29,7 @@ import numpy as np
 from machine import describe
 
 WIDTH, HEIGHT, ROWS = 4096, 2048, 64
+GGX_SIZE, GGX_LEVELS, GGX_SAMPLES, GGX_NUMPY_STRIDE = 256, 6, 1024, 97
 
 
 def latlong_dirs(theta: np.ndarray, phi: np.ndarray) -> np.ndarray:
@@ -59,6 +68,123 @@ def numpy_sh9(texels: np.ndarray) -> np.ndarray:
     return out
 
 
+def cube_dirs(n: int) -> np.ndarray:
+    """(6, n, n, 3) unit texel-centre directions (the OpenGL cube table)."""
+    c = (np.arange(n) + 0.5) / n * 2 - 1
+    sc, tc = np.meshgrid(c, c)
+    one = np.ones_like(sc)
+    faces = [
+        (one, -tc, -sc),
+        (-one, -tc, sc),
+        (sc, one, tc),
+        (sc, -one, -tc),
+        (sc, -tc, one),
+        (-sc, -tc, -one),
+    ]
+    p = np.stack([np.stack(f, -1) for f in faces])
+    return p / np.linalg.norm(p, axis=-1, keepdims=True)
+
+
+def ggx_cube_source() -> np.ndarray:
+    d = cube_dirs(GGX_SIZE)
+    sun = np.exp(400 * (d @ np.array([0.3, 0.8, 0.52]) / np.linalg.norm([0.3, 0.8, 0.52]) - 1))
+    return (0.5 + 0.4 * d + 1e3 * sun[..., None]).astype(np.float32)
+
+
+def lobe_samples(alpha: float, n: int, texel_omega: float, levels: int) -> tuple[np.ndarray, ...]:
+    """prefilter.h's Hammersley half vectors reflected about +z: (l, weight n.l, lod)."""
+    i = np.arange(n)
+    u1 = (i + 0.5) / n
+    u2 = np.array([int(f"{k:032b}"[::-1], 2) for k in i]) / 2.0**32
+    a2 = alpha * alpha
+    cos2 = (1 - u1) / (1 + (a2 - 1) * u1)
+    ch, sh, phi = np.sqrt(cos2), np.sqrt(1 - cos2), 2 * np.pi * u2
+    h = np.stack([sh * np.cos(phi), sh * np.sin(phi), ch], -1)
+    lv = 2 * ch[:, None] * h - [0, 0, 1]
+    keep = lv[:, 2] > 0
+    d = a2 / (np.pi * (cos2 * (a2 - 1) + 1) ** 2)
+    lod = np.clip(0.5 * np.log2(4 / (n * d) / texel_omega) + 1, 0, levels - 1)
+    return lv[keep], lv[keep, 2], lod[keep]
+
+
+def numpy_ggx_level(
+    mips: list[np.ndarray], normals: np.ndarray, alpha: float, samples: int
+) -> np.ndarray:
+    """The filtered radiance at unit directions (M, 3) from per-face mips [(6, n, n, 3)]."""
+    n0 = mips[0].shape[1]
+    lv, w, lod = lobe_samples(alpha, samples, 4 * np.pi / (6 * n0 * n0), len(mips))
+    z = normals
+    sign = np.where(z[:, 2] >= 0, 1.0, -1.0)
+    a = -1 / (sign + z[:, 2])
+    b = z[:, 0] * z[:, 1] * a
+    t = np.stack([1 + sign * z[:, 0] ** 2 * a, sign * b, -sign * z[:, 0]], -1)
+    bb = np.stack([b, sign + z[:, 1] ** 2 * a, -z[:, 1]], -1)
+    d = (
+        lv[None, :, 0:1] * t[:, None]
+        + lv[None, :, 1:2] * bb[:, None]
+        + lv[None, :, 2:3] * z[:, None]
+    )
+    ax = np.abs(d)
+    face = np.where(
+        (ax[..., 2] >= ax[..., 1]) & (ax[..., 2] >= ax[..., 0]),
+        np.where(d[..., 2] < 0, 5, 4),
+        np.where(
+            ax[..., 1] >= ax[..., 0], np.where(d[..., 1] < 0, 3, 2), np.where(d[..., 0] < 0, 1, 0)
+        ),
+    )
+    x, y, zz = d[..., 0], d[..., 1], d[..., 2]
+    sc = np.choose(face, [-zz, zz, x, x, x, -x])
+    tc = np.choose(face, [-y, -y, zz, -zz, -y, -y])
+    ma = np.choose(face, [x, -x, y, -y, zz, -zz])
+    s, tt = (sc / ma + 1) / 2, (tc / ma + 1) / 2
+
+    def bilinear(level: int) -> np.ndarray:
+        img = mips[level]
+        n = img.shape[1]
+        xf, yf = s * n - 0.5, tt * n - 0.5
+        x0, y0 = np.floor(xf), np.floor(yf)
+        fx, fy = (xf - x0)[..., None], (yf - y0)[..., None]
+        i0, j0 = np.clip(x0, 0, n - 1).astype(int), np.clip(y0, 0, n - 1).astype(int)
+        i1, j1 = np.clip(x0 + 1, 0, n - 1).astype(int), np.clip(y0 + 1, 0, n - 1).astype(int)
+        top = img[face, j0, i0] * (1 - fx) + img[face, j0, i1] * fx
+        bottom = img[face, j1, i0] * (1 - fx) + img[face, j1, i1] * fx
+        return top * (1 - fy) + bottom * fy
+
+    l0 = np.floor(lod).astype(int)
+    value = np.zeros((*d.shape[:2], 3))
+    for level in np.unique(l0):
+        m = l0 == level
+        frac = (lod - level)[m][None, :, None]
+        lo = bilinear(level)[:, m]
+        hi = bilinear(min(level + 1, len(mips) - 1))[:, m]
+        value[:, m] = lo + frac * (hi - lo)
+    return (value * w[None, :, None]).sum(1) / w.sum()
+
+
+def numpy_ggx(faces: np.ndarray) -> tuple[float, np.ndarray, list[np.ndarray]]:
+    """Seconds per full prefilter (scaled from every GGX_NUMPY_STRIDE-th texel), and the values."""
+    mips = [faces.astype(np.float64)]
+    while mips[-1].shape[1] > 1:
+        f = mips[-1]
+        mips.append(0.25 * (f[:, ::2, ::2] + f[:, 1::2, ::2] + f[:, ::2, 1::2] + f[:, 1::2, 1::2]))
+    elapsed, done, total, values, picks = 0.0, 0, 0, [], []
+    for k in range(1, GGX_LEVELS):
+        dirs = cube_dirs(GGX_SIZE >> k).reshape(-1, 3)
+        pick = np.arange(0, len(dirs), GGX_NUMPY_STRIDE)
+        start = time.perf_counter()
+        for c in range(0, len(pick), 16):
+            values.append(
+                numpy_ggx_level(
+                    mips, dirs[pick[c : c + 16]], envmap.alpha_for_level(k, GGX_LEVELS), GGX_SAMPLES
+                )
+            )
+        elapsed += time.perf_counter() - start
+        done += len(pick)
+        total += len(dirs)
+        picks.append(pick)
+    return elapsed * total / done, np.concatenate(values), picks
+
+
 def best_of(runs: int, work: Callable[[], Any]) -> tuple[float, Any]:
     best, result = float("inf"), None
     for _ in range(runs):
@@ -85,7 +211,33 @@ def main() -> None:
     )
     print(f"{'  (envmap on 1 thread)':<36}{one_t * 1e3:>8.1f}ms")
     rel = np.abs(ours - theirs).max() / np.abs(theirs).max()
-    print(f"\nagreement: max |envmap - numpy| / max |numpy| = {rel:.1e}")
+    print(f"  agreement: max |envmap - numpy| / max |numpy| = {rel:.1e}")
+
+    cube = envmap.CubeMap(ggx_cube_source())
+
+    def work(threads: int) -> envmap.PrefilteredMap:
+        return cube.prefilter_ggx(levels=GGX_LEVELS, samples=GGX_SAMPLES, threads=threads)
+
+    ggx_t, pm = best_of(2, lambda: work(2))
+    ggx_one_t, _ = best_of(1, lambda: work(1))
+    numpy_t, numpy_values, picks = numpy_ggx(cube.data)
+    ours_values = np.concatenate(
+        [
+            pm.level(k).data.reshape(-1, 3)[pick]
+            for k, pick in zip(range(1, GGX_LEVELS), picks, strict=True)
+        ]
+    )
+    name = f"GGX {GGX_SIZE}^2 cube, {GGX_LEVELS} levels, {GGX_SAMPLES} spp"
+    print(f"{name:<36}{ggx_t * 1e3:>8.0f}ms{numpy_t * 1e3:>9.0f}ms{numpy_t / ggx_t:>8.1f}x")
+    print(f"{'  (envmap on 1 thread)':<36}{ggx_one_t * 1e3:>8.0f}ms")
+    print(
+        f"  numpy: every {GGX_NUMPY_STRIDE}th texel of levels 1-{GGX_LEVELS - 1}, time scaled by the texel count"
+    )
+    interior = np.abs(numpy_values - ours_values).max(-1) / np.abs(numpy_values).max()
+    print(
+        f"  agreement at those texels: median {np.median(interior):.1e}, 99th percentile "
+        f"{np.percentile(interior, 99):.1e} of max |numpy| (numpy clamps at face edges)"
+    )
 
 
 if __name__ == "__main__":
