@@ -93,6 +93,12 @@ void bind_prefilter(py::module_& m) {
   py::class_<PrefilteredMap, std::shared_ptr<PrefilteredMap>>(
       m, "PrefilteredMap",
       "GGX-prefiltered levels of an environment map (prefilter.h): level k for alpha = (k / (levels - 1))^2.")
+      .def(py::init([](const std::vector<std::shared_ptr<EnvironmentMap>>& levels) {
+             return std::make_shared<PrefilteredMap>(
+                 std::vector<std::shared_ptr<const EnvironmentMap>>(levels.begin(), levels.end()));
+           }),
+           py::arg("levels"),
+           "From its levels (maps of one layout and channel count), level k for alpha (k / (levels - 1))^2.")
       .def_property_readonly("levels", &PrefilteredMap::levels, "Number of levels.")
       .def_property_readonly("channels", &PrefilteredMap::channels, "Channels per texel.")
       .def(

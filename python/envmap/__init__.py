@@ -48,6 +48,7 @@ from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read
 from envmap.irradiance import sh_eval_irradiance, sh_irradiance, sh_irradiance_cube
 from envmap.mitsuba_export import MitsubaExportWarning, export_mitsuba, to_mitsuba
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
+from envmap.prefiltered_io import load_prefiltered
 from envmap.probe import Probe, capture
 from envmap.proxy_fit import ProxyFit, ProxyOpeningWarning, fit_box_proxy
 from envmap.render import RenderOptions, RenderResult, render
@@ -126,6 +127,7 @@ __all__ = [
     "latlong_uv",
     "level_for_alpha",
     "load_envmap",
+    "load_prefiltered",
     "load_scene",
     "mapping",
     "maps",

@@ -6,6 +6,7 @@ envmap's C++ core. Use the `envmap` package, which wraps this module.
 from __future__ import annotations
 
 import collections.abc
+import os
 import typing
 
 import numpy
@@ -345,6 +346,10 @@ class PrefilteredMap:
     """
     GGX-prefiltered levels of an environment map (prefilter.h): level k for alpha = (k / (levels - 1))^2.
     """
+    def __init__(self, levels: collections.abc.Sequence[EnvironmentMap]) -> None:
+        """
+        From its levels (maps of one layout and channel count), level k for alpha (k / (levels - 1))^2.
+        """
     def alpha(self, k: typing.SupportsInt | typing.SupportsIndex) -> float:
         """
         GGX alpha of level k: (k / (levels - 1))^2.
@@ -356,6 +361,10 @@ class PrefilteredMap:
     def lookup(self, dirs: numpy.ndarray, alpha: typing.Any) -> numpy.ndarray:
         """
         (..., 3) world directions -> (..., channels) radiance prefiltered for roughness alpha (a number or one per direction, in [0, 1]): levels around sqrt(alpha) (levels - 1), bilinear, blended.
+        """
+    def save(self, directory: str | os.PathLike[str]) -> list[Path]:
+        """
+        Writes the levels and a manifest to `directory` (envmap.prefiltered_io.save_prefiltered).
         """
     @property
     def channels(self) -> int:

@@ -38,6 +38,7 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"envmap {envmap.__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     _add_convert_command(sub)
+    _add_prefilter_command(sub)
     _add_info_command(sub)
     _add_render_command(sub)
     _add_demo_command(sub)
@@ -891,6 +892,82 @@ def _run_sweep(args: argparse.Namespace) -> int:
     )
     for row in result.errors:
         print(f"point {row['index']}: {row['error']}", file=sys.stderr)
+    return 0
+
+
+def _positive_int(low: int, high: int) -> Callable[[str], int]:
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected an integer, got {text!r}") from None
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f"expected {low}..{high}, got {value}")
+        return value
+
+    return parse
+
+
+def _add_prefilter_command(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "prefilter",
+        help="GGX-prefilter an environment map for the split sum (levels, SH9, DFG table)",
+        description="Write OUT_DIR/level_K.exr (the map convolved with the GGX lobe of alpha = "
+        "(K / (levels - 1))^2; a cube as a cross, a lat-long map as itself; other layouts become "
+        "cubes of --size), prefiltered.json (envmap.load_prefiltered reads the folder), sh.json "
+        "(the SH9 radiance coefficients) and dfg.exr (the split-sum DFG table). docs/glossy.md.",
+    )
+    p.add_argument("input", metavar="IN", help="input map, or builtin:NAME")
+    p.add_argument("-o", "--output", metavar="OUT_DIR", required=True, help="output folder")
+    p.add_argument("--levels", type=_positive_int(1, 16), default=6, help="levels (default 6)")
+    p.add_argument(
+        "--samples",
+        type=_positive_int(1, 65536),
+        default=1024,
+        help="samples per texel (default 1024)",
+    )
+    p.add_argument(
+        "--size",
+        type=_positive_int(1, 8192),
+        default=None,
+        help="level-0 cube face side or lat-long height (default: the map's; 256 for other layouts)",
+    )
+    p.add_argument("--from-layout", choices=_SOURCE_LAYOUTS, default="auto", help="layout of IN")
+    p.set_defaults(run=_run_prefilter, mirror=False, from_fov=None, convention="opengl")
+
+
+def _run_prefilter(args: argparse.Namespace) -> int:
+    import json
+    import shutil
+
+    import numpy as np
+
+    import envmap
+    from envmap import prefiltered_io
+
+    source = _source_map(args)
+    if source.layout not in ("cube", "latlong"):
+        with _progress_bar(f"{args.input} -> cube") as progress:
+            source = source.to_cube(args.size or 256, progress=progress)
+    folder, staging = prefiltered_io.stage_in(args.output)
+    try:
+        with _progress_bar(f"prefilter {args.input}") as progress:
+            pm = source.prefilter_ggx(
+                levels=args.levels, samples=args.samples, size=args.size, progress=progress
+            )
+        prefiltered_io.write_levels(pm, staging)
+        coeffs = envmap.sh_irradiance(source)
+        sh = {
+            "basis": "real SH, orthonormal, no Condon-Shortley sign, k = l (l + 1) + m (docs/glossy.md)",
+            "coefficients": np.asarray(coeffs).tolist(),
+        }
+        (staging / "sh.json").write_text(json.dumps(sh, indent=2) + "\n")
+        envmap.save_dfg(staging / "dfg.exr")
+        written = prefiltered_io.commit_files(staging, folder)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    for path in written:
+        print(path)
     return 0
 
 

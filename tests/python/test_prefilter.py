@@ -208,3 +208,95 @@ def test_bad_input_names_the_argument() -> None:
         pm.lookup(np.ones((2, 3)), [0.1, 0.2, 0.3])
     with pytest.raises(envmap.InvalidInputError, match="alpha"):
         pm.lookup(np.ones((2, 3)), 1.5)
+
+
+@pytest.mark.parametrize("make", [smooth_cube, smooth_latlong])
+def test_save_and_load_round_trip(make, tmp_path) -> None:
+    source, _, _ = make()
+    turned = source.transformed(to_world=envmap.transform.rotate(30, [0, 1, 0])[:3, :3], scale=2.0)
+    pm = turned.prefilter_ggx(levels=4, samples=64)
+    written = pm.save(tmp_path / "out")
+    assert sorted(p.name for p in written) == [f"level_{k}.exr" for k in range(4)] + [
+        "prefiltered.json"
+    ]
+    assert not [
+        p for p in (tmp_path / "out").iterdir() if p.name.startswith(".")
+    ]  # no staging left
+    back = envmap.load_prefiltered(tmp_path / "out")
+    assert back.levels == 4
+    for k in range(4):
+        np.testing.assert_array_equal(back.level(k).data, pm.level(k).data)
+    dirs = unit_vectors(np.random.default_rng(5), 100)
+    np.testing.assert_allclose(back.lookup(dirs, 0.4), pm.lookup(dirs, 0.4), rtol=1e-6)
+    # OpenImageIO reads the level files as we wrote them (independently of our reader).
+    oiio = pytest.importorskip("OpenImageIO")
+    image = oiio.ImageBuf(str(tmp_path / "out" / "level_1.exr"))
+    assert image.spec().nchannels == 3
+
+
+def test_load_refuses_bad_folders(tmp_path) -> None:
+    with pytest.raises(envmap.EnvmapIOError, match=r"prefiltered\.json"):
+        envmap.load_prefiltered(tmp_path)
+    (tmp_path / "prefiltered.json").write_text('{"format": "other"}')
+    with pytest.raises(envmap.InvalidInputError, match="format"):
+        envmap.load_prefiltered(tmp_path)
+    source, _, _ = smooth_cube(8)
+    source.prefilter_ggx(levels=3, samples=16).save(tmp_path)
+    manifest = (tmp_path / "prefiltered.json").read_text()
+    (tmp_path / "prefiltered.json").write_text(manifest.replace('"levels": 3', '"levels": 4'))
+    with pytest.raises(envmap.InvalidInputError, match="files"):
+        envmap.load_prefiltered(tmp_path)
+
+
+def test_cli_prefilter_writes_levels_sh_and_dfg(tmp_path) -> None:
+    import json
+
+    from envmap.cli import main
+
+    source, _, _ = smooth_latlong(64)
+    source.save(tmp_path / "sky.exr")
+    out = tmp_path / "pre"
+    assert (
+        main(
+            [
+                "prefilter",
+                str(tmp_path / "sky.exr"),
+                "-o",
+                str(out),
+                "--levels",
+                "3",
+                "--samples",
+                "64",
+            ]
+        )
+        == 0
+    )
+    names = sorted(p.name for p in out.iterdir())
+    assert names == [
+        "dfg.exr",
+        "level_0.exr",
+        "level_1.exr",
+        "level_2.exr",
+        "prefiltered.json",
+        "sh.json",
+    ]
+    back = envmap.load_prefiltered(out)
+    expected = source.prefilter_ggx(levels=3, samples=64)
+    for k in range(3):
+        np.testing.assert_array_equal(back.level(k).data, expected.level(k).data)
+    coeffs = np.array(json.loads((out / "sh.json").read_text())["coefficients"])
+    np.testing.assert_allclose(coeffs, envmap.sh_irradiance(source))
+    np.testing.assert_array_equal(
+        envmap.imread(out / "dfg.exr")[..., :2], envmap.dfg_table().astype(np.float32)
+    )
+
+
+def test_cli_prefilter_bad_arguments(tmp_path, capsys) -> None:
+    from envmap.cli import main
+
+    with pytest.raises(SystemExit):
+        main(["prefilter", "missing.exr", "-o", str(tmp_path), "--levels", "0"])
+    assert "--levels" in capsys.readouterr().err
+    assert main(["prefilter", str(tmp_path / "missing.exr"), "-o", str(tmp_path / "o")]) == 2
+    assert "missing.exr" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists() or not list((tmp_path / "o").iterdir())
