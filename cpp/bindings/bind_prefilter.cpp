@@ -111,6 +111,14 @@ void bind_prefilter(py::module_& m) {
       .def(
           "level", [](const PrefilteredMap& pm, int k) { return std::const_pointer_cast<EnvironmentMap>(pm.level(k)); },
           py::arg("k"), "Level k as a map of the source's layout (CubeMap or LatLongMap).")
+      .def(
+          "save",
+          [](const py::object& self, const py::object& directory) {
+            return py::module_::import("envmap.prefiltered_io").attr("save_prefiltered")(self, directory);
+          },
+          py::arg("directory"),
+          "Writes one EXR per level and prefiltered.json to `directory` (envmap.prefiltered_io); returns the "
+          "paths written.")
       .def("lookup", &lookup, py::arg("dirs"), py::arg("alpha"),
            "(..., 3) world directions -> (..., channels) radiance prefiltered for roughness alpha (a number "
            "or one per direction, in [0, 1]): levels around sqrt(alpha) (levels - 1), bilinear, blended.");

@@ -6,7 +6,6 @@ envmap's C++ core. Use the `envmap` package, which wraps this module.
 from __future__ import annotations
 
 import collections.abc
-import os
 import typing
 
 import numpy
@@ -362,9 +361,9 @@ class PrefilteredMap:
         """
         (..., 3) world directions -> (..., channels) radiance prefiltered for roughness alpha (a number or one per direction, in [0, 1]): levels around sqrt(alpha) (levels - 1), bilinear, blended.
         """
-    def save(self, directory: str | os.PathLike[str]) -> list[Path]:
+    def save(self, directory: typing.Any) -> typing.Any:
         """
-        Writes the levels and a manifest to `directory` (envmap.prefiltered_io.save_prefiltered).
+        Writes one EXR per level and prefiltered.json to `directory` (envmap.prefiltered_io); returns the paths written.
         """
     @property
     def channels(self) -> int:

@@ -139,11 +139,3 @@ def load_prefiltered(directory: str | os.PathLike[str]) -> PrefilteredMap:
         except InvalidInputError as exc:
             raise InvalidInputError(f"{path}: {exc}") from None
     return _core.PrefilteredMap(maps)
-
-
-def _save_method(self: PrefilteredMap, directory: str | os.PathLike[str]) -> list[Path]:
-    """Writes the levels and a manifest to `directory` (envmap.prefiltered_io.save_prefiltered)."""
-    return save_prefiltered(self, directory)
-
-
-PrefilteredMap.save = _save_method  # type: ignore[attr-defined]
