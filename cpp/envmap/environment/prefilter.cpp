@@ -116,8 +116,9 @@ struct CubeSource {
   explicit CubeSource(const CubeMap& map) {
     for (int l = 0; l < map.mip_levels(); ++l) levels.push_back(&map.level(l));
   }
-  void read(int level, const Vec3& d, float* out) const {
-    const CubeCoord<float> c = cube_face_uv(d);
+  using Coord = CubeCoord<float>;
+  Coord locate(const Vec3& d) const { return cube_face_uv(d); }
+  void read(int level, const Coord& c, float* out) const {
     levels[std::size_t(level)]->template bilinear<C>(c.face, c.st.x, c.st.y, out);
   }
 };
@@ -131,9 +132,10 @@ struct LatLongSource {
       levels.push_back({image.data(), image.width(), image.height()});
     }
   }
-  void read(int level, const Vec3& d, float* out) const {
+  using Coord = Vec2;
+  Coord locate(const Vec3& d) const { return latlong_uv_fast(d); }
+  void read(int level, const Coord& uv, float* out) const {
     const FlatLevel& img = levels[std::size_t(level)];
-    const Vec2 uv = latlong_uv_fast(d);
     bilinear_flat<C, true>(img, uv.x * float(img.width), uv.y * float(img.height), out);
   }
 };
@@ -141,7 +143,8 @@ struct LatLongSource {
 template <int C, typename Source>
 void read_trilinear(const Source& source, float lod, const Vec3& d, float* out) {
   const int levels = int(source.levels.size());
-  trilinear<C>(lod, levels, [&](int l, float* o) { source.read(l, d, o); }, out);
+  const auto coord = source.locate(d);
+  trilinear<C>(lod, levels, [&](int l, float* o) { source.read(l, coord, o); }, out);
 }
 
 // The lobe-filtered radiance around unit direction n.
@@ -151,12 +154,12 @@ void filter_texel(const Source& source, const std::vector<LobeSample>& samples, 
   const LocalFrame frame(n);
   double acc[C] = {};
   for (const LobeSample& s : samples) {
-    const Vec3 d = frame.to_world(s.l);
+    const auto coord = source.locate(frame.to_world(s.l));  // once for both levels
     float a[C];
-    source.read(s.lod0, d, a);
+    source.read(s.lod0, coord, a);
     if (s.frac > 0.0f) {
       float b[C];
-      source.read(s.lod0 + 1, d, b);
+      source.read(s.lod0 + 1, coord, b);
       for (int c = 0; c < C; ++c) a[c] += s.frac * (b[c] - a[c]);
     }
     for (int c = 0; c < C; ++c) acc[c] += double(s.weight) * double(a[c]);
