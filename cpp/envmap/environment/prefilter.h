@@ -87,7 +87,7 @@ PrefilteredMap prefilter_ggx(const EnvironmentMap& source, const PrefilterOption
 /// kRenderPrefilterLevels levels of kRenderPrefilterSamples samples, level 0 of at most
 /// kRenderPrefilterSize texels per cube face edge (cube maps of that size or less, and lat-long
 /// maps of at most that many rows, are prefiltered as they are; any other map is first converted
-/// to a cube of that size, world space). About 0.1-0.3 s per map on 2 cores.
+/// to a cube of that size, world space). docs/glossy.md measures what that costs.
 constexpr int kRenderPrefilterLevels = 6;
 constexpr int kRenderPrefilterSamples = 256;
 constexpr int kRenderPrefilterSize = 128;
