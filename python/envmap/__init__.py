@@ -32,11 +32,14 @@ from envmap.environment_maps import (
     EnvironmentMap,
     FisheyeMap,
     LatLongMap,
+    PrefilteredMap,
     SphereMap,
+    alpha_for_level,
     cube_dir,
     cube_face_uv,
     latlong_dir,
     latlong_uv,
+    level_for_alpha,
     load_envmap,
     spheremap_dir,
     spheremap_uv,
@@ -45,6 +48,7 @@ from envmap.imageio import auto_exposure, imread, imread_channels, imwrite, read
 from envmap.irradiance import sh_eval_irradiance, sh_irradiance, sh_irradiance_cube
 from envmap.mitsuba_export import MitsubaExportWarning, export_mitsuba, to_mitsuba
 from envmap.optics import IOR, fresnel, reflect, refract, schlick
+from envmap.prefiltered_io import load_prefiltered
 from envmap.probe import Probe, capture
 from envmap.proxy_fit import ProxyFit, ProxyOpeningWarning, fit_box_proxy
 from envmap.render import RenderOptions, RenderResult, render
@@ -89,6 +93,7 @@ __all__ = [
     "Mirror",
     "MitsubaExportWarning",
     "Phong",
+    "PrefilteredMap",
     "Probe",
     "ProxyFit",
     "ProxyOpeningWarning",
@@ -100,6 +105,7 @@ __all__ = [
     "SphereMap",
     "Sweep",
     "__version__",
+    "alpha_for_level",
     "auto_exposure",
     "capture",
     "compare",
@@ -119,7 +125,9 @@ __all__ = [
     "imwrite",
     "latlong_dir",
     "latlong_uv",
+    "level_for_alpha",
     "load_envmap",
+    "load_prefiltered",
     "load_scene",
     "mapping",
     "maps",
