@@ -355,21 +355,23 @@ std::string options_repr(const RenderOptions& o) {
   return concat("RenderOptions(mode='", mode_name(o.mode), "', filter='", filter_name(o.filter), "', spp=", o.spp,
                 ", threads=", o.threads, ", aovs=[", aovs, "], max_depth=", o.max_depth,
                 ", probe=", o.probe ? "<Probe>" : "None", ", fresnel='", kFresnelModeNames.name(o.fresnel),
-                "', seed=", o.seed, ")");
+                "', seed=", o.seed, o.environment_at_infinity ? ", environment_at_infinity=True" : "", ")");
 }
 
 void bind_render_options(py::module_& m) {
   py::class_<RenderOptions> options(
       m, "RenderOptions",
       "How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe, fresnel, "
-      "seed. The "
+      "seed, environment_at_infinity. The "
       "constructor validates the whole; the attributes check types and names, render() the rest.");
   options
       .def(py::init([](const py::object& mode, const py::object& filter, const py::object& spp,
                        const py::object& threads, const py::object& aovs, const py::object& max_depth,
-                       const py::object& probe, const py::object& fresnel, const py::object& seed) {
+                       const py::object& probe, const py::object& fresnel, const py::object& seed,
+                       const py::object& environment_at_infinity) {
              RenderOptions o;
-             const py::object values[] = {mode, filter, spp, threads, aovs, max_depth, probe, fresnel, seed};
+             const py::object values[] = {mode, filter,  spp,  threads, aovs, max_depth,
+                                          probe, fresnel, seed, environment_at_infinity};
              for (std::size_t k = 0; k < render_option_names().size(); ++k)
                set_render_option(o, render_option_names()[k], values[k]);
              validate(o);
@@ -377,7 +379,8 @@ void bind_render_options(py::module_& m) {
            }),
            py::arg("mode") = "envmap", py::arg("filter") = "bilinear", py::arg("spp") = 1,
            py::arg("threads") = 0, py::arg("aovs") = py::tuple(), py::arg("max_depth") = 8,
-           py::arg("probe") = py::none(), py::arg("fresnel") = "split", py::arg("seed") = 0)
+           py::arg("probe") = py::none(), py::arg("fresnel") = "split", py::arg("seed") = 0,
+           py::arg("environment_at_infinity") = false)
       .def_property(
           "mode", [](const RenderOptions& o) { return std::string(mode_name(o.mode)); },
           [](RenderOptions& o, const py::object& v) { set_render_option(o, "mode", v); },
@@ -416,6 +419,11 @@ void bind_render_options(py::module_& m) {
           [](RenderOptions& o, const py::object& v) { set_render_option(o, "seed", v); },
           "Raytrace mode with fresnel=\"sample\": the seed of its random numbers (the image is a pure "
           "function of it, for any thread count).")
+      .def_property(
+          "environment_at_infinity", [](const RenderOptions& o) { return o.environment_at_infinity; },
+          [](RenderOptions& o, const py::object& v) { set_render_option(o, "environment_at_infinity", v); },
+          "Raytrace mode: every ray after the primary hit (and every shadow ray) reads the map, never the "
+          "scene: the reference of compare()'s error decomposition (docs/compare.md).")
       .def("copy", [](const RenderOptions& o) { return o; }, "A copy.")
       .def("__copy__", [](const RenderOptions& o) { return o; })
       .def("__deepcopy__", [](const RenderOptions& o, const py::object&) { return o; }, py::arg("memo"))

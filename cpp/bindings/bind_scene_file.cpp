@@ -38,6 +38,7 @@ py::dict options_dict(const RenderOptions& options) {
   d["aovs"] = aovs;
   d["fresnel"] = kFresnelModeNames.name(options.fresnel);
   d["seed"] = options.seed;
+  if (options.environment_at_infinity) d["environment_at_infinity"] = true;  // only when set
   return d;
 }
 

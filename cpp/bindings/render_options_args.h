@@ -20,8 +20,8 @@ namespace py = pybind11;
 
 /// The names set_render_option() takes, in the order of envmap.RenderOptions(...).
 inline const std::vector<std::string>& render_option_names() {
-  static const std::vector<std::string> names = {"mode",      "filter", "spp",     "threads", "aovs",
-                                                 "max_depth", "probe",  "fresnel", "seed"};
+  static const std::vector<std::string> names = {"mode",    "filter", "spp",     "threads", "aovs", "max_depth",
+                                                 "probe",   "fresnel", "seed", "environment_at_infinity"};
   return names;
 }
 
@@ -87,6 +87,11 @@ inline void set_render_option(RenderOptions& options, const std::string& name, c
     const int seed = option_int(value, "seed");
     if (seed < 0) throw InvalidArgument(concat("seed: expected an integer >= 0, got ", seed));
     options.seed = std::uint32_t(seed);
+  } else if (name == "environment_at_infinity") {
+    if (!py::isinstance<py::bool_>(value)) {
+      throw InvalidArgument(concat("environment_at_infinity: expected True or False, got ", std::string(py::repr(value))));
+    }
+    options.environment_at_infinity = value.cast<bool>();
   } else {
     throw py::type_error(concat(function, "() got an unexpected keyword argument '", name, "'"));
   }

@@ -56,7 +56,7 @@ class _LabelCode(IntEnum):
 
 # The members come from the core's path-label table (cpp/envmap/render/path_label.h), in code
 # order, upper-cased: BACKGROUND = 0, AGREE, SELF, INTER, PARALLAX, REFRACTION, TIR, DEPTH,
-# PROXY = 8, IRRADIANCE = 9.
+# PROXY = 8, IRRADIANCE = 9, LOBE = 10.
 Label = _LabelCode("Label", [(name.upper(), code) for code, name in enumerate(names("label"))])
 Label.__doc__ = (
     "Per-pixel label codes: the first assumption of environment mapping the true path breaks."
@@ -78,6 +78,8 @@ LABEL_MEANINGS: dict[Label, str] = {
     "the lookup reads the wrong texels",
     Label.IRRADIANCE: "a Diffuse / Phong object lit by the map: SH9 irradiance (truncated, "
     "unoccluded) against the map's true, shadowed and inter-reflected light",
+    Label.LOBE: "a rough (GGX) surface whose mirror-like skeleton path escapes: only the envmap "
+    "mode's treatment of the lobe (its filtered lookup, N = V = R) differs",
 }
 """What each label means (docs/compare.md)."""
 

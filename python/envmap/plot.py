@@ -54,8 +54,9 @@ LABEL_COLORS: tuple[tuple[int, int, int], ...] = (
     (240, 240, 240),  # DEPTH: white
     (150, 40, 45),  # PROXY: dark red
     (150, 110, 70),  # IRRADIANCE: brown
+    (180, 160, 240),  # LOBE: lavender
 )
-"""8-bit sRGB display colour of each label code 0..9 (BACKGROUND ... IRRADIANCE)."""
+"""8-bit sRGB display colour of each label code 0..10 (BACKGROUND ... LOBE)."""
 
 
 def srgb_encode(linear: np.ndarray) -> np.ndarray:

@@ -43,7 +43,7 @@ id, -1 on a miss; ``direction`` (H x W x 3) the direction looked up in the envir
 direction on a miss, reflected for mirrors, refracted for glass, interpolated and unnormalised
 in fixed-function mode), 0 where nothing is looked up; ``uv`` (H x W x 2) texture coordinates of
 textured Phong surfaces, 0 elsewhere; ``label`` (H x W, raytrace mode only) the path label code
-0..7 (:data:`envmap.probe.LABELS`; PROXY, 8, comes only from :func:`envmap.compare`); ``flags``
+(:data:`envmap.probe.LABELS`; PROXY, 8, comes only from :func:`envmap.compare`); ``flags``
 (H x W, raytrace mode only) the bit mask
 ``1 << code`` of every assumption broken along the true path."""
 

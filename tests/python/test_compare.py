@@ -45,7 +45,7 @@ def result(scene_file: Path) -> envmap.Comparison:
 
 def test_label_enum_matches_the_core() -> None:
     assert [label.name.lower() for label in envmap.Label] == list(envmap.probe.LABELS)
-    assert [int(label) for label in envmap.Label] == list(range(10))
+    assert [int(label) for label in envmap.Label] == list(range(11))
     assert envmap.Label.TIR.bit == 64
 
 

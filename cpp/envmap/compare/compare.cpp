@@ -74,7 +74,7 @@ Comparison compare_renders(RenderResult&& envmap, RenderResult&& raytrace, const
     const float* x = a + 3 * p;
     const float* y = b + 3 * p;
     error[p] = (std::abs(x[0] - y[0]) + std::abs(x[1] - y[1]) + std::abs(x[2] - y[2])) / 3.0f;
-    // The AOVs hold small integers, exactly representable as floats (labels < 9, flags < 2^9).
+    // The AOVs hold small integers, exactly representable as floats (labels < kLabelCount, flags < 2^kLabelCount).
     out.labels[p] = std::uint8_t(label->data()[p]);
     out.flags[p] = std::uint32_t(flags->data()[p]);
   }

@@ -32,7 +32,15 @@ void validate(const RenderOptions& options) {
   if (options.probe && options.mode != Mode::EnvMap) {
     throw InvalidArgument(concat("probe applies to mode 'envmap' only, got mode '", mode_name(options.mode), "'"));
   }
+  if (options.environment_at_infinity && options.mode != Mode::Raytrace) {
+    throw InvalidArgument(concat("environment_at_infinity applies to mode 'raytrace' only, got mode '",
+                                 mode_name(options.mode), "'"));
+  }
   for (const Aov aov : {Aov::Label, Aov::Flags}) {
+    if (options.aovs.contains(aov) && options.environment_at_infinity) {
+      throw InvalidArgument(concat("AOV '", aov_name(aov),
+                                   "' needs the scene's geometry: not with environment_at_infinity"));
+    }
     if (options.aovs.contains(aov) && options.mode != Mode::Raytrace) {
       throw InvalidArgument(concat("AOV '", aov_name(aov), "' needs mode 'raytrace', got mode '",
                                    mode_name(options.mode), "'"));

@@ -41,7 +41,7 @@ inline const char* mode_name(Mode mode) { return kModeNames.name(mode); }
 ///   mode the interpolated (unnormalised) vector; 0 where nothing is looked up.
 /// - Uv (2): the texture coordinates (s, t) of a textured Phong material (surface mapping or
 ///   sphere-map texgen; interpolated per vertex in fixed-function mode); 0 elsewhere.
-/// - Label (1): raytrace mode only: the path label code (path_label.h, 0..7: never Proxy) as float.
+/// - Label (1): raytrace mode only: the path label code (path_label.h; never Proxy) as float.
 /// - Flags (1): raytrace mode only: the path flag bits (path_label.h) as float (exact: < 2^24).
 enum class Aov : std::uint32_t { Depth, Normal, Position, ObjectId, Direction, Uv, Label, Flags };
 constexpr int kAovCount = 8;
@@ -107,6 +107,14 @@ struct RenderOptions {
   /// Raytrace mode with fresnel Sample: the random numbers' seed (core/rng.h); the image is a
   /// pure function of it (and of the scene and options), whatever the thread count.
   std::uint32_t seed = 0;
+  /// Raytrace mode: the environment at infinity, the reference of the error decomposition
+  /// (docs/compare.md): every ray after the primary hit reads the map directly and is never
+  /// intersected with the scene, nor is any shadow ray (the rough / Lambert next-event
+  /// estimate and the point light's shadow ray see no geometry). The first bounce is sampled
+  /// exactly as without it (same BSDF sampling and MIS), so it is the prefilter-free Monte
+  /// Carlo of what the envmap mode approximates. max_depth is then ignored (1); the label and
+  /// flags AOVs cannot be asked for.
+  bool environment_at_infinity = false;
 };
 
 /// Throws InvalidArgument naming the field unless spp, threads and max_depth are in range and

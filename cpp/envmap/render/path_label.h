@@ -14,7 +14,17 @@
 ///   - A is otherwise not specular (Emissive; Diffuse, Phong under a black map): AGREE,
 ///     flags 0 — both modes shade it directly. (The raytrace mode casts a shadow ray to the
 ///     point light the envmap mode does not; that difference is not labelled.)
-///   - A is a Mirror or Glass: the path is followed through every branch. Each later hit of a
+///   - A is a RoughMirror or RoughGlass with alpha > 0: labelled by its SPECULAR SKELETON, the
+///     path the pixel-centre ray would take if every RoughMirror / RoughGlass had alpha 0
+///     (exactly a Mirror / Glass: material/shading.h), classified by the rules below; then
+///     LOBE: if that label is AGREE (the skeleton's dominant branch escapes with no event) it
+///     becomes LOBE — the envmap mode's treatment of the lobe (one filtered lookup about R under
+///     N = V = R, or the split sum) is the only assumption broken; any other label (SELF,
+///     INTER, PARALLAX, ...) stays. Either way the flags are the skeleton's plus LOBE's bit.
+///     (The colour is still the sampled rough path's; only the classification is the
+///     skeleton's, so it is deterministic whatever the samples.)
+///   - A is a Mirror or Glass (or a RoughMirror / RoughGlass of alpha 0): the path is followed
+///     through every branch. Each later hit of a
 ///     branch is an EVENT, classified by where the ray travels before the hit:
 ///       outside every object (A's reflected branch, or any ray after it left a glass):
 ///         hits the object it leaves (for the first bounce: A) -> SELF, another role=object
@@ -40,7 +50,8 @@
 ///     child of larger weight, ties to the reflected one), AGREE if it has none.
 ///   - FLAGS: bit (1 << code) of every event on every branch of weight >= 1e-3, at any depth
 ///     (so light that leaves a glass sphere and then hits a wall sets REFRACTION | PARALLAX).
-///     Only the bits of SELF..DEPTH and IRRADIANCE are ever set by the raytrace renderer. BACKGROUND pixels and other non-specular object
+///     Only the bits of SELF..DEPTH, IRRADIANCE and LOBE are ever set by the raytrace renderer.
+///     BACKGROUND pixels and other non-specular object
 ///     pixels have flags 0; an AGREE label may carry flags of non-dominant branches (a glass
 ///     seen at grazing incidence: the reflection dominates and escapes, the transmitted part
 ///     sets REFRACTION).
@@ -71,8 +82,9 @@ enum class Label : std::uint8_t {
   Depth = 7,       ///< the true path was cut by max_depth
   Proxy = 8,       ///< a probe lookup's parallax proxy disagrees with the scene (compare/proxy_check.h)
   Irradiance = 9,  ///< a Diffuse / Phong object lit by a non-black map: SH9 truncation and visibility
+  Lobe = 10,       ///< a rough primary hit whose smooth skeleton agrees: only the lobe's filtering differs
 };
-constexpr int kLabelCount = 10;
+constexpr int kLabelCount = 11;
 /// Names in code order (Python's envmap.Label and stats.json use them, upper-cased there).
 inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
                                                            {{{"background", Label::Background},
@@ -84,7 +96,8 @@ inline constexpr NameTable<Label, kLabelCount> kLabelNames{"path label",
                                                              {"tir", Label::Tir},
                                                              {"depth", Label::Depth},
                                                              {"proxy", Label::Proxy},
-                                                             {"irradiance", Label::Irradiance}}}};
+                                                             {"irradiance", Label::Irradiance},
+                                                             {"lobe", Label::Lobe}}}};
 
 /// The flag bit of a label: 1 << code.
 constexpr std::uint32_t label_bit(Label label) { return 1u << unsigned(label); }

@@ -24,8 +24,19 @@ bool is_rough(const Material& m) {
   return false;
 }
 
+// Followed lobe by lobe and classified (path_label.h): smooth, or rough of alpha 0.
 bool is_specular(const Material& m) {
-  return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m);
+  return std::holds_alternative<Mirror>(m) || std::holds_alternative<Glass>(m) ||
+         ((std::holds_alternative<RoughMirror>(m) || std::holds_alternative<RoughGlass>(m)) && !is_rough(m));
+}
+
+// A rough material's specular skeleton (path_label.h): the same material of alpha 0, which
+// interact() shades exactly as Mirror / Glass.
+Material skeleton_of(const Material& m) {
+  Material out = m;
+  if (auto* r = std::get_if<RoughMirror>(&out)) r->alpha = 0.0f;
+  if (auto* r = std::get_if<RoughGlass>(&out)) r->alpha = 0.0f;
+  return out;
 }
 
 // The offset of a secondary ray's origin from the hit point p (see the header): float hit points
@@ -97,7 +108,11 @@ RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, con
 
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const RenderOptions& options, float primary_spread,
                                    bool exclude_objects)
-    : m_scene(scene), m_options(options), m_spread(primary_spread) {
+    : m_scene(scene),
+      m_options(options),
+      m_max_depth(options.environment_at_infinity ? 1 : options.max_depth),
+      m_label_rough(options.aovs.contains(Aov::Label) || options.aovs.contains(Aov::Flags)),
+      m_spread(primary_spread) {
   validate(options);
   for (const SceneObject& object : scene.objects()) {
     const bool lit = std::holds_alternative<Diffuse>(object.material) || std::holds_alternative<Phong>(object.material);
@@ -132,7 +147,7 @@ Color RaytraceRenderer::environment(const Vec3& direction, float cone_angle) con
 
 ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key) const {
   ShadedSample out;
-  const TracedPath path = trace_from(ray, hit, m_spread, &out, key);
+  const TracedPath path = trace_from(ray, hit, m_spread, &out, key, false);
   out.color = path.color;
   out.label = std::uint8_t(path.label.label);
   out.flags = path.label.flags;
@@ -140,14 +155,15 @@ ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& h
 }
 
 TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const SampleKey& key) const {
-  return trace_from(ray, intersect(ray), spread_angle, nullptr, key);
+  return trace_from(ray, intersect(ray), spread_angle, nullptr, key, false);
 }
 
 TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
-                                        float spread, ShadedSample* primary, const SampleKey& key) const {
+                                        float spread, ShadedSample* primary, const SampleKey& key,
+                                        bool skeleton) const {
   TracedPath out;
   const auto& objects = m_scene.objects();
-  const int max_depth = m_options.max_depth;
+  const int max_depth = m_max_depth;
   // A stack of at most one pending sibling per depth plus the current ray (binary splits).
   std::array<Frame, kMaxRaytraceDepth + 2> stack;
   int top = 0;
@@ -159,6 +175,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   Classifier classifier;
   bool classify = false;
   bool irradiance = false;  // the primary hit is labelled IRRADIANCE (path_label.h)
+  bool rough_primary = false;  // labelled by its skeleton afterwards (path_label.h's LOBE rule)
 
   // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
   // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
@@ -202,7 +219,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
 
     Label event = Label::Agree;  // Agree = no event
     if (f.depth == 0) {
-      classify = object.role == Role::Object && is_specular(object.material);
+      rough_primary = object.role == Role::Object && is_rough(object.material);
+      classify = object.role == Role::Object && (is_specular(object.material) || (skeleton && rough_primary)) &&
+                 !m_options.environment_at_infinity;  // no ray after the primary hit is intersected
       classifier.result.label = object.role == Role::Object ? Label::Agree : Label::Background;
       if (object.role == Role::Object && is_lit(object.material) && m_env_sampler && !m_env_sampler->black()) {
         classifier.result.label = Label::Irradiance;
@@ -231,7 +250,9 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const Vec3 facing_ng = sp.front_face ? ng : -ng;
     const float offset = ray_offset(sp.position, f.ray, hit->t);
     const ShadingFrame frame = arrival_frame(sp, d);
-    const Interaction in = interact(object.material, frame, d, cone, GlassTint::Entering);
+    const Interaction in = skeleton && is_rough(object.material)
+                               ? interact(skeleton_of(object.material), frame, d, cone, GlassTint::Entering)
+                               : interact(object.material, frame, d, cone, GlassTint::Entering);
     if (f.depth == 0 && primary) {
       primary->depth = hit->t;
       primary->position = sp.position;
@@ -330,7 +351,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         shadow.origin = sp.position + offset * facing_ng;
         shadow.direction = to_light / distance;
         shadow.t_max = distance - offset;
-        lit = !m_accel->occluded(shadow);
+        lit = m_options.environment_at_infinity || !m_accel->occluded(shadow);
       }
       c = lit ? fixed_function_lighting(in.surface, light, light.position, sp.position, n, -d)
               : in.surface.ambient_diffuse * light.ambient;
@@ -351,6 +372,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   }
   out.label = classifier.result;
   if (!classify && !irradiance) out.label.flags = 0;
+  if (rough_primary && !skeleton && m_label_rough) {
+    // LOBE (path_label.h): the skeleton's label, AGREE becoming LOBE, and LOBE's bit.
+    out.label = trace_from(primary_ray, primary_hit, spread, nullptr, key, true).label;
+    if (out.label.label == Label::Agree) out.label.label = Label::Lobe;
+    out.label.flags |= label_bit(Label::Lobe);
+  }
   return out;
 }
 

@@ -127,8 +127,10 @@ class RaytraceRenderer {
 
  private:
   struct Frame;
+  // `skeleton`: trace the specular skeleton of path_label.h (rough materials as alpha 0), for
+  // the label of a rough primary hit only.
   TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
-                        const SampleKey& key) const;
+                        const SampleKey& key, bool skeleton) const;
   // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate and the
   // BSDF-sampled child ray, if any (its weight and density, for MIS where it escapes).
   struct RoughChild {
@@ -149,6 +151,8 @@ class RaytraceRenderer {
 
   const Scene& m_scene;
   const RenderOptions& m_options;
+  int m_max_depth;     // options.max_depth, 1 with environment_at_infinity
+  bool m_label_rough;  // label/flags AOVs asked for: classify rough primary hits by their skeleton
   Mat4 m_eye_from_world{1.0f};
   float m_spread;
   std::unique_ptr<EmbreeScene> m_own_accel;         // exclude_objects / empty scenes

@@ -16,7 +16,7 @@ RaytraceRenderer::RoughChild RaytraceRenderer::rough_hit(const RoughBsdf& bsdf, 
   auto origin = [&](const Vec3& w) { return position + (glm::dot(w, facing_ng) >= 0.0f ? offset : -offset) * facing_ng; };
   // The child is the last ray (depth + 1 = max_depth): it reads the map unoccluded, so the
   // next-event estimate must not test occlusion either (the same estimator, cut at max_depth).
-  const bool cut = depth + 1 >= m_options.max_depth;
+  const bool cut = depth + 1 >= m_max_depth;
   auto visible = [&](const Vec3& w) {
     if (cut) return true;
     Ray shadow;

@@ -46,7 +46,7 @@ OutJson light_json(const Light& light) {
 }
 
 RenderOptions parse_options(const Node& node) {
-  node.object({"mode", "filter", "spp", "threads", "max_depth", "aovs", "fresnel", "seed"});
+  node.object({"mode", "filter", "spp", "threads", "max_depth", "aovs", "fresnel", "seed", "environment_at_infinity"});
   RenderOptions options;
   if (node.has("mode")) options.mode = node["mode"].choice(kModeNames);
   if (node.has("filter")) options.filter = node["filter"].choice(kFilterNames);
@@ -55,6 +55,7 @@ RenderOptions parse_options(const Node& node) {
   if (node.has("max_depth")) options.max_depth = node["max_depth"].integer(1, kMaxRaytraceDepth);
   if (node.has("fresnel")) options.fresnel = node["fresnel"].choice(kFresnelModeNames);
   if (node.has("seed")) options.seed = std::uint32_t(node["seed"].integer(0, std::numeric_limits<int>::max()));
+  if (node.has("environment_at_infinity")) options.environment_at_infinity = node["environment_at_infinity"].boolean();
   if (node.has("aovs")) {
     const Node aovs = node["aovs"];
     const std::size_t count = aovs.array(0, "an array of AOV names");
@@ -72,14 +73,17 @@ OutJson options_json(const RenderOptions& options) {
   for (int k = 0; k < kAovCount; ++k) {
     if (options.aovs.contains(Aov(k))) aovs.push_back(aov_name(Aov(k)));
   }
-  return {{"mode", mode_name(options.mode)},
-          {"filter", filter_name(options.filter)},
-          {"spp", options.spp},
-          {"threads", options.threads},
-          {"max_depth", options.max_depth},
-          {"aovs", aovs},
-          {"fresnel", kFresnelModeNames.name(options.fresnel)},
-          {"seed", options.seed}};
+  OutJson json = {{"mode", mode_name(options.mode)},
+                  {"filter", filter_name(options.filter)},
+                  {"spp", options.spp},
+                  {"threads", options.threads},
+                  {"max_depth", options.max_depth},
+                  {"aovs", aovs},
+                  {"fresnel", kFresnelModeNames.name(options.fresnel)},
+                  {"seed", options.seed}};
+  // Written only when set, so files of scenes without it are unchanged.
+  if (options.environment_at_infinity) json["environment_at_infinity"] = true;
+  return json;
 }
 
 }  // namespace envmap::scene_file
