@@ -24,7 +24,7 @@ from envmap import _core
 __version__: str = _core.__version__
 
 from envmap import environment_maps, environments, geometry, mapping, names, transform
-from envmap.compare import Comparison, Label, compare
+from envmap.compare import Comparison, Label, compare, needs_decomposition
 from envmap.environment_maps import (
     AngularMap,
     CubeMap,
@@ -124,6 +124,7 @@ __all__ = [
     "mapping",
     "maps",
     "names",
+    "needs_decomposition",
     "read_aovs",
     "reflect",
     "refract",

@@ -617,6 +617,14 @@ def _add_compare_command(sub: argparse._SubParsersAction) -> None:
         action="store_false",
         help="skip HDR-FLIP (most of a small comparison's time): no flip.png, no mean FLIP",
     )
+    p.add_argument(
+        "--decompose",
+        dest="decompose",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="split the error into its prefilter and visibility parts (a third render; default: "
+        "on for scenes with rough or Diffuse/Phong objects; --no-decompose: off)",
+    )
     p.add_argument("--figure", metavar="FILE", help="also write a figure: .pdf, .svg or .png")
     p.add_argument(
         "--panels",
@@ -697,7 +705,15 @@ def _run_compare(args: argparse.Namespace) -> int:
             )
         probe = Probe(cube, at, args.parallax, proxy)
     with _progress_bar(f"compare {args.scene}") as progress:
-        result = compare(scene, camera, probe=probe, progress=progress, flip=args.flip, **options)
+        result = compare(
+            scene,
+            camera,
+            probe=probe,
+            progress=progress,
+            flip=args.flip,
+            decompose=args.decompose,
+            **options,
+        )
     title = f"{args.scene}" + ("" if probe is None else f" (probe, parallax {probe.parallax})")
     if args.figure is not None:
         tone = _tone(args)

@@ -18,12 +18,26 @@ and, per label, the pixel count, the fraction of object pixels (labels other tha
 ``BACKGROUND``; 0 for ``BACKGROUND`` itself), the mean and max error and the mean FLIP (0 for
 no pixels; the ``mean_flip`` key is absent when FLIP was not computed).
 
+With ``decompose`` (the default for scenes with rough or Diffuse / Phong objects) a third
+render, the ray tracer with the environment at infinity (``environment_at_infinity``: the same
+first-bounce sampling, every later ray and shadow ray reading the map), splits each pixel's
+signed error ``mean_RGB(envmap - raytrace)`` exactly into
+
+- ``prefilter_error`` = ``mean_RGB(envmap - reference)``: what the envmap mode's treatment of
+  the first bounce costs (the lobe's filtered lookup or split sum, SH9 irradiance, filtering);
+- ``visibility_error`` = ``mean_RGB(reference - raytrace)``: what the scene's geometry costs
+  (self, inter, parallax, refraction, shadows: everything the map at infinity ignores);
+
+and each label's stats gain ``mean_prefilter_error`` and ``mean_visibility_error``, the means of
+their absolute values (docs/compare.md).
+
 Labels and flags are of the pixel-centre path (whatever ``spp``): with ``spp`` > 1 a silhouette
 pixel averages samples of both sides and may show error while labelled ``BACKGROUND``.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from collections.abc import Callable, Iterable, Sequence
@@ -44,7 +58,7 @@ from envmap.scene import Camera, Scene
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["LABEL_MEANINGS", "STAT_FIELDS", "Comparison", "Label", "compare"]
+__all__ = ["LABEL_MEANINGS", "STAT_FIELDS", "Comparison", "Label", "compare", "needs_decomposition"]
 
 
 class _LabelCode(IntEnum):
@@ -83,8 +97,21 @@ LABEL_MEANINGS: dict[Label, str] = {
 }
 """What each label means (docs/compare.md)."""
 
-STAT_FIELDS = ("pixels", "fraction", "mean_error", "max_error", "mean_flip")
-"""The per-label statistics, in table order."""
+STAT_FIELDS = (
+    "pixels",
+    "fraction",
+    "mean_error",
+    "max_error",
+    "mean_flip",
+    "mean_prefilter_error",
+    "mean_visibility_error",
+)
+"""The per-label statistics, in table order (``mean_flip`` only with FLIP, the last two only
+with the error decomposition)."""
+
+DECOMPOSITION_FIELDS = ("mean_prefilter_error", "mean_visibility_error")
+"""The per-label statistics of the error decomposition (means of ``|prefilter_error|`` and
+``|visibility_error|`` over the label's pixels)."""
 
 ERROR_PNG_NOTE = (
     "error.png: mean |envmap - raytrace| over RGB (linear), log scale 1e-4 (and below, "
@@ -110,8 +137,17 @@ class Comparison:
         labels: H x W uint8, :class:`Label` codes.
         flags: H x W uint32, bit masks ``sum(1 << label)`` of every broken assumption.
         stats: label name -> {"pixels": int, "fraction": float, "mean_error": float,
-            "max_error": float, "mean_flip": float}, for every label in code order;
-            without FLIP there is no ``"mean_flip"`` key (:attr:`stat_fields` lists the keys).
+            "max_error": float, "mean_flip": float, "mean_prefilter_error": float,
+            "mean_visibility_error": float}, for every label in code order; without FLIP there
+            is no ``"mean_flip"`` key, without the decomposition no ``"mean_prefilter_error"``
+            or ``"mean_visibility_error"`` (:attr:`stat_fields` lists the keys).
+        reference: H x W x 3 float32, the raytrace render with the environment at infinity
+            (the decomposition's reference); None without the decomposition.
+        prefilter_error: H x W float64, ``mean_RGB(envmap - reference)`` (signed); None
+            without the decomposition.
+        visibility_error: H x W float64, ``mean_RGB(reference - raytrace)`` (signed); None
+            without it. ``prefilter_error + visibility_error`` equals :attr:`signed_error` to
+            float64 rounding (~1e-16 relative).
     """
 
     envmap: np.ndarray
@@ -121,12 +157,27 @@ class Comparison:
     labels: np.ndarray
     flags: np.ndarray
     stats: dict[str, dict[str, Any]]
+    reference: np.ndarray | None = None
+    prefilter_error: np.ndarray | None = None
+    visibility_error: np.ndarray | None = None
 
     @property
     def stat_fields(self) -> tuple[str, ...]:
         """The keys of each label's stats: :data:`STAT_FIELDS`, without ``mean_flip`` when
-        FLIP was not computed."""
-        return STAT_FIELDS if self.flip is not None else STAT_FIELDS[:-1]
+        FLIP was not computed and without :data:`DECOMPOSITION_FIELDS` when the error was not
+        decomposed."""
+        return tuple(
+            f
+            for f in STAT_FIELDS
+            if (f != "mean_flip" or self.flip is not None)
+            and (f not in DECOMPOSITION_FIELDS or self.prefilter_error is not None)
+        )
+
+    @property
+    def signed_error(self) -> np.ndarray:
+        """H x W float64, ``mean_RGB(envmap - raytrace)``: the error with its sign (``error``
+        is the mean of the absolute differences)."""
+        return _channel_mean(self.envmap, self.raytrace)
 
     def require_flip(self, what: str) -> np.ndarray:
         """The FLIP map, or InvalidInputError naming ``what`` asked for it."""
@@ -145,9 +196,11 @@ class Comparison:
     def table(self) -> str:
         """The stats as a text table (labels with no pixels left out)."""
         with_flip = self.flip is not None
+        parts = self.prefilter_error is not None
         lines = [
             f"{'label':<12}{'pixels':>10}{'of object':>11}{'mean error':>13}{'max error':>12}"
             + (f"{'mean FLIP':>11}" if with_flip else "")
+            + (f"{'prefilter':>12}{'visibility':>12}" if parts else "")
         ]
         for name, s in self.stats.items():
             if s["pixels"]:
@@ -155,6 +208,11 @@ class Comparison:
                     f"{name:<12}{s['pixels']:>10d}{100 * s['fraction']:>10.2f}%"
                     f"{s['mean_error']:>13.4g}{s['max_error']:>12.4g}"
                     + (f"{s['mean_flip']:>11.4f}" if with_flip else "")
+                    + (
+                        f"{s['mean_prefilter_error']:>12.4g}{s['mean_visibility_error']:>12.4g}"
+                        if parts
+                        else ""
+                    )
                 )
         return "\n".join(lines)
 
@@ -327,6 +385,7 @@ def compare(
     fresnel: str = "split",
     seed: int = 0,
     flip: bool = True,
+    decompose: bool | None = None,
 ) -> Comparison:
     """Renders ``scene`` in ``envmap`` and ``raytrace`` mode with the same ``filter`` and ``spp``
     and compares them pixel by pixel (see the module docstring).
@@ -346,6 +405,10 @@ def compare(
             False leaves them out (``flip`` None, no ``mean_flip`` key, no ``flip.png``) and
             saves its cost, most of a small comparison's time (docs/compare.md). Nothing else
             changes.
+        decompose: split the error into its prefilter and visibility parts (the module
+            docstring) at the cost of a third render; None (default): when
+            :func:`needs_decomposition` says the scene has something to split (rough or
+            Diffuse / Phong objects), True / False: always / never. Nothing else changes.
         mode, aovs: accepted so that a scene file's options pass through, and not used: a
             comparison renders both modes, and its per-pixel arrays are its AOVs. ``mode``
             must still be a render mode's name.
@@ -364,6 +427,13 @@ def compare(
         check("mode", mode, "mode: ")
     if not isinstance(flip, bool):
         raise InvalidInputError(f"flip: expected True or False, got {flip!r}")
+    if decompose is not None and not isinstance(decompose, bool):
+        raise InvalidInputError(f"decompose: expected True, False or None, got {decompose!r}")
+    if decompose is None:
+        decompose = needs_decomposition(scene)
+    # Progress over all renders: the core's two, then the reference's.
+    share = 2.0 / 3.0 if decompose else 1.0
+    core_progress = None if progress is None else (lambda f: progress(share * f))
     if probe is not None and not isinstance(probe, Probe):
         raise InvalidInputError(
             f"probe: expected an envmap.Probe or None, got {type(probe).__name__}"
@@ -376,13 +446,71 @@ def compare(
         threads=threads,
         max_depth=max_depth,
         probe=None if probe is None else probe._probe,
-        progress=progress,
+        progress=core_progress,
         fresnel=fresnel,
         seed=seed,
     )
-    if not flip:
-        return Comparison(**{**result, "flip": None})
-    return _with_flip(result)
+    comparison = _with_flip(result) if flip else Comparison(**{**result, "flip": None})
+    if not decompose:
+        return comparison
+    from envmap.render import render
+
+    reference = render(
+        scene,
+        camera,
+        mode="raytrace",
+        environment_at_infinity=True,
+        filter=filter,
+        spp=spp,
+        threads=threads,
+        fresnel=fresnel,
+        seed=seed,
+        progress=None if progress is None else (lambda f: progress(share + (1 - share) * f)),
+    )
+    return _with_decomposition(comparison, reference.image)
+
+
+def needs_decomposition(scene: Scene) -> bool:
+    """Whether :func:`compare`'s default splits the error (``decompose=None``): the scene has a
+    role=object RoughMirror / RoughGlass of alpha > 0 or a Diffuse / Phong object, whose
+    envmap-mode shading (the lobe's lookup, SH9 irradiance) is itself an approximation. For
+    Mirror / Glass alone the prefilter part is only filtering (exactly 0 with the same filter
+    and rays), so the third render is skipped."""
+    for k in range(len(scene)):
+        if scene.role(k) != "object":
+            continue
+        material = scene.material(k)
+        if isinstance(material, (_core.Diffuse, _core.Phong)):
+            return True
+        if isinstance(material, (_core.RoughMirror, _core.RoughGlass)) and material.alpha > 0:
+            return True
+    return False
+
+
+def _channel_mean(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """H x W float64 mean over R, G, B of a - b (float32 inputs: each difference is exact)."""
+    return (a[..., :3].astype(np.float64) - b[..., :3].astype(np.float64)).mean(axis=-1)
+
+
+def _with_decomposition(c: Comparison, reference: np.ndarray) -> Comparison:
+    """``c`` with the prefilter / visibility split against ``reference`` and its stats."""
+    prefilter = _channel_mean(c.envmap, reference)
+    visibility = _channel_mean(reference, c.raytrace)
+    stats = {name: dict(s) for name, s in c.stats.items()}
+    for label in Label:
+        mask = c.labels == label
+        for key, part in (
+            ("mean_prefilter_error", prefilter),
+            ("mean_visibility_error", visibility),
+        ):
+            stats[label.name][key] = float(np.abs(part[mask]).mean()) if mask.any() else 0.0
+    return dataclasses.replace(
+        c,
+        stats=stats,
+        reference=reference,
+        prefilter_error=prefilter,
+        visibility_error=visibility,
+    )
 
 
 def _with_flip(arrays: dict[str, Any]) -> Comparison:

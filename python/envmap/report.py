@@ -81,6 +81,7 @@ def report_data(c: Comparison, title: str | None, exposure: float, tonemap: str)
         ],
         "statFields": list(c.stat_fields),
         "hasFlip": c.flip is not None,
+        "hasParts": c.prefilter_error is not None,
         "stats": c.stats,
         "errorRange": list(ERROR_RANGE),
         "errorLut": _lut(ERROR_CMAP),
@@ -92,6 +93,14 @@ def report_data(c: Comparison, title: str | None, exposure: float, tonemap: str)
             **({} if c.flip is None else {"flip": _b64(c.flip, "float32")}),
             "labels": _b64(c.labels, "uint8"),
             "flags": _b64(c.flags, "uint32"),
+            **(
+                {}
+                if c.prefilter_error is None or c.visibility_error is None
+                else {
+                    "prefilter": _b64(c.prefilter_error, "float32"),
+                    "visibility": _b64(c.visibility_error, "float32"),
+                }
+            ),
         },
     }
 

@@ -66,7 +66,7 @@ def test_same_comparison_without_flip(pair) -> None:
     for name in ("envmap", "raytrace", "error", "labels", "flags"):
         assert np.array_equal(getattr(with_flip, name), getattr(without, name)), name
     assert without.stat_fields == ("pixels", "fraction", "mean_error", "max_error")
-    assert with_flip.stat_fields == STAT_FIELDS
+    assert with_flip.stat_fields == STAT_FIELDS[:5]  # no decomposition here (no rough objects)
     for label, stats in with_flip.stats.items():
         assert "mean_flip" in stats and "mean_flip" not in without.stats[label]
         assert {k: v for k, v in stats.items() if k != "mean_flip"} == without.stats[label]

@@ -240,3 +240,42 @@ def test_wheel_zooms_and_drag_pans(page: Any) -> None:
     page.mouse.move(box["x"] + 90, box["y"] + 50)
     page.mouse.up()
     assert page.evaluate(f"[{state}.panX, {state}.panY]") == [pan[0] + 50, pan[1] + 20]
+
+
+def test_decomposition_columns_and_read_out(browser: Any, tmp_path: Path) -> None:
+    """A decomposed comparison: the stats table gains the two parts' columns, the read-out the
+    two signed parts (they sum to the signed error), and a plain one shows neither."""
+    rng = np.random.default_rng(7)
+    scene = envmap.Scene(envmap.LatLongMap(rng.uniform(0.2, 1.0, (16, 32, 3)).astype(np.float32)))
+    scene.add_sphere((0.0, 0.0, 0.0), 1.0, envmap.RoughMirror(alpha=0.3))
+    camera = envmap.Camera.look_at((0.3, 0.4, 5.0), (0, 0, 0), (0, 1, 0), 40.0, 48, 36)
+    for decompose in (True, False):
+        c = envmap.compare(scene, camera, flip=False, decompose=decompose)
+        folder = tmp_path / str(decompose)
+        c.save(folder)
+        context = browser.new_context(viewport={"width": 1400, "height": 900})
+        page = context.new_page()
+        page.goto((folder / "report.html").as_uri())
+        page.wait_for_function("window.envmapReport !== undefined")
+        fields = page.eval_on_selector_all("#stats th", "hs => hs.map(h => h.dataset.field)")
+        assert ("mean_prefilter_error" in fields) == decompose
+        assert ("mean_visibility_error" in fields) == decompose
+        assert (page.locator("#ro-prefilter").count() == 1) == decompose
+        if decompose:
+            index = fields.index("mean_prefilter_error")
+            cells = page.eval_on_selector_all(
+                "#stats tbody tr", f"rows => rows.map(r => r.cells[{index}].textContent)"
+            )
+            lobe = [label.name for label in envmap.Label].index("LOBE")
+            assert float(cells[lobe]) == pytest.approx(
+                c.stats["LOBE"]["mean_prefilter_error"], rel=1e-3
+            )
+            y, x = (int(v) for v in np.argwhere(c.labels == envmap.Label.LOBE)[10])
+            box = page.locator("#view").bounding_box()
+            zoom = page.evaluate("window.envmapReport.state.zoom")
+            page.mouse.move(box["x"] + (x + 0.5) * zoom, box["y"] + (y + 0.5) * zoom)
+            pre = float(page.inner_text("#ro-prefilter"))
+            vis = float(page.inner_text("#ro-visibility"))
+            assert pre == pytest.approx(float(c.prefilter_error[y, x]), rel=1e-5, abs=1e-30)
+            assert pre + vis == pytest.approx(float(c.signed_error[y, x]), rel=1e-5, abs=1e-7)
+        context.close()
