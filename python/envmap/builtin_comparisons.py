@@ -15,6 +15,10 @@ the ``envmap`` mode reads:
   docs/compare.md).
 - ``glass_sphere_true`` and ``glass_teapot``: glass (ior 1.5) with both interfaces (REFRACTION;
   TIR inside the teapot).
+- ``rough_spheres``: the rough-mirror row of :mod:`envmap.builtin_scenes` (GGX alpha 0.02 ..
+  0.8, 16 spp) in both modes (LOBE), its error decomposed; :func:`run` also writes
+  ``rough_spheres_error_per_alpha.png`` (:mod:`envmap.rough_error`: each sphere's mean |error|
+  against its alpha, split into the prefilter and visibility parts).
 
 :func:`run_demo` renders each with :func:`envmap.compare` and writes its files and report figure.
 """
@@ -51,6 +55,7 @@ TITLES: dict[str, str] = {
     "room_probe_box": "the same with box parallax correction (PROXY: out of the open top)",
     "glass_sphere_true": "glass sphere (ior 1.5): the second interface (REFRACTION)",
     "glass_teapot": "glass teapot (ior 1.5): REFRACTION and TIR",
+    "rough_spheres": "rough mirrors, GGX alpha 0.02 .. 0.8: the lobe's cost (LOBE)",
 }
 """A one-line caption per comparison scene."""
 
@@ -111,6 +116,12 @@ def scene_description(
         objects = [*_room(), {"type": "sphere", "center": [1.2, -0.2, -1.0], "radius": 0.8,
                               "material": mirror}]  # fmt: skip
         camera = _camera(width, height, [0.3, 0.8, 6.0], [1.0, -0.1, -1.0], 30.0)
+    elif name == "rough_spheres":
+        from envmap import builtin_scenes
+
+        row = builtin_scenes.scene_description(name, width, height, env_width)
+        objects, camera = row["objects"], row["camera"]
+        settings = {**settings, "spp": 16}
     elif name == "glass_sphere_true":
         objects = [{"type": "sphere", "center": [0.0, 0.0, 0.0], "radius": 1.0, "material": glass}]
         camera = _camera(width, height, [0.0, 0.6, 4.0], [0.0, 0.0, 0.0], 40.0)
@@ -148,7 +159,23 @@ def run(name: str, folder: str | Path, width: int = 320, height: int = 320,
     """Compares scene ``name`` and saves its files into ``folder`` (see Comparison.save)."""
     scene, camera, options, probe = build(name, width, height, env_width)
     result = compare(scene, camera, probe=probe, **options)
-    return result, result.save(folder, title=TITLES[name])
+    paths = result.save(folder, title=TITLES[name])
+    if name == "rough_spheres":
+        paths.append(rough_spheres_plot(result, scene, camera, Path(folder)))
+    return result, paths
+
+
+def rough_spheres_plot(result: Comparison, scene: Scene, camera: Camera, folder: Path) -> Path:
+    """Writes ``folder/rough_spheres_error_per_alpha.png`` of the ``rough_spheres``
+    comparison ``result`` (:func:`envmap.rough_error.plot_error_per_alpha`)."""
+    from envmap.builtin_scenes import ROUGH_SPHERE_ALPHAS
+    from envmap.render import render
+    from envmap.rough_error import error_per_alpha, plot_error_per_alpha
+
+    ids = render(scene, camera, aovs=["object_id"]).aovs["object_id"]
+    path = folder / "rough_spheres_error_per_alpha.png"
+    plot_error_per_alpha(error_per_alpha(result, ids, ROUGH_SPHERE_ALPHAS), path)
+    return path
 
 
 def run_demo(

@@ -8,7 +8,9 @@ Writes into one folder, printing each file and how long it took:
 - ``env_<name>_cross.png`` and ``env_<name>_sphere.png`` for the built-in environments ``sky``
   and ``axes``: a horizontal cube cross (docs/conventions.md) and a sphere map seen from +z.
 - ``compare_<name>/`` for every scene of :mod:`envmap.builtin_comparisons`: both renders, the
-  error heat map, the label map, ``stats.json`` and the ``report.png`` figure.
+  error heat map, the label map, ``stats.json`` and the ``report.png`` figure; for the rough
+  row (``compare_rough_spheres/``) also ``rough_spheres_error_per_alpha.png``, each sphere's mean
+  error against its GGX alpha split into its prefilter and visibility parts.
 """
 
 from __future__ import annotations

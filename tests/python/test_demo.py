@@ -93,3 +93,41 @@ def test_axes_sphere_map_centre_looks_back_at_the_viewer(demo: tuple[Path, str])
     assert sphere.shape[:2] == (s, s)
     centre = sphere[s // 2 - s // 8, s // 2 + s // 8, :3]
     assert np.array_equal(centre > 0.3, np.array([False, False, True])), centre
+
+
+def test_rough_spheres_comparison_and_its_error_per_alpha(demo: tuple[Path, str]) -> None:
+    """The demo's rough row in both modes: no sphere pixel AGREE (LOBE where the skeleton's
+    reflection escapes, INTER where it meets a neighbour), the decomposition's stats in stats.json, and the per-alpha PNG holding the numbers
+    error_per_alpha measures (its three curves: recomputed here from the comparison's arrays)."""
+    import json
+
+    from envmap.rough_error import error_per_alpha, markdown_table
+
+    folder = demo[0] / "compare_rough_spheres"
+    png = wheel_read(folder / "rough_spheres_error_per_alpha.png", "uint8")
+    assert png.shape[0] == 400 and png.shape[1] == 600 and png[..., :3].std() > 10
+    stats = json.loads((folder / "stats.json").read_text())["stats"]
+    assert stats["LOBE"]["pixels"] > 0 and stats["LOBE"]["mean_prefilter_error"] > 0
+    assert stats["AGREE"]["pixels"] == 0  # every rough pixel is LOBE (or INTER, PARALLAX...)
+
+    scene, camera, options, _ = builtin_comparisons.build("rough_spheres", 96, 96, 128)
+    c = envmap.compare(scene, camera, flip=False, **options)
+    ids = envmap.render(scene, camera, aovs=["object_id"]).aovs["object_id"]
+    rows = error_per_alpha(c, ids, builtin_scenes.ROUGH_SPHERE_ALPHAS)
+    assert [r.alpha for r in rows] == list(builtin_scenes.ROUGH_SPHERE_ALPHAS)
+    for k, r in enumerate(rows):
+        mask = ids == k
+        assert r.pixels == mask.sum() > 50
+        assert r.mean_error == pytest.approx(
+            float(np.abs(c.envmap - c.raytrace)[mask].mean()), rel=1e-5
+        )
+        assert r.mean_prefilter_error == pytest.approx(
+            float(np.abs((c.envmap - c.reference)[mask].astype(np.float64).mean(-1)).mean()),
+            rel=1e-5,
+        )
+        # The triangle inequality on the signed parts, per pixel.
+        total = np.abs(c.signed_error[mask])
+        parts = np.abs(c.prefilter_error[mask]) + np.abs(c.visibility_error[mask])
+        assert np.all(total <= parts + 1e-9)
+    table = markdown_table(rows)
+    assert table.count("\n") == 1 + len(rows) and "| 0.8 |" in table
