@@ -615,7 +615,7 @@ class Scene:
 
 class RenderOptions:
     """
-    How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe, fresnel, seed. The constructor validates the whole; the attributes check types and names, render() the rest.
+    How to render (render/options.h): mode, filter, spp, threads, aovs, max_depth, probe, fresnel, seed, environment_at_infinity. The constructor validates the whole; the attributes check types and names, render() the rest.
     """
     def __copy__(self) -> RenderOptions: ...
     def __deepcopy__(self, memo: typing.Any) -> RenderOptions: ...
@@ -630,6 +630,7 @@ class RenderOptions:
         probe: typing.Any = None,
         fresnel: typing.Any = "split",
         seed: typing.Any = 0,
+        environment_at_infinity: typing.Any = False,
     ) -> None: ...
     def __repr__(self) -> str: ...
     def copy(self) -> RenderOptions:
@@ -643,6 +644,13 @@ class RenderOptions:
         """
     @aovs.setter
     def aovs(self, arg1: typing.Any) -> None: ...
+    @property
+    def environment_at_infinity(self) -> bool:
+        """
+        Raytrace mode: every ray after the primary hit (and every shadow ray) reads the map, never the scene: the reference of compare()'s error decomposition (docs/compare.md).
+        """
+    @environment_at_infinity.setter
+    def environment_at_infinity(self, arg1: typing.Any) -> None: ...
     @property
     def filter(self) -> str:
         """
@@ -1180,6 +1188,7 @@ NAMES: dict = {
         "depth",
         "proxy",
         "irradiance",
+        "lobe",
     ),
     "map_layout": ("latlong", "cube", "sphere", "angular", "fisheye", "dual-fisheye"),
     "material": ("mirror", "glass", "phong", "diffuse", "emissive", "roughmirror", "roughglass"),

@@ -142,6 +142,10 @@ def render(
             unbiased and noisy, one path per sample).
         seed: with ``fresnel="sample"``, the seed of the random numbers (default 0): the image
             is a pure function of it, the same for every thread count.
+        environment_at_infinity: raytrace mode: every ray after the primary hit, and every
+            shadow ray, reads the map and never the scene (default False): the reference of
+            :func:`envmap.compare`'s error decomposition (docs/compare.md); max_depth is then
+            ignored and the label / flags AOVs refused.
         progress: called from the calling thread with the fraction done (increasing, ending
             with 1.0); an exception it raises cancels the render.
 
