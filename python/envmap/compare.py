@@ -386,6 +386,7 @@ def compare(
     seed: int = 0,
     flip: bool = True,
     decompose: bool | None = None,
+    environment_at_infinity: bool = False,
 ) -> Comparison:
     """Renders ``scene`` in ``envmap`` and ``raytrace`` mode with the same ``filter`` and ``spp``
     and compares them pixel by pixel (see the module docstring).
@@ -409,6 +410,8 @@ def compare(
             docstring) at the cost of a third render; None (default): when
             :func:`needs_decomposition` says the scene has something to split (rough or
             Diffuse / Phong objects), True / False: always / never. Nothing else changes.
+        environment_at_infinity: accepted so that a scene file's options pass through; must
+            be False (a comparison renders its own reference, see ``decompose``).
         mode, aovs: accepted so that a scene file's options pass through, and not used: a
             comparison renders both modes, and its per-pixel arrays are its AOVs. ``mode``
             must still be a render mode's name.
@@ -427,6 +430,11 @@ def compare(
         check("mode", mode, "mode: ")
     if not isinstance(flip, bool):
         raise InvalidInputError(f"flip: expected True or False, got {flip!r}")
+    if environment_at_infinity is not False:
+        raise InvalidInputError(
+            "environment_at_infinity: a comparison ray traces the true scene (and renders the "
+            "environment-at-infinity reference itself with decompose); leave it out"
+        )
     if decompose is not None and not isinstance(decompose, bool):
         raise InvalidInputError(f"decompose: expected True, False or None, got {decompose!r}")
     if decompose is None:

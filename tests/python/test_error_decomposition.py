@@ -152,3 +152,44 @@ def test_environment_at_infinity_option_checks() -> None:
         envmap.RenderOptions(mode="raytrace", aovs=["label"], environment_at_infinity=True)
     with pytest.raises(envmap.InvalidInputError, match="expected True or False"):
         envmap.RenderOptions(mode="raytrace", environment_at_infinity=1)
+
+
+def test_cli_decompose_switch(tmp_path) -> None:
+    """``envmap compare``: the default decomposes a rough scene, ``--no-decompose`` does not,
+    and a scene file's render settings may ask for the reference itself (round trip)."""
+    import contextlib
+    import io
+    import json
+
+    from envmap import builtin_scenes, cli
+
+    description = builtin_scenes.scene_description("rough_spheres", 32, 32, env_width=64)
+    description["render"]["spp"] = 1
+    path = tmp_path / "rough.json"
+    path.write_text(json.dumps(description))
+    for flags, decomposed in (([], True), (["--no-decompose"], False), (["--decompose"], True)):
+        out = tmp_path / f"out{len(flags)}{decomposed}"
+        with contextlib.redirect_stdout(io.StringIO()):
+            assert cli.main(["compare", str(path), "-o", str(out), "--no-flip", *flags]) == 0
+        stats = json.loads((out / "stats.json").read_text())["stats"]
+        assert ("mean_prefilter_error" in stats["LOBE"]) == decomposed, flags
+        assert stats["LOBE"]["pixels"] > 0
+
+    description["render"] = {"mode": "raytrace", "environment_at_infinity": True}
+    path.write_text(json.dumps(description))
+    scene, camera, options = envmap.load_scene(path)
+    assert options["environment_at_infinity"] is True
+    reference = envmap.render(scene, camera, **options).image
+    again = envmap.render(scene, camera, mode="raytrace", environment_at_infinity=True).image
+    assert np.array_equal(reference, again)
+    description["render"]["environment_at_infinity"] = "yes"
+    path.write_text(json.dumps(description))
+    with pytest.raises(envmap.InvalidInputError, match="environment_at_infinity"):
+        envmap.load_scene(path)
+
+
+def test_compare_refuses_environment_at_infinity(noise_map: envmap.LatLongMap) -> None:
+    with pytest.raises(envmap.InvalidInputError, match="environment_at_infinity: a comparison"):
+        envmap.compare(
+            _scene(noise_map, envmap.Mirror(), False), _camera(), environment_at_infinity=True
+        )
