@@ -372,7 +372,10 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   }
   out.label = classifier.result;
   if (!classify && !irradiance) out.label.flags = 0;
-  if (rough_primary && !skeleton && m_label_rough) {
+  // Only on the sample whose label is kept: render.cpp's AOV pass through the pixel centres
+  // (sample index spp, or 0 at 1 spp); the others' labels are discarded.
+  const bool labelled_sample = key.sample == (m_options.spp > 1 ? std::uint32_t(m_options.spp) : 0u);
+  if (rough_primary && !skeleton && m_label_rough && labelled_sample) {
     // LOBE (path_label.h): the skeleton's label, AGREE becoming LOBE, and LOBE's bit.
     out.label = trace_from(primary_ray, primary_hit, spread, nullptr, key, true).label;
     if (out.label.label == Label::Agree) out.label.label = Label::Lobe;
