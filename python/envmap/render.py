@@ -43,7 +43,7 @@ id, -1 on a miss; ``direction`` (H x W x 3) the direction looked up in the envir
 direction on a miss, reflected for mirrors, refracted for glass, interpolated and unnormalised
 in fixed-function mode), 0 where nothing is looked up; ``uv`` (H x W x 2) texture coordinates of
 textured Phong surfaces, 0 elsewhere; ``label`` (H x W, raytrace mode only) the path label code
-0..7 (:data:`envmap.probe.LABELS`; PROXY, 8, comes only from :func:`envmap.compare`); ``flags``
+(:data:`envmap.probe.LABELS`; PROXY, 8, comes only from :func:`envmap.compare`); ``flags``
 (H x W, raytrace mode only) the bit mask
 ``1 << code`` of every assumption broken along the true path."""
 
@@ -144,6 +144,10 @@ def render(
             unbiased and noisy, one path per sample).
         seed: with ``fresnel="sample"``, the seed of the random numbers (default 0): the image
             is a pure function of it, the same for every thread count.
+        environment_at_infinity: raytrace mode: every ray after the primary hit, and every
+            shadow ray, reads the map and never the scene (default False): the reference of
+            :func:`envmap.compare`'s error decomposition (docs/compare.md); max_depth is then
+            ignored and the label / flags AOVs refused.
         progress: called from the calling thread with the fraction done (increasing, ending
             with 1.0); an exception it raises cancels the render.
 
