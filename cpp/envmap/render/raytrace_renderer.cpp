@@ -5,6 +5,7 @@
 #include <limits>
 #include <variant>
 
+#include "envmap/core/fixed_stack.h"
 #include "envmap/material/lighting.h"
 #include "envmap/material/shading.h"
 #include "envmap/render/rough_sampling.h"
@@ -149,12 +150,11 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   const auto& objects = m_scene.objects();
   const int max_depth = m_options.max_depth;
   // A stack of at most one pending sibling per depth plus the current ray (binary splits).
-  std::array<Frame, kMaxRaytraceDepth + 2> stack;
-  int top = 0;
+  FixedStack<Frame, kMaxRaytraceDepth + 2> stack;  // uninitialised storage: see fixed_stack.h
   Frame first;
   first.ray = primary_ray;
   first.spread = spread;
-  stack[top++] = first;
+  stack.push(first);
 
   Classifier classifier;
   bool classify = false;
@@ -173,12 +173,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (max_component(child.weight) < kMinBranchWeight) {
       out.color += escape(child);
     } else {
-      stack[top++] = child;
+      stack.push(child);
     }
   };
 
-  while (top > 0) {
-    const Frame f = stack[--top];
+  while (!stack.empty()) {
+    const Frame f = stack.pop();
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == max_depth && !(classify && f.labelled)) {
