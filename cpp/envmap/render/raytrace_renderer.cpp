@@ -144,8 +144,24 @@ TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const Sam
   return trace_from(ray, intersect(ray), spread_angle, nullptr, key);
 }
 
+void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
+                                  std::size_t count, ShadedSample* out) const {
+  for (std::size_t p = 0; p < count; ++p) out[p].color = Color(0.0f);
+  DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out);
+  for (std::size_t p = 0; p < count; ++p) {
+    ShadedSample s;
+    const TracedPath path = trace_from(rays[p], hits[p], m_spread, &s, keys[p], &deferred, std::uint32_t(p));
+    s.color = out[p].color;  // what a flush during this path added already
+    s.label = std::uint8_t(path.label.label);
+    s.flags = path.label.flags;
+    out[p] = s;
+  }
+  deferred.flush();
+}
+
 TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
-                                        float spread, ShadedSample* primary, const SampleKey& key) const {
+                                        float spread, ShadedSample* primary, const SampleKey& key,
+                                        DeferredRadiance* deferred, std::uint32_t slot) const {
   TracedPath out;
   const auto& objects = m_scene.objects();
   const int max_depth = m_options.max_depth;
@@ -164,14 +180,30 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
   // leaving out radiance_scale: they assume the ray escapes, which takes it back through the
   // interfaces it is inside of.
+  // Every term of the path's radiance goes through add() / escape(), in order (a deferred
+  // path's sum must round as this one's).
+  auto add = [&](const Color& c) {
+    if (deferred) {
+      deferred->add(slot, c);
+    } else {
+      out.color += c;
+    }
+  };
   auto escape = [&](const Frame& fr, float scale = 1.0f) {
-    const Color l = fr.weight * scale * environment(fr.ray.direction, fr.spread);
-    return fr.bsdf_pdf > 0.0f ? l * escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : l;
+    const Color factor = fr.weight * scale;
+    const bool weighted = fr.bsdf_pdf > 0.0f;
+    const float mis = weighted ? escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : 1.0f;
+    if (deferred) {
+      deferred->add_lookup(slot, factor, fr.ray.direction, fr.spread, weighted, mis);
+      return;
+    }
+    const Color l = factor * environment(fr.ray.direction, fr.spread);
+    out.color += weighted ? l * mis : l;
   };
   // A child ray: traced later, or, below the weight threshold, the map now.
   auto push = [&](const Frame& child) {
     if (max_component(child.weight) < kMinBranchWeight) {
-      out.color += escape(child);
+      escape(child);
     } else {
       stack.push(child);
     }
@@ -182,12 +214,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == max_depth && !(classify && f.labelled)) {
-      out.color += escape(f);
+      escape(f);
       continue;
     }
     const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
     if (!hit) {
-      out.color += escape(f, f.radiance_scale);
+      escape(f, f.radiance_scale);
       if (f.depth == 0 && primary) primary->direction = d;
       continue;
     }
@@ -220,7 +252,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
       if (event != Label::Agree) classifier.event(event, f.dominant);
       classifier.event(Label::Depth, f.dominant);
-      out.color += escape(f);  // as the unclassified cut above
+      escape(f);  // as the unclassified cut above
       continue;
     }
 
@@ -247,7 +279,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
     auto sampled_step = [&](float scale) {
       const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, key);
-      out.color += weight * f.radiance_scale * next.direct;
+      add(weight * f.radiance_scale * next.direct);
       if (next.continues) {
         Frame child;
         child.ray = next.ray;
@@ -344,7 +376,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         c = texture_stage(stage, c, sample_stage(stage, uv));
       }
     }
-    out.color += weight * f.radiance_scale * c;
+    add(weight * f.radiance_scale * c);
     // Diffuse / Phong are lit by the environment too, after the texture stage (untextured):
     // Lambert of the colour, sampled as a rough surface, the path going on (inter-reflection).
     if (in.lit && m_env_sampler) sampled_step(1.0f);

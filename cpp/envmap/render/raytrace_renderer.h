@@ -70,6 +70,7 @@
 /// The tracer is iterative over a fixed-size stack (max_depth <= kMaxRaytraceDepth), no heap
 /// allocation per ray. Thread-safe and deterministic.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -80,6 +81,7 @@
 #include "envmap/environment/importance.h"
 #include "envmap/material/rough_bsdf.h"
 #include "envmap/scene/camera.h"
+#include "envmap/render/deferred_radiance.h"
 #include "envmap/render/options.h"
 #include "envmap/render/path_label.h"
 #include "envmap/scene/scene.h"
@@ -124,11 +126,18 @@ class RaytraceRenderer {
   /// Traces a ray from scratch (intersects it first) whose cone starts with `spread_angle`
   /// (radians; width 0 at the origin); `key` as for shade(). Thread-safe, no allocation.
   TracedPath trace(const Ray& ray, float spread_angle, const SampleKey& key = {}) const;
+  /// shade() of `count` primary rays (a tile's) into out[0 .. count), bit for bit the same: the
+  /// map reads of rays that escape are collected over all of them and done in batches
+  /// (render/deferred_radiance.h), then added to each path's colour in the order shade() adds
+  /// them. Thread-safe, no allocation.
+  void shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys, std::size_t count,
+                  ShadedSample* out) const;
 
  private:
   struct Frame;
+  // With `deferred`, the path's radiance goes there as terms of `slot` (out.color stays 0).
   TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
-                        const SampleKey& key) const;
+                        const SampleKey& key, DeferredRadiance* deferred = nullptr, std::uint32_t slot = 0) const;
   // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate and the
   // BSDF-sampled child ray, if any (its weight and density, for MIS where it escapes).
   struct RoughChild {

@@ -50,6 +50,18 @@ void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
   put(Aov::Flags, {float(s.flags)});
 }
 
+// Shades a tile's primary rays: one by one, or all at once where the renderer batches work
+// over them (the ray tracer's map reads).
+template <typename Renderer>
+void shade_all(const Renderer& renderer, const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
+               std::size_t count, ShadedSample* out) {
+  for (std::size_t p = 0; p < count; ++p) out[p] = renderer.shade(rays[p], hits[p], keys[p]);
+}
+void shade_all(const RaytraceRenderer& renderer, const Ray* rays, const std::optional<Hit>* hits,
+               const SampleKey* keys, std::size_t count, ShadedSample* out) {
+  renderer.shade_many(rays, hits, keys, count, out);
+}
+
 // One tile: for each sample index, the tile's rays are generated, intersected together
 // (Embree's stream path) and shaded. The buffers live on this task's stack, so no ray
 // allocates; every pixel's samples are summed in the same order whatever the thread count.
@@ -58,6 +70,8 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
                  RenderResult& result, RenderProfile& profile) {
   std::array<Ray, kTilePixels> rays;
   std::array<std::optional<Hit>, kTilePixels> hits;
+  std::array<SampleKey, kTilePixels> keys;
+  std::array<ShadedSample, kTilePixels> samples;
   std::array<Color, kTilePixels> sum;
   sum.fill(Color(0.0f));
   const int n = tile.pixels();
@@ -76,13 +90,16 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
     const Clock::time_point intersected = Clock::now();
     const bool aov_pass = want_aovs && (k == options.spp || options.spp == 1);
     p = 0;
+    for (int y = tile.y0; y < tile.y1; ++y)
+      for (int x = tile.x0; x < tile.x1; ++x, ++p)
+        keys[p] = SampleKey{options.seed, std::uint32_t(y) * std::uint32_t(camera.width()) + std::uint32_t(x),
+                            std::uint32_t(k)};
+    shade_all(renderer, rays.data(), hits.data(), keys.data(), std::size_t(n), samples.data());
+    p = 0;
     for (int y = tile.y0; y < tile.y1; ++y) {
       for (int x = tile.x0; x < tile.x1; ++x, ++p) {
-        const SampleKey key{options.seed, std::uint32_t(y) * std::uint32_t(camera.width()) + std::uint32_t(x),
-                            std::uint32_t(k)};
-        const ShadedSample s = renderer.shade(rays[p], hits[p], key);
-        if (k < options.spp) sum[p] += s.color;
-        if (aov_pass) write_aovs(result, x, y, s);
+        if (k < options.spp) sum[p] += samples[p].color;
+        if (aov_pass) write_aovs(result, x, y, samples[p]);
       }
     }
     const Clock::time_point shaded = Clock::now();

@@ -1,0 +1,40 @@
+#include "envmap/render/deferred_radiance.h"
+
+namespace envmap {
+
+DeferredRadiance::DeferredRadiance(const EnvironmentMap& map, Filter filter, ShadedSample* samples)
+    : m_map(map), m_filter(filter), m_samples(samples) {}
+
+void DeferredRadiance::add(std::uint32_t slot, const Color& value) {
+  if (m_terms == kCapacity) flush();
+  m_term[m_terms++] = Term{value, slot, 1.0f, false, false};
+}
+
+void DeferredRadiance::add_lookup(std::uint32_t slot, const Color& factor, const Vec3& direction, float cone,
+                                  bool weighted, float mis) {
+  if (m_terms == kCapacity) flush();
+  m_term[m_terms++] = Term{factor, slot, mis, true, weighted};
+  m_x[m_lookups] = direction.x, m_y[m_lookups] = direction.y, m_z[m_lookups] = direction.z;
+  m_cone[m_lookups++] = cone;
+}
+
+void DeferredRadiance::flush() {
+  if (m_lookups > 0)
+    m_map.sample_batch(DirectionArrays{m_x, m_y, m_z}, m_lookups, m_filter, LevelBy::Cone, m_cone, m_texel);
+  const std::size_t channels = std::size_t(m_map.channels());
+  std::size_t lookup = 0;
+  for (std::size_t k = 0; k < m_terms; ++k) {
+    const Term& t = m_term[k];
+    if (!t.lookup) {
+      m_samples[t.slot].color += t.value;
+      continue;
+    }
+    const float* v = m_texel + lookup++ * channels;
+    const Color radiance = channels >= 3 ? Color(v[0], v[1], v[2]) : Color(v[0]);  // EnvironmentMap::sample's
+    const Color l = t.value * radiance;
+    m_samples[t.slot].color += t.weighted ? l * t.mis : l;
+  }
+  m_terms = m_lookups = 0;
+}
+
+}  // namespace envmap

@@ -1,0 +1,57 @@
+#pragma once
+/// The ray tracer's map reads, deferred and done in batches. A path's radiance is a sum of
+/// terms, each either known at once (a next-event estimate, an emission) or the map along a ray
+/// that left the scene times a factor (and an MIS weight). Read one at a time, those lookups
+/// wait on a cache miss each (perf: a quarter of a glass render); collected over a tile's paths
+/// they go through EnvironmentMap::sample_batch (vectorised lat-long coordinates, texels
+/// prefetched ahead), bit for bit the single lookups' values. flush() then adds every term to
+/// its slot in the order the terms were made, so each slot's sum rounds exactly as adding them
+/// one by one would. Fixed capacity, no heap: add_*() flush when full (a slot's terms still
+/// arrive in order).
+
+#include <cstddef>
+#include <cstdint>
+
+#include "envmap/core/types.h"
+#include "envmap/environment/environment_map.h"
+#include "envmap/render/shaded_sample.h"
+
+namespace envmap {
+
+class DeferredRadiance {
+ public:
+  /// Terms (and lookups) held before a flush.
+  static constexpr std::size_t kCapacity = 1024;
+
+  /// Reads `map` with `filter` (the cone angle picks the level, as EnvironmentMap::sample).
+  /// `samples[slot].color` receives the terms; they must stay valid while terms are pending.
+  DeferredRadiance(const EnvironmentMap& map, Filter filter, ShadedSample* samples);
+  DeferredRadiance(const DeferredRadiance&) = delete;
+  DeferredRadiance& operator=(const DeferredRadiance&) = delete;
+
+  /// samples[slot].color += value, in turn.
+  void add(std::uint32_t slot, const Color& value);
+  /// samples[slot].color += factor * map(direction, cone) (then * mis if weighted), in turn: the same
+  /// arithmetic as `factor * map.sample(direction, filter, cone)` [* mis].
+  void add_lookup(std::uint32_t slot, const Color& factor, const Vec3& direction, float cone, bool weighted,
+                  float mis);
+  /// Does the pending lookups and adds every pending term to its slot.
+  void flush();
+
+ private:
+  struct Term {
+    Color value;           // the term, or the factor of a lookup
+    std::uint32_t slot;
+    float mis;
+    bool lookup, weighted;
+  };
+  const EnvironmentMap& m_map;
+  Filter m_filter;
+  ShadedSample* m_samples;
+  std::size_t m_terms = 0, m_lookups = 0;
+  Term m_term[kCapacity];
+  float m_x[kCapacity], m_y[kCapacity], m_z[kCapacity], m_cone[kCapacity];
+  float m_texel[kCapacity * kMaxMapChannels];
+};
+
+}  // namespace envmap
