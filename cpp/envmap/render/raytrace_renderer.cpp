@@ -256,7 +256,8 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       continue;
     }
 
-    const SurfacePoint sp = surface_point(object, f.ray, *hit, true);
+    // Object-space data (a sphere's uv: atan2 and acos) only for a surface texture mapping.
+    const SurfacePoint sp = surface_point(object, f.ray, *hit, true, uses_surface_mapping(object.material));
     const Vec3& n = sp.normal;
     const RayCone cone{f.width + f.spread * hit->t, f.spread};  // the cone at the hit
     const Vec3& ng = hit->geometric_normal;  // outward (winding / sphere)
