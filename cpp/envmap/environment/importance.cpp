@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <utility>
 
+#include "envmap/core/guided_search.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
 
@@ -14,10 +16,12 @@ namespace {
 
 float luminance(const Color& c) { return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b; }
 
-// The index k with cdf[k] <= u < cdf[k + 1] among cdf[0 .. n], skipping empty intervals.
-int find_interval(const float* cdf, int n, float u) {
-  const float* it = std::upper_bound(cdf + 1, cdf + n + 1, u);
-  return std::clamp(int(it - cdf) - 1, 0, n - 1);
+// The index k with cdf[k] <= u < cdf[k + 1] among cdf[0 .. n], skipping empty intervals
+// (std::upper_bound over cdf[1 .. n], through its guide: perf put a rough render's time in the
+// cache misses of a plain binary search of a row).
+int find_interval(const float* cdf, int n, const std::uint32_t* guide, float u) {
+  const std::size_t k = guided_upper_bound(cdf + 1, std::size_t(n), guide, u);  // the first above u is cdf[k + 1]
+  return std::clamp(int(k), 0, n - 1);
 }
 
 // A CDF of `weights` into cdf[0 .. n] (cdf[n] = 1); their sum (double) is returned.
@@ -89,6 +93,12 @@ EnvironmentSampler::EnvironmentSampler(const EnvironmentMap& map)
   const double sum = build_cdf(row_weight.data(), h, m_row_cdf.data());
   m_row_probability.resize(h);
   for (int j = 0; j < h; ++j) m_row_probability[j] = float(row_weight[j] / sum);
+  constexpr std::size_t kGuide = kGuideBuckets + 1;
+  m_row_guide.resize(kGuide);
+  build_guide(m_row_cdf.data() + 1, std::size_t(h), m_row_guide.data());
+  m_column_guide.resize(std::size_t(h) * kGuide);
+  for (int j = 0; j < h; ++j)
+    build_guide(&m_column_cdf[std::size_t(j) * (w + 1) + 1], std::size_t(w), &m_column_guide[std::size_t(j) * kGuide]);
 }
 
 float EnvironmentSampler::cell_probability(int i, int j) const {
@@ -97,9 +107,9 @@ float EnvironmentSampler::cell_probability(int i, int j) const {
 }
 
 EnvironmentSampler::Sample EnvironmentSampler::sample(float u1, float u2) const {
-  const int j = find_interval(m_row_cdf.data(), m_height, u1);
+  const int j = find_interval(m_row_cdf.data(), m_height, m_row_guide.data(), u1);
   const float* cdf = &m_column_cdf[std::size_t(j) * (m_width + 1)];
-  const int i = find_interval(cdf, m_width, u2);
+  const int i = find_interval(cdf, m_width, &m_column_guide[std::size_t(j) * (kGuideBuckets + 1)], u2);
   // The remainders of u1, u2 within their intervals place the point in the cell.
   const float row_width = m_row_cdf[j + 1] - m_row_cdf[j], column_width = cdf[i + 1] - cdf[i];
   const float s = row_width > 0.0f ? std::clamp((u1 - m_row_cdf[j]) / row_width, 0.0f, 1.0f) : 0.5f;

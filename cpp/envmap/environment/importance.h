@@ -16,6 +16,7 @@
 /// binary search, the two numbers' remainders placing the point in the cell.
 /// The map's rotation (to_world) is applied: sample() returns and pdf() takes world directions.
 
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -53,6 +54,8 @@ class EnvironmentSampler {
   std::vector<float> m_column_cdf;  // height rows of width + 1 entries, 0 .. 1
   std::vector<float> m_row_probability;
   std::vector<float> m_cos_edge;    // cos theta at row edges, height + 1 entries
+  // core/guided_search.h's guides: kGuideBuckets + 1 entries for m_row_cdf, then as many per row
+  std::vector<std::uint32_t> m_row_guide, m_column_guide;
 };
 
 /// The sampler of `map`, built on first request and shared while the map lives (a small

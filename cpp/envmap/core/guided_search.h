@@ -1,0 +1,34 @@
+#pragma once
+/// std::upper_bound over a sorted array of values in [0, 1] (a CDF), started from a guide table
+/// (Chen and Asau's "indexed search"): guide[g] is the answer for the key g / kGuideBuckets, so a
+/// key in [g / G, (g + 1) / G) has its answer between guide[g] and guide[g + 1] and the search
+/// reads a few neighbouring values instead of ~log2(n) scattered ones, each a cache miss when
+/// the array is one of many (a lat-long map's rows). The answer is std::upper_bound's for every
+/// key: G is a power of two, so g / G and key * G are exact (tests/cpp/core/guided_search_test.cpp).
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+namespace envmap {
+
+constexpr int kGuideBuckets = 64;  // a power of two (exact bucket edges)
+
+/// Fills guide[0 .. kGuideBuckets] for values[0 .. count) (sorted ascending).
+inline void build_guide(const float* values, std::size_t count, std::uint32_t* guide) {
+  for (int g = 0; g <= kGuideBuckets; ++g) {
+    const float edge = float(g) / float(kGuideBuckets);
+    guide[g] = std::uint32_t(std::upper_bound(values, values + count, edge) - values);
+  }
+}
+
+/// std::upper_bound(values, values + count, key) - values, through `guide` (build_guide's).
+inline std::size_t guided_upper_bound(const float* values, std::size_t count, const std::uint32_t* guide,
+                                      float key) {
+  if (!(key >= 0.0f && key < 1.0f))  // outside the guided range (NaN too): the full search
+    return std::size_t(std::upper_bound(values, values + count, key) - values);
+  const int g = int(key * float(kGuideBuckets));
+  return std::size_t(std::upper_bound(values + guide[g], values + guide[g + 1], key) - values);
+}
+
+}  // namespace envmap
