@@ -176,10 +176,6 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
   bool classify = false;
   bool irradiance = false;  // the primary hit is labelled IRRADIANCE (path_label.h)
 
-  // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
-  // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
-  // leaving out radiance_scale: they assume the ray escapes, which takes it back through the
-  // interfaces it is inside of.
   // Every term of the path's radiance goes through add() / escape(), in order (a deferred
   // path's sum must round as this one's).
   auto add = [&](const Color& c) {
@@ -189,6 +185,10 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       out.color += c;
     }
   };
+  // Adds the map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
+  // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
+  // leaving out radiance_scale: they assume the ray escapes, which takes it back through the
+  // interfaces it is inside of.
   auto escape = [&](const Frame& fr, float scale = 1.0f) {
     const Color factor = fr.weight * scale;
     const bool weighted = fr.bsdf_pdf > 0.0f;

@@ -68,7 +68,9 @@
 /// a millimetre across works as well as one a kilometre across).
 ///
 /// The tracer is iterative over a fixed-size stack (max_depth <= kMaxRaytraceDepth), no heap
-/// allocation per ray. Thread-safe and deterministic.
+/// allocation per ray. Thread-safe and deterministic. render() shades a tile's primary rays
+/// through shade_many(), which batches the map reads of escaping rays over the tile
+/// (render/deferred_radiance.h) and gives bit for bit shade()'s results.
 
 #include <cstddef>
 #include <cstdint>
