@@ -5,6 +5,7 @@
 #include <limits>
 #include <variant>
 
+#include "envmap/core/fixed_stack.h"
 #include "envmap/material/lighting.h"
 #include "envmap/material/shading.h"
 #include "envmap/render/rough_sampling.h"
@@ -158,53 +159,83 @@ TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const Sam
   return trace_from(ray, intersect(ray), spread_angle, nullptr, key, false);
 }
 
+void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
+                                  std::size_t count, ShadedSample* out) const {
+  for (std::size_t p = 0; p < count; ++p) out[p].color = Color(0.0f);
+  DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out);
+  for (std::size_t p = 0; p < count; ++p) {
+    ShadedSample s;
+    const TracedPath path = trace_from(rays[p], hits[p], m_spread, &s, keys[p], false, &deferred, std::uint32_t(p));
+    s.color = out[p].color;  // what a flush during this path added already
+    s.label = std::uint8_t(path.label.label);
+    s.flags = path.label.flags;
+    out[p] = s;
+  }
+  deferred.flush();
+}
+
 TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
                                         float spread, ShadedSample* primary, const SampleKey& key,
-                                        bool skeleton) const {
+                                        bool skeleton, DeferredRadiance* deferred, std::uint32_t slot) const {
   TracedPath out;
   const auto& objects = m_scene.objects();
   const int max_depth = m_max_depth;
   // A stack of at most one pending sibling per depth plus the current ray (binary splits).
-  std::array<Frame, kMaxRaytraceDepth + 2> stack;
-  int top = 0;
+  FixedStack<Frame, kMaxRaytraceDepth + 2> stack;  // uninitialised storage: see fixed_stack.h
   Frame first;
   first.ray = primary_ray;
   first.spread = spread;
-  stack[top++] = first;
+  stack.push(first);
 
   Classifier classifier;
   bool classify = false;
   bool irradiance = false;  // the primary hit is labelled IRRADIANCE (path_label.h)
   bool rough_primary = false;  // labelled by its skeleton afterwards (path_label.h's LOBE rule)
 
-  // The map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
+  // Every term of the path's radiance goes through add() / escape(), in order (a deferred
+  // path's sum must round as this one's).
+  auto add = [&](const Color& c) {
+    if (deferred) {
+      deferred->add(slot, c);
+    } else {
+      out.color += c;
+    }
+  };
+  // Adds the map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
   // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
   // leaving out radiance_scale: they assume the ray escapes, which takes it back through the
   // interfaces it is inside of.
   auto escape = [&](const Frame& fr, float scale = 1.0f) {
-    const Color l = fr.weight * scale * environment(fr.ray.direction, fr.spread);
-    return fr.bsdf_pdf > 0.0f ? l * escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : l;
+    const Color factor = fr.weight * scale;
+    const bool weighted = fr.bsdf_pdf > 0.0f;
+    const float mis = weighted ? escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : 1.0f;
+    if (deferred) {
+      deferred->add_lookup(slot, factor, fr.ray.direction, fr.spread, weighted, mis);
+      return;
+    }
+    const Color l = factor * environment(fr.ray.direction, fr.spread);
+    out.color += weighted ? l * mis : l;
   };
   // A child ray: traced later, or, below the weight threshold, the map now.
   auto push = [&](const Frame& child) {
     if (max_component(child.weight) < kMinBranchWeight) {
-      out.color += escape(child);
+      escape(child);
     } else {
-      stack[top++] = child;
+      stack.push(child);
     }
   };
 
-  while (top > 0) {
-    const Frame f = stack[--top];
+  while (!stack.empty()) {
+    const Frame f = stack.pop();
     const Vec3& d = f.ray.direction;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == max_depth && !(classify && f.labelled)) {
-      out.color += escape(f);
+      escape(f);
       continue;
     }
     const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
     if (!hit) {
-      out.color += escape(f, f.radiance_scale);
+      escape(f, f.radiance_scale);
       if (f.depth == 0 && primary) primary->direction = d;
       continue;
     }
@@ -239,11 +270,12 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
       if (event != Label::Agree) classifier.event(event, f.dominant);
       classifier.event(Label::Depth, f.dominant);
-      out.color += escape(f);  // as the unclassified cut above
+      escape(f);  // as the unclassified cut above
       continue;
     }
 
-    const SurfacePoint sp = surface_point(object, f.ray, *hit, true);
+    // Object-space data (a sphere's uv: atan2 and acos) only for a surface texture mapping.
+    const SurfacePoint sp = surface_point(object, f.ray, *hit, true, uses_surface_mapping(object.material));
     const Vec3& n = sp.normal;
     const RayCone cone{f.width + f.spread * hit->t, f.spread};  // the cone at the hit
     const Vec3& ng = hit->geometric_normal;  // outward (winding / sphere)
@@ -268,7 +300,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
     // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
     auto sampled_step = [&](float scale) {
       const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, key);
-      out.color += weight * f.radiance_scale * next.direct;
+      add(weight * f.radiance_scale * next.direct);
       if (next.continues) {
         Frame child;
         child.ray = next.ray;
@@ -365,7 +397,7 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
         c = texture_stage(stage, c, sample_stage(stage, uv));
       }
     }
-    out.color += weight * f.radiance_scale * c;
+    add(weight * f.radiance_scale * c);
     // Diffuse / Phong are lit by the environment too, after the texture stage (untextured):
     // Lambert of the colour, sampled as a rough surface, the path going on (inter-reflection).
     if (in.lit && m_env_sampler) sampled_step(1.0f);
