@@ -13,7 +13,8 @@ keeps them equal). All use the built-in ``sky`` environment:
 - ``mirror_torus``: a mirror torus after Haeberli & Segal (1993), in the lat-long sky (a sphere
   map would show its singular rim through the hole, where the background looks straight ahead).
 - ``rough_spheres``: six rough mirrors (GGX alpha 0.02, 0.05, 0.1, 0.2, 0.4, 0.8, left to right
-  and top to bottom) ray traced in the lat-long sky (docs/rough-materials.md).
+  and top to bottom) ray traced in the lat-long sky (docs/rough-materials.md);
+  ``rough_spheres_split_sum`` the same in envmap mode, the split sum of docs/glossy.md.
 """
 
 from __future__ import annotations
@@ -54,6 +55,7 @@ TITLES: dict[str, str] = {
     "glass_sphere": "glass sphere (ior 1.5), cube map",
     "mirror_torus": "mirror torus (after Haeberli & Segal)",
     "rough_spheres": "rough mirrors, GGX alpha 0.02 .. 0.8, ray traced",
+    "rough_spheres_split_sum": "the same mirrors, envmap mode (split sum)",
 }
 """A one-line caption per scene (the contact sheet's labels)."""
 
@@ -112,13 +114,15 @@ def scene_description(
         return {"camera": _camera(width, height, [0.0, 0.0, 4.5], 40.0),
                 "environment": {**sky, "layout": "latlong"}, "light": _LIGHT, "objects": [torus],
                 "render": envmap_render}  # fmt: skip
-    if name == "rough_spheres":
+    if name in ("rough_spheres", "rough_spheres_split_sum"):
+        render = ({"mode": "raytrace", "filter": "bilinear", "spp": 16} if name == "rough_spheres"
+                  else {"mode": "envmap", "filter": "trilinear", "spp": 1})  # fmt: skip
         spheres = [{"type": "sphere", "center": [[-1.1, 0.0, 1.1][k % 3], [0.55, -0.55][k // 3], 0.0], "radius": 0.5,
                     "material": {"type": "roughmirror", "alpha": alpha}}
                    for k, alpha in enumerate(ROUGH_SPHERE_ALPHAS)]  # fmt: skip
         return {"camera": _camera(width, height, [0.0, 0.3, 6.0], 32.0),
                 "environment": {**sky, "layout": "latlong"}, "light": _LIGHT, "objects": spheres,
-                "render": {"mode": "raytrace", "filter": "bilinear", "spp": 16}}  # fmt: skip
+                "render": render}  # fmt: skip
     raise InvalidInputError(f"unknown built-in scene {name!r}; expected one of {', '.join(NAMES)}")
 
 
