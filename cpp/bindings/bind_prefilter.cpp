@@ -47,10 +47,12 @@ std::string shape_of(const py::array& a) {
   return std::string(py::str(py::cast(std::vector<py::ssize_t>(a.shape(), a.shape() + a.ndim()))));
 }
 
-py::array lookup(const PrefilteredMap& pm, const py::array& dirs_in, const py::object& alpha_in) {
+// dirs: anything numpy reads as an array of numbers (lists too).
+py::array lookup(const PrefilteredMap& pm, const py::object& dirs_in, const py::object& alpha_in) {
   const auto dirs = CArray<float>::ensure(dirs_in);
-  if (!dirs || dirs.ndim() < 1 || dirs.shape(dirs.ndim() - 1) != 3) {
-    throw InvalidArgument(concat("dirs: expected an array of shape (..., 3), got shape ", shape_of(dirs_in)));
+  if (!dirs) throw InvalidArgument("dirs: expected an array of numbers of shape (..., 3)");
+  if (dirs.ndim() < 1 || dirs.shape(dirs.ndim() - 1) != 3) {
+    throw InvalidArgument(concat("dirs: expected an array of shape (..., 3), got shape ", shape_of(dirs)));
   }
   const std::size_t n = std::size_t(dirs.size()) / 3;
   const auto alpha = CArray<float>::ensure(alpha_in);

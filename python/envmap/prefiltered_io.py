@@ -20,13 +20,14 @@ import numpy as np
 
 from envmap import _core
 from envmap.environment_maps import PrefilteredMap, alpha_for_level, load_envmap
-from envmap.errors import EnvmapIOError, InvalidInputError
+from envmap.errors import EnvmapFileNotFoundError, EnvmapIOError, InvalidInputError
 
 __all__ = ["MANIFEST", "load_prefiltered", "save_prefiltered"]
 
 #: The manifest's file name inside a prefiltered map's folder.
 MANIFEST = "prefiltered.json"
 _FORMAT, _VERSION = "envmap-prefiltered", 1
+_MANIFEST_FIELDS = ("format", "version", "layout", "levels", "alpha", "files", "to_world", "scale")
 
 
 def _level_file(k: int) -> str:
@@ -94,11 +95,20 @@ def load_prefiltered(directory: str | os.PathLike[str]) -> PrefilteredMap:
     try:
         manifest = json.loads(path.read_text())
     except FileNotFoundError:
-        raise EnvmapIOError(f"{path}: no such file (not a prefiltered map's folder)") from None
+        raise EnvmapFileNotFoundError(
+            f"{path}: no such file (not a prefiltered map's folder)"
+        ) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise EnvmapIOError(f"{path}: cannot read: {exc}") from None
     except json.JSONDecodeError as exc:
-        raise InvalidInputError(f"{path}: not valid JSON: {exc}") from None
+        raise EnvmapIOError(f"{path}: not valid JSON: {exc}") from None
     if not isinstance(manifest, dict) or manifest.get("format") != _FORMAT:
         raise InvalidInputError(f"{path}: format: expected {_FORMAT!r}")
+    unknown = sorted(set(manifest) - set(_MANIFEST_FIELDS))
+    if unknown:
+        raise InvalidInputError(
+            f"{path}: unknown field {unknown[0]!r}; expected one of {', '.join(_MANIFEST_FIELDS)}"
+        )
     if manifest.get("version") != _VERSION:
         raise InvalidInputError(
             f"{path}: version: expected {_VERSION}, got {manifest.get('version')!r}"

@@ -107,6 +107,12 @@ def _make_files(folder: Path) -> None:
     (folder / "not_json.json").write_text('{"camera": {')
     (folder / "not_utf8.json").write_bytes(b'{"camera": "\xff\xfe\xc3"}')
     (folder / "empty.json").write_text("")
+    (folder / "prefiltered_not_json").mkdir()
+    (folder / "prefiltered_not_json" / "prefiltered.json").write_text('{"format": ')
+    (folder / "prefiltered_unknown").mkdir()
+    (folder / "prefiltered_unknown" / "prefiltered.json").write_text(
+        json.dumps({"format": "envmap-prefiltered", "version": 1, "layers": 6})
+    )
 
 
 def _scene_json(mutate: Callable[[dict], None]) -> str:
@@ -180,6 +186,10 @@ def _scene() -> envmap.Scene:
 
 def _mesh(vertices: object, indices: object, **kw: object) -> int:
     return envmap.Scene(envmap.LatLongMap(_image())).add_mesh(vertices, indices, MIRROR, **kw)
+
+
+def _cube() -> envmap.CubeMap:
+    return envmap.CubeMap(np.full((6, 8, 8, 3), 0.5, np.float32))
 
 
 def _with_nan(shape: tuple[int, ...], index: tuple[int, ...], value: float = np.nan) -> np.ndarray:
@@ -268,6 +278,39 @@ CASES += [
          r"the first is face -Z pixel \(x 1, y 2\) channel 0 = -inf"),
     Case("SphereMap-nan", lambda f: envmap.SphereMap(_with_nan((4, 4), (3, 0))),
          InvalidInputError, r"sphere map: 1 of 16 values .* pixel \(x 0, y 3\) channel 0 = nan"),
+    # -- glossy environment mapping: prefiltering, SH irradiance, the area filter --
+    Case("prefilter_ggx-zero-levels", lambda f: _cube().prefilter_ggx(levels=0),
+         InvalidInputError, r"^levels: expected 1\.\.16, got 0$"),
+    Case("prefilter_ggx-zero-samples", lambda f: _cube().prefilter_ggx(samples=0),
+         InvalidInputError, r"^samples: expected 1\.\.65536, got 0$"),
+    Case("prefilter_ggx-absurd-size", lambda f: _cube().prefilter_ggx(size=1 << 20),
+         InvalidInputError, r"^size: expected 1\.\.8192 texels, got 1048576$"),
+    Case("PrefilteredMap.lookup-nan-alpha",
+         lambda f: _cube().prefilter_ggx(levels=2, samples=4).lookup([[0.0, 0.0, 1.0]], float("nan")),
+         InvalidInputError, r"^alpha: expected values in \[0, 1\]; value 0 is nan$"),
+    Case("PrefilteredMap.lookup-zero-direction",
+         lambda f: _cube().prefilter_ggx(levels=2, samples=4).lookup([[0.0, 0.0, 0.0]], 0.5),
+         InvalidInputError, r"^dirs: directions must be finite and non-zero; vector 0"),
+    Case("load_prefiltered-missing", lambda f: envmap.load_prefiltered(f / "nowhere"),
+         EnvmapFileNotFoundError, r"nowhere/prefiltered\.json: no such file \(not a prefiltered map's folder\)"),
+    Case("load_prefiltered-not-json", lambda f: envmap.load_prefiltered(f / "prefiltered_not_json"),
+         EnvmapIOError, r"prefiltered_not_json/prefiltered\.json: not valid JSON"),
+    Case("load_prefiltered-unknown-field", lambda f: envmap.load_prefiltered(f / "prefiltered_unknown"),
+         InvalidInputError, r"prefiltered\.json: unknown field 'layers'; expected one of format, version, layout"),
+    Case("sh_irradiance-order-3", lambda f: envmap.sh_irradiance(envmap.LatLongMap(_image()), order=3),
+         InvalidInputError, r"^order: expected 0, 1 or 2 \(bands 0\.\.order\), got 3$"),
+    Case("sh_eval_irradiance-five-coefficients",
+         lambda f: envmap.sh_eval_irradiance(np.zeros((5, 3)), [[0.0, 1.0, 0.0]]),
+         InvalidInputError, r"^coeffs: expected 1, 4 or 9 SH coefficients \(orders 0, 1, 2\), got 5$"),
+    Case("sh_eval_irradiance-zero-normal",
+         lambda f: envmap.sh_eval_irradiance(np.zeros((9, 3)), [[0.0, 0.0, 0.0]]),
+         InvalidInputError, r"^normals: directions must be finite and non-zero; vector 0"),
+    Case("sh_eval_irradiance-unknown-window",
+         lambda f: envmap.sh_eval_irradiance(np.zeros((9, 3)), [[0.0, 1.0, 0.0]], window="hamming"),
+         InvalidInputError, r'^window: unknown SH window "hamming" \(did you mean "hanning"\?\)'),
+    Case("sample-area-on-a-sphere-map",
+         lambda f: envmap.SphereMap(_image(8, 8)).sample(np.float32([[0, 0, 1]]), "area", cone_angle=0.1),
+         InvalidInputError, r'^filter "area" needs a latlong or cube map .*got a sphere map'),
     Case("load_envmap-inf-texel", lambda f: envmap.load_envmap(f / "inf.exr"),
          InvalidInputError, r"inf\.exr: lat-long map: 1 of 384 values .*pixel \(x 5, y 2\) channel 1 = inf"),
     Case("load_envmap-nan-in-cross", lambda f: envmap.load_envmap(f / "nan_cross.exr"),
