@@ -7,6 +7,10 @@
 #include <mutex>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "envmap/core/error.h"
 #include "envmap/core/parallel.h"
 #include "envmap/core/rng.h"
@@ -15,6 +19,7 @@
 #include "envmap/environment/fast_latlong.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
+#include "envmap/environment/padded_cube.h"
 #include "envmap/environment/sampling.h"
 #include "envmap/image/image.h"
 #include "envmap/material/microfacet.h"
@@ -109,44 +114,6 @@ std::vector<LobeSample> lobe_samples(double alpha, int count, double texel_omega
   return samples;
 }
 
-// Bilinear reads of one level of the source pyramid in map space.
-template <int C>
-struct CubeSource {
-  std::vector<const CubeLevel*> levels;
-  explicit CubeSource(const CubeMap& map) {
-    for (int l = 0; l < map.mip_levels(); ++l) levels.push_back(&map.level(l));
-  }
-  using Coord = CubeCoord<float>;
-  Coord locate(const Vec3& d) const { return cube_face_uv(d); }
-  void read(int level, const Coord& c, float* out) const {
-    levels[std::size_t(level)]->template bilinear<C>(c.face, c.st.x, c.st.y, out);
-  }
-};
-
-template <int C>
-struct LatLongSource {
-  std::vector<FlatLevel> levels;
-  explicit LatLongSource(const LatLongMap& map) {
-    for (int l = 0; l < map.mip_levels(); ++l) {
-      const Image& image = map.level(l);
-      levels.push_back({image.data(), image.width(), image.height()});
-    }
-  }
-  using Coord = Vec2;
-  Coord locate(const Vec3& d) const { return latlong_uv_fast(d); }
-  void read(int level, const Coord& uv, float* out) const {
-    const FlatLevel& img = levels[std::size_t(level)];
-    bilinear_flat<C, true>(img, uv.x * float(img.width), uv.y * float(img.height), out);
-  }
-};
-
-template <int C, typename Source>
-void read_trilinear(const Source& source, float lod, const Vec3& d, float* out) {
-  const int levels = int(source.levels.size());
-  const auto coord = source.locate(d);
-  trilinear<C>(lod, levels, [&](int l, float* o) { source.read(l, coord, o); }, out);
-}
-
 // The lobe-filtered radiance around unit direction n.
 template <int C, typename Source>
 void filter_texel(const Source& source, const std::vector<LobeSample>& samples, double weight_sum,
@@ -165,6 +132,188 @@ void filter_texel(const Source& source, const std::vector<LobeSample>& samples, 
     for (int c = 0; c < C; ++c) acc[c] += double(s.weight) * double(a[c]);
   }
   for (int c = 0; c < C; ++c) out[c] = float(acc[c] / weight_sum);
+}
+
+// Four channels (a padded cube's texel), SSE2 where the compiler targets it (every x86-64),
+// else plain floats; the same IEEE operations either way.
+struct Float4 {
+#if defined(__SSE2__)
+  __m128 v;
+  static Float4 load(const float* p) { return {_mm_loadu_ps(p)}; }
+  static Float4 splat(float x) { return {_mm_set1_ps(x)}; }
+  Float4 operator+(const Float4& o) const { return {_mm_add_ps(v, o.v)}; }
+  Float4 operator-(const Float4& o) const { return {_mm_sub_ps(v, o.v)}; }
+  Float4 operator*(const Float4& o) const { return {_mm_mul_ps(v, o.v)}; }
+#else
+  float v[4];
+  static Float4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+  static Float4 splat(float x) { return {{x, x, x, x}}; }
+  Float4 operator+(const Float4& o) const { return {{v[0] + o.v[0], v[1] + o.v[1], v[2] + o.v[2], v[3] + o.v[3]}}; }
+  Float4 operator-(const Float4& o) const { return {{v[0] - o.v[0], v[1] - o.v[1], v[2] - o.v[2], v[3] - o.v[3]}}; }
+  Float4 operator*(const Float4& o) const { return {{v[0] * o.v[0], v[1] * o.v[1], v[2] * o.v[2], v[3] * o.v[3]}}; }
+#endif
+};
+
+// acc[0..3] += double(w) * double(a[c]) (what the plain estimator sums, in double).
+struct Double4 {
+#if defined(__SSE2__)
+  __m128d lo = _mm_setzero_pd(), hi = _mm_setzero_pd();
+  void add(double w, const Float4& a) {
+    const __m128d ww = _mm_set1_pd(w);
+    lo = _mm_add_pd(lo, _mm_mul_pd(ww, _mm_cvtps_pd(a.v)));
+    hi = _mm_add_pd(hi, _mm_mul_pd(ww, _mm_cvtps_pd(_mm_movehl_ps(a.v, a.v))));
+  }
+  void store(double* out) const {
+    _mm_storeu_pd(out, lo);
+    _mm_storeu_pd(out + 2, hi);
+  }
+#else
+  double v[4] = {};
+  void add(double w, const Float4& a) {
+    for (int c = 0; c < 4; ++c) v[c] += w * double(a.v[c]);
+  }
+  void store(double* out) const {
+    for (int c = 0; c < 4; ++c) out[c] = v[c];
+  }
+#endif
+};
+
+// CubeLevel::bilinear's arithmetic on a padded level (row: floats per padded row).
+inline Float4 bilerp(const float* p00, std::size_t row, float fx, float fy) {
+  const Float4 a = Float4::load(p00), b = Float4::load(p00 + 4);
+  const Float4 c = Float4::load(p00 + row), d = Float4::load(p00 + row + 4);
+  const Float4 wx = Float4::splat(fx);
+  const Float4 top = a + wx * (b - a), bottom = c + wx * (d - c);
+  return top + Float4::splat(fy) * (bottom - top);
+}
+
+// A cube source: its levels as they are (for level 0 resampled) and padded (for the lobes).
+template <int C>
+struct CubeSource {
+  std::vector<const CubeLevel*> levels;
+  PaddedCube padded;
+  explicit CubeSource(const CubeMap& map) : padded(map) {
+    for (int l = 0; l < map.mip_levels(); ++l) levels.push_back(&map.level(l));
+  }
+  using Coord = CubeCoord<float>;
+  Coord locate(const Vec3& d) const { return cube_face_uv(d); }
+  void read(int level, const Coord& c, float* out) const {
+    levels[std::size_t(level)]->template bilinear<C>(c.face, c.st.x, c.st.y, out);
+  }
+
+  // A level's lobe samples as arrays, padded with copies of the last real one to a multiple of
+  // kBatch so that the per-batch loops have a fixed trip count (the compiler vectorises them).
+  static constexpr int kBatch = 16;
+  struct Lobe {
+    int count = 0;
+    double weight_sum = 0.0;
+    std::vector<float> x, y, z, weight, frac;
+    std::vector<int> size0, size1, offset0, offset1;  // the two padded levels each sample reads
+  };
+  Lobe lobe(const std::vector<LobeSample>& samples, double weight_sum) const {
+    Lobe lobe;
+    lobe.count = int(samples.size());
+    lobe.weight_sum = weight_sum;
+    const std::size_t padded_count = (samples.size() + kBatch - 1) / kBatch * kBatch;  // 0 if none
+    for (std::size_t i = 0; i < padded_count; ++i) {
+      const LobeSample s = i < samples.size() ? samples[i] : samples.back();
+      const int lod1 = std::min(s.lod0 + 1, padded.levels() - 1);
+      lobe.x.push_back(s.l.x);
+      lobe.y.push_back(s.l.y);
+      lobe.z.push_back(s.l.z);
+      lobe.weight.push_back(s.weight);
+      lobe.frac.push_back(s.frac);
+      lobe.size0.push_back(padded.size(s.lod0));
+      lobe.size1.push_back(padded.size(lod1));
+      lobe.offset0.push_back(padded.offset(s.lod0));
+      lobe.offset1.push_back(padded.offset(lod1));
+    }
+    return lobe;
+  }
+
+  // filter_texel's sum, in batches: first every sample's direction, face, (s, t) and taps
+  // (branch-free, vectorised), then the reads.
+  void filter(const Lobe& lobe, const Vec3& n, float* out) const {
+    const LocalFrame frame(n);
+    const Vec3 t = frame.t, b = frame.b;
+    const float* texels = padded.texels();
+    Double4 acc;
+    for (int start = 0; start < lobe.count; start += kBatch) {
+      alignas(16) int index0[kBatch], index1[kBatch], row0[kBatch], row1[kBatch];
+      alignas(16) float fx0[kBatch], fy0[kBatch], fx1[kBatch], fy1[kBatch];
+      const float *lx = lobe.x.data() + start, *ly = lobe.y.data() + start, *lz = lobe.z.data() + start;
+      const int *size0 = lobe.size0.data() + start, *size1 = lobe.size1.data() + start;
+      const int *offset0 = lobe.offset0.data() + start, *offset1 = lobe.offset1.data() + start;
+      for (int i = 0; i < kBatch; ++i) {
+        // LocalFrame::to_world and cube_face_uv, with selects for the face's switch.
+        const float dx = lx[i] * t.x + ly[i] * b.x + lz[i] * n.x;
+        const float dy = lx[i] * t.y + ly[i] * b.y + lz[i] * n.y;
+        const float dz = lx[i] * t.z + ly[i] * b.z + lz[i] * n.z;
+        const float ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
+        const bool on_z = az >= ay && az >= ax, on_y = !on_z && ay >= ax;
+        const float sc = on_z ? (dz < 0.0f ? -dx : dx) : on_y ? dx : (dx < 0.0f ? dz : -dz);
+        const float tc = on_y ? (dy < 0.0f ? -dz : dz) : -dy;
+        const float ma = on_z ? az : on_y ? ay : ax;
+        const int face = on_z ? (dz < 0.0f ? kNegZ : kPosZ) : on_y ? (dy < 0.0f ? kNegY : kPosY)
+                                                                   : (dx < 0.0f ? kNegX : kPosX);
+        const float s = (sc / ma + 1.0f) * 0.5f, u = (tc / ma + 1.0f) * 0.5f;
+        const PaddedTap tap0 = padded_tap(size0[i], face, s, u), tap1 = padded_tap(size1[i], face, s, u);
+        index0[i] = (offset0[i] + tap0.index) * 4;
+        index1[i] = (offset1[i] + tap1.index) * 4;
+        row0[i] = (size0[i] + 2) * 4;
+        row1[i] = (size1[i] + 2) * 4;
+        fx0[i] = tap0.fx;
+        fy0[i] = tap0.fy;
+        fx1[i] = tap1.fx;
+        fy1[i] = tap1.fy;
+      }
+      const int m = std::min(kBatch, lobe.count - start);
+      for (int i = 0; i < m; ++i) {
+        Float4 a = bilerp(texels + index0[i], std::size_t(row0[i]), fx0[i], fy0[i]);
+        const float frac = lobe.frac[std::size_t(start + i)];
+        if (frac > 0.0f) {
+          const Float4 next = bilerp(texels + index1[i], std::size_t(row1[i]), fx1[i], fy1[i]);
+          a = a + Float4::splat(frac) * (next - a);
+        }
+        acc.add(double(lobe.weight[std::size_t(start + i)]), a);
+      }
+    }
+    double sum[4];
+    acc.store(sum);
+    for (int c = 0; c < C; ++c) out[c] = float(sum[c] / lobe.weight_sum);
+  }
+};
+
+template <int C>
+struct LatLongSource {
+  std::vector<FlatLevel> levels;
+  explicit LatLongSource(const LatLongMap& map) {
+    for (int l = 0; l < map.mip_levels(); ++l) {
+      const Image& image = map.level(l);
+      levels.push_back({image.data(), image.width(), image.height()});
+    }
+  }
+  using Coord = Vec2;
+  Coord locate(const Vec3& d) const { return latlong_uv_fast(d); }
+  void read(int level, const Coord& uv, float* out) const {
+    const FlatLevel& img = levels[std::size_t(level)];
+    bilinear_flat<C, true>(img, uv.x * float(img.width), uv.y * float(img.height), out);
+  }
+  struct Lobe {
+    std::vector<LobeSample> samples;
+    double weight_sum = 0.0;
+  };
+  Lobe lobe(std::vector<LobeSample> samples, double weight_sum) const { return {std::move(samples), weight_sum}; }
+  void filter(const Lobe& lobe, const Vec3& n, float* out) const {
+    filter_texel<C>(*this, lobe.samples, lobe.weight_sum, n, out);
+  }
+};
+
+template <int C, typename Source>
+void read_trilinear(const Source& source, float lod, const Vec3& d, float* out) {
+  const int levels = int(source.levels.size());
+  const auto coord = source.locate(d);
+  trilinear<C>(lod, levels, [&](int l, float* o) { source.read(l, coord, o); }, out);
 }
 
 // What differs between layouts: the level sizes, the texel directions, and making a map.
@@ -218,37 +367,47 @@ std::vector<std::shared_ptr<const EnvironmentMap>> prefilter_levels(const Enviro
   std::size_t total_rows = 0;
   for (int k = 0; k < o.levels; ++k) total_rows += layout.rows(k);
   if (o.progress) o.progress->start(total_rows);
-  std::vector<std::shared_ptr<const EnvironmentMap>> out;
+  // Every level's rows in one parallel loop (the small levels alone would leave a core idle),
+  // the largest first; each texel is a function of its direction alone.
   const int source_levels = int(source.levels.size());
+  std::vector<typename Source::Lobe> lobes(std::size_t(o.levels));
+  std::vector<std::vector<float>> texels(std::size_t(o.levels));
+  std::vector<std::size_t> first_row(std::size_t(o.levels) + 1, 0);  // of the loop, per level
   for (int k = 0; k < o.levels; ++k) {
-    const std::size_t rows = layout.rows(k), width = layout.row_width(k);
-    std::vector<float> texels(rows * width * C);
-    if (k == 0 && level0_copy) {
-      std::copy(level0_copy, level0_copy + texels.size(), texels.begin());
+    const std::size_t rows = layout.rows(k);
+    texels[std::size_t(k)].resize(rows * layout.row_width(k) * C);
+    const bool copy = k == 0 && level0_copy;
+    if (copy) {
+      std::copy(level0_copy, level0_copy + texels[0].size(), texels[0].begin());
       advance(o.progress, rows);
-    } else {
+    } else if (k > 0) {
       double weight_sum = 0.0;
-      const std::vector<LobeSample> samples =
-          k == 0 ? std::vector<LobeSample>{}
-                 : lobe_samples(alpha_for_level(k, o.levels), o.samples, texel_omega, source_levels, o.filtered,
-                                weight_sum);
-      parallel_for(rows, 1, o.threads, [&](std::size_t begin, std::size_t end) {
-        for (std::size_t r = begin; r < end; ++r) {
-          throw_if_cancelled(o.progress);
-          float* row = texels.data() + r * width * C;
-          for (std::size_t i = 0; i < width; ++i) {
-            const Vec3 n = layout.direction(k, r, i);
-            if (k == 0) {
-              read_trilinear<C>(source, float(level0_lod), n, row + i * C);
-            } else {
-              filter_texel<C>(source, samples, weight_sum, n, row + i * C);
-            }
-          }
-          advance(o.progress, 1);
-        }
-      });
+      std::vector<LobeSample> samples = lobe_samples(alpha_for_level(k, o.levels), o.samples, texel_omega,
+                                                     source_levels, o.filtered, weight_sum);
+      lobes[std::size_t(k)] = source.lobe(std::move(samples), weight_sum);
     }
-    std::shared_ptr<EnvironmentMap> level = layout.make(k, map.channels(), std::move(texels));
+    first_row[std::size_t(k) + 1] = first_row[std::size_t(k)] + (copy ? 0 : rows);
+  }
+  parallel_for(first_row.back(), 1, o.threads, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t q = begin; q < end; ++q) {
+      throw_if_cancelled(o.progress);
+      const int k = int(std::upper_bound(first_row.begin(), first_row.end(), q) - first_row.begin()) - 1;
+      const std::size_t r = q - first_row[std::size_t(k)], width = layout.row_width(k);
+      float* row = texels[std::size_t(k)].data() + r * width * C;
+      for (std::size_t i = 0; i < width; ++i) {
+        const Vec3 n = layout.direction(k, r, i);
+        if (k == 0) {
+          read_trilinear<C>(source, float(level0_lod), n, row + i * C);
+        } else {
+          source.filter(lobes[std::size_t(k)], n, row + i * C);
+        }
+      }
+      advance(o.progress, 1);
+    }
+  });
+  std::vector<std::shared_ptr<const EnvironmentMap>> out;
+  for (int k = 0; k < o.levels; ++k) {
+    std::shared_ptr<EnvironmentMap> level = layout.make(k, map.channels(), std::move(texels[std::size_t(k)]));
     if (map.rotated() || map.scaled()) level = level->with_transform(map.to_world(), map.scale());
     out.push_back(std::move(level));
   }
