@@ -231,48 +231,121 @@ struct CubeSource {
     return lobe;
   }
 
+  // For samples start .. start + kBatch: the padded taps of both levels (index of the top-left
+  // texel and texels per padded row), as LocalFrame::to_world, cube_face_uv and padded_tap
+  // compute them (the face's switch as selects).
+  static void locate_batch(const LocalFrame& frame, const Lobe& lobe, int start, int* index0, int* row0, float* fx0,
+                           float* fy0, int* index1, int* row1, float* fx1, float* fy1) {
+    const Vec3 t = frame.t, b = frame.b, n = frame.n;
+    const float *lx = lobe.x.data() + start, *ly = lobe.y.data() + start, *lz = lobe.z.data() + start;
+    const int *size0 = lobe.size0.data() + start, *size1 = lobe.size1.data() + start;
+    const int *offset0 = lobe.offset0.data() + start, *offset1 = lobe.offset1.data() + start;
+#if defined(__SSE2__)
+    const __m128 tx = _mm_set1_ps(t.x), ty = _mm_set1_ps(t.y), tz = _mm_set1_ps(t.z);
+    const __m128 bx = _mm_set1_ps(b.x), by = _mm_set1_ps(b.y), bz = _mm_set1_ps(b.z);
+    const __m128 nx = _mm_set1_ps(n.x), ny = _mm_set1_ps(n.y), nz = _mm_set1_ps(n.z);
+    const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f);
+    const __m128 half = _mm_set1_ps(0.5f);
+    const auto select = [](__m128 mask, __m128 a, __m128 b) {
+      return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+    };
+    const auto mul32 = [](__m128i a, __m128i b) {  // SSE4.1's _mm_mullo_epi32 from SSE2
+      const __m128i even = _mm_mul_epu32(a, b);
+      const __m128i odd = _mm_mul_epu32(_mm_srli_si128(a, 4), _mm_srli_si128(b, 4));
+      return _mm_unpacklo_epi32(_mm_shuffle_epi32(even, _MM_SHUFFLE(0, 0, 2, 0)),
+                                _mm_shuffle_epi32(odd, _MM_SHUFFLE(0, 0, 2, 0)));
+    };
+    const auto floor_parts4 = [&](__m128 x, __m128i& i, __m128& f) {  // floor_parts, 4 at a time
+      i = _mm_cvttps_epi32(x);
+      f = _mm_cvtepi32_ps(i);
+      const __m128 above = _mm_cmpgt_ps(f, x);
+      i = _mm_add_epi32(i, _mm_castps_si128(above));  // above is -1 as an int
+      f = _mm_sub_ps(f, _mm_and_ps(above, one));
+    };
+    const auto tap4 = [&](__m128i size, __m128i offset, __m128i face, __m128 s, __m128 u, int* index, int* row,
+                          float* fx, float* fy) {
+      const __m128 nf = _mm_cvtepi32_ps(size);
+      const __m128 xf = _mm_sub_ps(_mm_mul_ps(s, nf), half), yf = _mm_sub_ps(_mm_mul_ps(u, nf), half);
+      __m128i i, j;
+      __m128 x0, y0;
+      floor_parts4(xf, i, x0);
+      floor_parts4(yf, j, y0);
+      const __m128i one_i = _mm_set1_epi32(1), stride = _mm_add_epi32(size, _mm_set1_epi32(2));
+      const __m128i face_row = _mm_add_epi32(_mm_add_epi32(mul32(face, stride), j), one_i);
+      const __m128i at = _mm_add_epi32(_mm_add_epi32(mul32(face_row, stride), i), one_i);
+      _mm_store_si128(reinterpret_cast<__m128i*>(index), _mm_add_epi32(offset, at));
+      _mm_store_si128(reinterpret_cast<__m128i*>(row), stride);
+      _mm_store_ps(fx, _mm_sub_ps(xf, x0));
+      _mm_store_ps(fy, _mm_sub_ps(yf, y0));
+    };
+    for (int i = 0; i < kBatch; i += 4) {
+      const __m128 x = _mm_loadu_ps(lx + i), y = _mm_loadu_ps(ly + i), z = _mm_loadu_ps(lz + i);
+      const __m128 dx = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, tx), _mm_mul_ps(y, bx)), _mm_mul_ps(z, nx));
+      const __m128 dy = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, ty), _mm_mul_ps(y, by)), _mm_mul_ps(z, ny));
+      const __m128 dz = _mm_add_ps(_mm_add_ps(_mm_mul_ps(x, tz), _mm_mul_ps(y, bz)), _mm_mul_ps(z, nz));
+      const __m128 ax = _mm_andnot_ps(sign, dx), ay = _mm_andnot_ps(sign, dy), az = _mm_andnot_ps(sign, dz);
+      const __m128 on_z = _mm_and_ps(_mm_cmpge_ps(az, ay), _mm_cmpge_ps(az, ax));
+      const __m128 on_y = _mm_andnot_ps(on_z, _mm_cmpge_ps(ay, ax));
+      const __m128 neg_x = _mm_cmplt_ps(dx, zero), neg_y = _mm_cmplt_ps(dy, zero), neg_z = _mm_cmplt_ps(dz, zero);
+      const __m128 sc = select(on_z, _mm_xor_ps(dx, _mm_and_ps(neg_z, sign)),
+                               select(on_y, dx, _mm_xor_ps(dz, _mm_andnot_ps(neg_x, sign))));
+      const __m128 tc = select(on_y, _mm_xor_ps(dz, _mm_and_ps(neg_y, sign)), _mm_xor_ps(dy, sign));
+      const __m128 ma = select(on_z, az, select(on_y, ay, ax));
+      // Masks are -1 as ints: +Z/-Z = 4 - neg_z, +Y/-Y = 2 - neg_y, +X/-X = -neg_x.
+      const __m128i zf = _mm_sub_epi32(_mm_set1_epi32(kPosZ), _mm_castps_si128(neg_z));
+      const __m128i yf = _mm_sub_epi32(_mm_set1_epi32(kPosY), _mm_castps_si128(neg_y));
+      const __m128i xf = _mm_sub_epi32(_mm_set1_epi32(kPosX), _mm_castps_si128(neg_x));
+      const __m128i mz = _mm_castps_si128(on_z), my = _mm_castps_si128(on_y);
+      const __m128i face = _mm_or_si128(_mm_and_si128(mz, zf),
+                                        _mm_andnot_si128(mz, _mm_or_si128(_mm_and_si128(my, yf), _mm_andnot_si128(my, xf))));
+      const __m128 s = _mm_mul_ps(_mm_add_ps(_mm_div_ps(sc, ma), one), half);
+      const __m128 u = _mm_mul_ps(_mm_add_ps(_mm_div_ps(tc, ma), one), half);
+      const auto ints = [](const int* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
+      tap4(ints(size0 + i), ints(offset0 + i), face, s, u, index0 + i, row0 + i, fx0 + i, fy0 + i);
+      tap4(ints(size1 + i), ints(offset1 + i), face, s, u, index1 + i, row1 + i, fx1 + i, fy1 + i);
+    }
+#else
+    for (int i = 0; i < kBatch; ++i) {
+      const float dx = lx[i] * t.x + ly[i] * b.x + lz[i] * n.x;
+      const float dy = lx[i] * t.y + ly[i] * b.y + lz[i] * n.y;
+      const float dz = lx[i] * t.z + ly[i] * b.z + lz[i] * n.z;
+      const float ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
+      const bool on_z = az >= ay && az >= ax, on_y = !on_z && ay >= ax;
+      const float sc = on_z ? (dz < 0.0f ? -dx : dx) : on_y ? dx : (dx < 0.0f ? dz : -dz);
+      const float tc = on_y ? (dy < 0.0f ? -dz : dz) : -dy;
+      const float ma = on_z ? az : on_y ? ay : ax;
+      const int face = on_z ? (dz < 0.0f ? kNegZ : kPosZ) : on_y ? (dy < 0.0f ? kNegY : kPosY)
+                                                                 : (dx < 0.0f ? kNegX : kPosX);
+      const float s = (sc / ma + 1.0f) * 0.5f, u = (tc / ma + 1.0f) * 0.5f;
+      const PaddedTap tap0 = padded_tap(size0[i], face, s, u), tap1 = padded_tap(size1[i], face, s, u);
+      index0[i] = offset0[i] + tap0.index;
+      index1[i] = offset1[i] + tap1.index;
+      row0[i] = size0[i] + 2;
+      row1[i] = size1[i] + 2;
+      fx0[i] = tap0.fx;
+      fy0[i] = tap0.fy;
+      fx1[i] = tap1.fx;
+      fy1[i] = tap1.fy;
+    }
+#endif
+  }
+
   // filter_texel's sum, in batches: first every sample's direction, face, (s, t) and taps
   // (branch-free, vectorised), then the reads.
   void filter(const Lobe& lobe, const Vec3& n, float* out) const {
     const LocalFrame frame(n);
-    const Vec3 t = frame.t, b = frame.b;
     const float* texels = padded.texels();
     Double4 acc;
     for (int start = 0; start < lobe.count; start += kBatch) {
       alignas(16) int index0[kBatch], index1[kBatch], row0[kBatch], row1[kBatch];
       alignas(16) float fx0[kBatch], fy0[kBatch], fx1[kBatch], fy1[kBatch];
-      const float *lx = lobe.x.data() + start, *ly = lobe.y.data() + start, *lz = lobe.z.data() + start;
-      const int *size0 = lobe.size0.data() + start, *size1 = lobe.size1.data() + start;
-      const int *offset0 = lobe.offset0.data() + start, *offset1 = lobe.offset1.data() + start;
-      for (int i = 0; i < kBatch; ++i) {
-        // LocalFrame::to_world and cube_face_uv, with selects for the face's switch.
-        const float dx = lx[i] * t.x + ly[i] * b.x + lz[i] * n.x;
-        const float dy = lx[i] * t.y + ly[i] * b.y + lz[i] * n.y;
-        const float dz = lx[i] * t.z + ly[i] * b.z + lz[i] * n.z;
-        const float ax = std::abs(dx), ay = std::abs(dy), az = std::abs(dz);
-        const bool on_z = az >= ay && az >= ax, on_y = !on_z && ay >= ax;
-        const float sc = on_z ? (dz < 0.0f ? -dx : dx) : on_y ? dx : (dx < 0.0f ? dz : -dz);
-        const float tc = on_y ? (dy < 0.0f ? -dz : dz) : -dy;
-        const float ma = on_z ? az : on_y ? ay : ax;
-        const int face = on_z ? (dz < 0.0f ? kNegZ : kPosZ) : on_y ? (dy < 0.0f ? kNegY : kPosY)
-                                                                   : (dx < 0.0f ? kNegX : kPosX);
-        const float s = (sc / ma + 1.0f) * 0.5f, u = (tc / ma + 1.0f) * 0.5f;
-        const PaddedTap tap0 = padded_tap(size0[i], face, s, u), tap1 = padded_tap(size1[i], face, s, u);
-        index0[i] = (offset0[i] + tap0.index) * 4;
-        index1[i] = (offset1[i] + tap1.index) * 4;
-        row0[i] = (size0[i] + 2) * 4;
-        row1[i] = (size1[i] + 2) * 4;
-        fx0[i] = tap0.fx;
-        fy0[i] = tap0.fy;
-        fx1[i] = tap1.fx;
-        fy1[i] = tap1.fy;
-      }
+      locate_batch(frame, lobe, start, index0, row0, fx0, fy0, index1, row1, fx1, fy1);
       const int m = std::min(kBatch, lobe.count - start);
       for (int i = 0; i < m; ++i) {
-        Float4 a = bilerp(texels + index0[i], std::size_t(row0[i]), fx0[i], fy0[i]);
+        Float4 a = bilerp(texels + std::size_t(index0[i]) * 4, std::size_t(row0[i]) * 4, fx0[i], fy0[i]);
         const float frac = lobe.frac[std::size_t(start + i)];
         if (frac > 0.0f) {
-          const Float4 next = bilerp(texels + index1[i], std::size_t(row1[i]), fx1[i], fy1[i]);
+          const Float4 next = bilerp(texels + std::size_t(index1[i]) * 4, std::size_t(row1[i]) * 4, fx1[i], fy1[i]);
           a = a + Float4::splat(frac) * (next - a);
         }
         acc.add(double(lobe.weight[std::size_t(start + i)]), a);
