@@ -13,7 +13,10 @@ vectorised numpy implementation of the same filter (the same Hammersley half vec
 filtered-importance-sampling mip levels, trilinear reads of per-face 2 x 2 box mips, float64;
 its bilinear reads clamp at face edges instead of crossing them). numpy filters every
 GGX_NUMPY_STRIDE-th texel of each level and its time is scaled by the texel count. Goal (issue 13):
-<= 1 s on 2 cores. Times are the best of a few runs; quote them with the machine line (its load
+<= 1 s on 2 cores (about 12 ns per sample per core); the goal line prints ns per sample.
+
+The renderer's default prefilter (``prefiltered_environment()`` in prefilter.h): the 2048-wide
+built-in sky converted to a 128^2 cube, then 6 levels of 256 samples. Times are the best of a few runs; quote them with the machine line (its load
 average). Run: python bench/prefilter.py
 """
 
@@ -30,6 +33,7 @@ from machine import describe
 
 WIDTH, HEIGHT, ROWS = 4096, 2048, 64
 GGX_SIZE, GGX_LEVELS, GGX_SAMPLES, GGX_NUMPY_STRIDE = 256, 6, 1024, 97
+RENDER_SKY_WIDTH = 2048
 
 
 def latlong_dirs(theta: np.ndarray, phi: np.ndarray) -> np.ndarray:
@@ -185,6 +189,29 @@ def numpy_ggx(faces: np.ndarray) -> tuple[float, np.ndarray, list[np.ndarray]]:
     return elapsed * total / done, np.concatenate(values), picks
 
 
+def ggx_sample_count(cube: envmap.CubeMap) -> int:
+    """The bench workload's samples: those above the horizon, over levels 1..GGX_LEVELS-1."""
+    n0 = cube.size
+    total = 0
+    for k in range(1, GGX_LEVELS):
+        kept = len(
+            lobe_samples(
+                envmap.alpha_for_level(k, GGX_LEVELS),
+                GGX_SAMPLES,
+                4 * np.pi / (6 * n0 * n0),
+                cube.mip_levels,
+            )[1]
+        )
+        total += 6 * (GGX_SIZE >> k) ** 2 * kept
+    return total
+
+
+def render_prefilter(sky: envmap.LatLongMap, threads: int) -> envmap.PrefilteredMap:
+    """The renderer's default prefilter of a map wider than 128 rows (prefilter.h)."""
+    cube = sky.to_cube(128, threads=threads)
+    return cube.prefilter_ggx(levels=6, samples=256, threads=threads)
+
+
 def best_of(runs: int, work: Callable[[], Any]) -> tuple[float, Any]:
     best, result = float("inf"), None
     for _ in range(runs):
@@ -230,6 +257,13 @@ def main() -> None:
     name = f"GGX {GGX_SIZE}^2 cube, {GGX_LEVELS} levels, {GGX_SAMPLES} spp"
     print(f"{name:<36}{ggx_t * 1e3:>8.0f}ms{numpy_t * 1e3:>9.0f}ms{numpy_t / ggx_t:>8.1f}x")
     print(f"{'  (envmap on 1 thread)':<36}{ggx_one_t * 1e3:>8.0f}ms")
+    samples = ggx_sample_count(cube)
+    verdict = "met" if ggx_t <= 1.0 else "NOT met"
+    print(
+        f"  goal (issue 13) <= 1 s on 2 cores: {verdict} ({ggx_t:.2f} s; "
+        f"{ggx_one_t / samples * 1e9:.1f} ns per sample on 1 thread, "
+        f"{ggx_t * 2 / samples * 1e9:.1f} ns per sample per core on 2; {samples / 1e6:.0f} M samples)"
+    )
     print(
         f"  numpy: every {GGX_NUMPY_STRIDE}th texel of levels 1-{GGX_LEVELS - 1}, time scaled by the texel count"
     )
@@ -237,6 +271,16 @@ def main() -> None:
     print(
         f"  agreement at those texels: median {np.median(interior):.1e}, 99th percentile "
         f"{np.percentile(interior, 99):.1e} of max |numpy| (numpy clamps at face edges)"
+    )
+
+    sky = envmap.LatLongMap(envmap.environments.sky(RENDER_SKY_WIDTH))
+    render_t, _ = best_of(2, lambda: render_prefilter(sky, 2))
+    render_one_t, _ = best_of(1, lambda: render_prefilter(sky, 1))
+    print(f"{'renderer default (sky -> 128^2 cube)':<36}{render_t * 1e3:>8.0f}ms")
+    print(f"{'  (envmap on 1 thread)':<36}{render_one_t * 1e3:>8.0f}ms")
+    print(
+        f"  {RENDER_SKY_WIDTH}-wide built-in sky converted to a 128^2 cube, then 6 levels of 256 "
+        "samples (what prefiltered_environment() does for a render)"
     )
 
 

@@ -148,9 +148,13 @@ struct Float4 {
   float v[4];
   static Float4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
   static Float4 splat(float x) { return {{x, x, x, x}}; }
-  Float4 operator+(const Float4& o) const { return {{v[0] + o.v[0], v[1] + o.v[1], v[2] + o.v[2], v[3] + o.v[3]}}; }
-  Float4 operator-(const Float4& o) const { return {{v[0] - o.v[0], v[1] - o.v[1], v[2] - o.v[2], v[3] - o.v[3]}}; }
-  Float4 operator*(const Float4& o) const { return {{v[0] * o.v[0], v[1] * o.v[1], v[2] * o.v[2], v[3] * o.v[3]}}; }
+  template <typename Op>
+  Float4 apply(const Float4& o, Op op) const {
+    return {{op(v[0], o.v[0]), op(v[1], o.v[1]), op(v[2], o.v[2]), op(v[3], o.v[3])}};
+  }
+  Float4 operator+(const Float4& o) const { return apply(o, [](float a, float b) { return a + b; }); }
+  Float4 operator-(const Float4& o) const { return apply(o, [](float a, float b) { return a - b; }); }
+  Float4 operator*(const Float4& o) const { return apply(o, [](float a, float b) { return a * b; }); }
 #endif
 };
 
@@ -234,8 +238,8 @@ struct CubeSource {
   // For samples start .. start + kBatch: the padded taps of both levels (index of the top-left
   // texel and texels per padded row), as LocalFrame::to_world, cube_face_uv and padded_tap
   // compute them (the face's switch as selects).
-  static void locate_batch(const LocalFrame& frame, const Lobe& lobe, int start, int* index0, int* row0, float* fx0,
-                           float* fy0, int* index1, int* row1, float* fx1, float* fy1) {
+  static void locate_batch(const LocalFrame& frame, const Lobe& lobe, int start, int* index0, int* row0,
+                           float* fx0, float* fy0, int* index1, int* row1, float* fx1, float* fy1) {
     const Vec3 t = frame.t, b = frame.b, n = frame.n;
     const float *lx = lobe.x.data() + start, *ly = lobe.y.data() + start, *lz = lobe.z.data() + start;
     const int *size0 = lobe.size0.data() + start, *size1 = lobe.size1.data() + start;
@@ -262,8 +266,8 @@ struct CubeSource {
       i = _mm_add_epi32(i, _mm_castps_si128(above));  // above is -1 as an int
       f = _mm_sub_ps(f, _mm_and_ps(above, one));
     };
-    const auto tap4 = [&](__m128i size, __m128i offset, __m128i face, __m128 s, __m128 u, int* index, int* row,
-                          float* fx, float* fy) {
+    const auto tap4 = [&](__m128i size, __m128i offset, __m128i face, __m128 s, __m128 u, int* index,
+                          int* row, float* fx, float* fy) {
       const __m128 nf = _mm_cvtepi32_ps(size);
       const __m128 xf = _mm_sub_ps(_mm_mul_ps(s, nf), half), yf = _mm_sub_ps(_mm_mul_ps(u, nf), half);
       __m128i i, j;
@@ -286,7 +290,8 @@ struct CubeSource {
       const __m128 ax = _mm_andnot_ps(sign, dx), ay = _mm_andnot_ps(sign, dy), az = _mm_andnot_ps(sign, dz);
       const __m128 on_z = _mm_and_ps(_mm_cmpge_ps(az, ay), _mm_cmpge_ps(az, ax));
       const __m128 on_y = _mm_andnot_ps(on_z, _mm_cmpge_ps(ay, ax));
-      const __m128 neg_x = _mm_cmplt_ps(dx, zero), neg_y = _mm_cmplt_ps(dy, zero), neg_z = _mm_cmplt_ps(dz, zero);
+      const __m128 neg_x = _mm_cmplt_ps(dx, zero), neg_y = _mm_cmplt_ps(dy, zero);
+      const __m128 neg_z = _mm_cmplt_ps(dz, zero);
       const __m128 sc = select(on_z, _mm_xor_ps(dx, _mm_and_ps(neg_z, sign)),
                                select(on_y, dx, _mm_xor_ps(dz, _mm_andnot_ps(neg_x, sign))));
       const __m128 tc = select(on_y, _mm_xor_ps(dz, _mm_and_ps(neg_y, sign)), _mm_xor_ps(dy, sign));
@@ -296,8 +301,8 @@ struct CubeSource {
       const __m128i yf = _mm_sub_epi32(_mm_set1_epi32(kPosY), _mm_castps_si128(neg_y));
       const __m128i xf = _mm_sub_epi32(_mm_set1_epi32(kPosX), _mm_castps_si128(neg_x));
       const __m128i mz = _mm_castps_si128(on_z), my = _mm_castps_si128(on_y);
-      const __m128i face = _mm_or_si128(_mm_and_si128(mz, zf),
-                                        _mm_andnot_si128(mz, _mm_or_si128(_mm_and_si128(my, yf), _mm_andnot_si128(my, xf))));
+      const __m128i face_xy = _mm_or_si128(_mm_and_si128(my, yf), _mm_andnot_si128(my, xf));
+      const __m128i face = _mm_or_si128(_mm_and_si128(mz, zf), _mm_andnot_si128(mz, face_xy));
       const __m128 s = _mm_mul_ps(_mm_add_ps(_mm_div_ps(sc, ma), one), half);
       const __m128 u = _mm_mul_ps(_mm_add_ps(_mm_div_ps(tc, ma), one), half);
       const auto ints = [](const int* p) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(p)); };
@@ -345,7 +350,8 @@ struct CubeSource {
         Float4 a = bilerp(texels + std::size_t(index0[i]) * 4, std::size_t(row0[i]) * 4, fx0[i], fy0[i]);
         const float frac = lobe.frac[std::size_t(start + i)];
         if (frac > 0.0f) {
-          const Float4 next = bilerp(texels + std::size_t(index1[i]) * 4, std::size_t(row1[i]) * 4, fx1[i], fy1[i]);
+          const Float4 next =
+              bilerp(texels + std::size_t(index1[i]) * 4, std::size_t(row1[i]) * 4, fx1[i], fy1[i]);
           a = a + Float4::splat(frac) * (next - a);
         }
         acc.add(double(lobe.weight[std::size_t(start + i)]), a);
@@ -376,7 +382,9 @@ struct LatLongSource {
     std::vector<LobeSample> samples;
     double weight_sum = 0.0;
   };
-  Lobe lobe(std::vector<LobeSample> samples, double weight_sum) const { return {std::move(samples), weight_sum}; }
+  Lobe lobe(std::vector<LobeSample> samples, double weight_sum) const {
+    return {std::move(samples), weight_sum};
+  }
   void filter(const Lobe& lobe, const Vec3& n, float* out) const {
     filter_texel<C>(*this, lobe.samples, lobe.weight_sum, n, out);
   }

@@ -20,6 +20,8 @@
 /// the solid angle of a level-0 source texel (cube 4 pi / (6 N^2), lat-long 4 pi / (W H)); the
 /// +1 is the paper's bias (a texel footprint is a box, the sample's a smooth lobe). So a sun of
 /// 1e5 is spread over the footprint of each sample instead of being hit or missed.
+/// Cube sources are read through padded_cube.h (the same values as the seam-aware read, without
+/// tests on face edges), several samples at a time.
 ///
 /// LEVEL SIZES: level 0 has `size` texels per cube face edge (lat-long: `size` rows, width
 /// scaled to keep the source's aspect), default the source's; level k has max(1, size >> k)

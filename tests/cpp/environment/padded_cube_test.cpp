@@ -23,7 +23,8 @@ float compare(const CubeMap& cube, const PaddedCube& padded, const Vec3& d, floa
   float ref[4] = {}, got[4] = {};
   cube.sample_lod_into(d, Filter::Trilinear, lod, ref);
   const CubeCoord<float> c = cube_face_uv(d);
-  trilinear<4>(lod, padded.levels(), [&](int l, float* o) { padded.bilinear(l, c.face, c.st.x, c.st.y, o); }, got);
+  const auto read = [&](int l, float* o) { padded.bilinear(l, c.face, c.st.x, c.st.y, o); };
+  trilinear<4>(lod, padded.levels(), read, got);
   float worst = 0.0f;
   for (int k = 0; k < 4; ++k) worst = std::fmax(worst, std::fabs(got[k] - (k < C ? ref[k] : 0.0f)));
   return worst;
@@ -43,7 +44,8 @@ void check_cube(int n) {
   std::normal_distribution<float> normal;
   for (int i = 0; i < 4000; ++i) {
     const Vec3 d = glm::normalize(Vec3(normal(rng), normal(rng), normal(rng)));
-    EXPECT_LE(compare<C>(cube, padded, d, unit(rng) * top), 1e-6f) << "direction " << d.x << ' ' << d.y << ' ' << d.z;
+    EXPECT_LE(compare<C>(cube, padded, d, unit(rng) * top), 1e-6f)
+        << "direction " << d.x << ' ' << d.y << ' ' << d.z;
   }
   // On and just inside/outside every edge and corner of every face (st beyond [0, 1] extends the
   // face's plane into the neighbour's), at every level and between levels.
