@@ -357,7 +357,7 @@ class PrefilteredMap:
         """
         Level k as a map of the source's layout (CubeMap or LatLongMap).
         """
-    def lookup(self, dirs: numpy.ndarray, alpha: typing.Any) -> numpy.ndarray:
+    def lookup(self, dirs: typing.Any, alpha: typing.Any) -> numpy.ndarray:
         """
         (..., 3) world directions -> (..., channels) radiance prefiltered for roughness alpha (a number or one per direction, in [0, 1]): levels around sqrt(alpha) (levels - 1), bilinear, blended.
         """
