@@ -100,3 +100,48 @@ def test_envmap_mode_reads_the_probe() -> None:
         envmap.render(scene, camera, probe="box")  # type: ignore[arg-type]
     with pytest.raises(envmap.InvalidInputError, match="probe"):
         envmap.render(scene, camera, mode="raytrace", probe=envmap.Probe(grey, (0, 5, 0)))
+
+
+def _gradient_cube(size: int = 16) -> envmap.CubeMap:
+    """A cube map whose radiance varies smoothly with direction (1 + 0.5 x + 0.3 y + 0.2 z),
+    so a lookup read in another direction reads another value."""
+    s = (np.arange(size) + 0.5) / size * 2 - 1
+    sc, tc = np.meshgrid(s, s)
+    one = np.ones_like(sc)
+    # The OpenGL cube-map table: face -> direction of texel (sc, tc).
+    dirs = [(one, -tc, -sc), (-one, -tc, sc), (sc, one, tc), (sc, -one, -tc), (sc, -tc, one),
+            (-sc, -tc, -one)]  # fmt: skip
+    faces = []
+    for x, y, z in dirs:
+        d = np.stack([x, y, z], -1)
+        d /= np.linalg.norm(d, axis=-1, keepdims=True)
+        value = 1 + 0.5 * d[..., 0] + 0.3 * d[..., 1] + 0.2 * d[..., 2]
+        faces.append(np.repeat(value[..., None], 3, -1))
+    return envmap.CubeMap(np.stack(faces).astype(np.float32))
+
+
+def test_rough_lobes_read_the_probe_prefiltered_at_the_corrected_direction() -> None:
+    # A rough mirror sphere seen head-on through one pixel: n.v = 1, R = +z from (0, 0, 1).
+    # With a box probe captured at `at`, the lookup direction is the box exit point minus `at`
+    # (Lagarde & Zanuttini), computed here by hand, and the split sum reads the probe's
+    # prefiltered map there: prefilter_ggx with the renderer's settings (6 levels, 256 samples;
+    # a 16^2 cube is prefiltered as it is) times the DFG albedo at (n.v = 1, alpha).
+    alpha, at, box = 0.5, np.array([0.5, 0.2, 0.0]), ((-3.0, -3.0, -3.0), (3.0, 3.0, 3.0))
+    probe_map = _gradient_cube()
+    scene = envmap.Scene(np.ones((4, 8, 3), np.float32))
+    scene.add_sphere((0, 0, 0), 1.0, envmap.RoughMirror(alpha))
+    camera = envmap.Camera.look_at((0, 0, 6), (0, 0, 0), (0, 1, 0), 0.02, 1, 1)
+    probe = envmap.Probe(probe_map, at, "box", box)
+    pixel = envmap.render(scene, camera, mode="envmap", probe=probe).image[0, 0]
+
+    corrected = np.array([0.0, 0.0, 3.0]) - at  # exit of (0, 0, 1) + t (0, 0, 1) from the box
+    prefiltered = probe_map.prefilter_ggx(levels=6, samples=256)
+    weight = float(envmap.dfg(1.0, alpha).sum())
+    expected = prefiltered.lookup(corrected[None], alpha)[0] * weight
+    np.testing.assert_allclose(pixel, expected, rtol=2e-4)
+    # The correction matters here: the uncorrected direction reads a value 10x farther away.
+    uncorrected = prefiltered.lookup(np.array([[0.0, 0.0, 1.0]]), alpha)[0] * weight
+    assert np.abs(uncorrected - expected).max() > 10 * np.abs(pixel - expected).max() + 1e-3
+    # And without a probe the scene's map (constant 1) is read: the DFG albedo itself.
+    plain = envmap.render(scene, camera, mode="envmap").image[0, 0]
+    np.testing.assert_allclose(plain, weight, rtol=2e-3)

@@ -11,8 +11,8 @@
 /// Rough (GGX microfacet) lobes: RoughMirror and RoughGlass fill the same lobes as Mirror and
 /// Glass about the mirror / refracted direction, with the lobe's `alpha` and a spread widened
 /// by rough_spread(), and describe their BSDF in Interaction::bsdf. The envmap mode reads rough
-/// lobes from the GGX-prefiltered map with split_sum()'s roughness and weight (with a probe, which
-/// is not prefiltered, at the lobe's spread: the interim rule); the ray tracer samples the BSDF
+/// lobes from the GGX-prefiltered map (of the probe's map, with a probe) with split_sum()'s
+/// roughness and weight; the ray tracer samples the BSDF
 /// instead (render/rough_sampling.h). alpha = 0 makes exactly Mirror's / Glass's lobes.
 
 /// Conventions are optics.h's: `incident` points toward the surface, the frame's normal faces

@@ -23,9 +23,10 @@ EnvmapRenderer::EnvmapRenderer(const Scene& scene, const Camera& camera, const R
     if (is_lit(object.material)) m_sh = sh_projection(scene.environment());
     const auto* rm = std::get_if<RoughMirror>(&object.material);
     const auto* rg = std::get_if<RoughGlass>(&object.material);
-    // A probe is not prefiltered: its rough lobes keep the interim rule (material/shading.h).
-    if (((rm && rm->alpha > 0.0f) || (rg && rg->alpha > 0.0f)) && !options.probe && !m_prefiltered)
-      m_prefiltered = prefiltered_environment(scene.environment());
+    // Rough lobes read the prefiltered map of what lookups read: the probe's map if there is
+    // one (its lookups parallax-corrected first, as Lagarde & Zanuttini 2012 do), else the scene's.
+    if (((rm && rm->alpha > 0.0f) || (rg && rg->alpha > 0.0f)) && !m_prefiltered)
+      m_prefiltered = prefiltered_environment(options.probe ? options.probe->map() : scene.environment());
   }
 }
 
@@ -69,7 +70,8 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
     const Lobe& lobe = in.lobes[k];
     if (lobe.alpha > 0.0f && m_prefiltered) {
       const SplitSum s = split_sum(in, k, d);
-      out.color += s.weight * m_prefiltered->lookup(lobe.direction, s.alpha);
+      const Vec3 at = m_options.probe ? m_options.probe->lookup_direction(sp.position, lobe.direction) : lobe.direction;
+      out.color += s.weight * m_prefiltered->lookup(at, s.alpha);
     } else {
       out.color += lobe.weight() * lookup(sp.position, lobe.direction, lobe.spread);
     }
