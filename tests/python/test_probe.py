@@ -6,6 +6,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
+from ggx_reference import cube_texels
 from helpers import sky_latlong
 
 
@@ -105,19 +106,9 @@ def test_envmap_mode_reads_the_probe() -> None:
 def _gradient_cube(size: int = 16) -> envmap.CubeMap:
     """A cube map whose radiance varies smoothly with direction (1 + 0.5 x + 0.3 y + 0.2 z),
     so a lookup read in another direction reads another value."""
-    s = (np.arange(size) + 0.5) / size * 2 - 1
-    sc, tc = np.meshgrid(s, s)
-    one = np.ones_like(sc)
-    # The OpenGL cube-map table: face -> direction of texel (sc, tc).
-    dirs = [(one, -tc, -sc), (-one, -tc, sc), (sc, one, tc), (sc, -one, -tc), (sc, -tc, one),
-            (-sc, -tc, -one)]  # fmt: skip
-    faces = []
-    for x, y, z in dirs:
-        d = np.stack([x, y, z], -1)
-        d /= np.linalg.norm(d, axis=-1, keepdims=True)
-        value = 1 + 0.5 * d[..., 0] + 0.3 * d[..., 1] + 0.2 * d[..., 2]
-        faces.append(np.repeat(value[..., None], 3, -1))
-    return envmap.CubeMap(np.stack(faces).astype(np.float32))
+    d, _ = cube_texels(size)
+    value = 1 + 0.5 * d[..., 0] + 0.3 * d[..., 1] + 0.2 * d[..., 2]
+    return envmap.CubeMap(np.repeat(value[..., None], 3, -1).astype(np.float32))
 
 
 def test_rough_lobes_read_the_probe_prefiltered_at_the_corrected_direction() -> None:
