@@ -1,5 +1,8 @@
 #include "envmap/render/envmap_renderer.h"
 
+#include <cstddef>
+#include <cstdint>
+#include <optional>
 #include <variant>
 
 #include "envmap/environment/prefilter.h"
@@ -45,57 +48,100 @@ Color EnvmapRenderer::lookup(const Vec3& point, const Vec3& direction, float con
 // Deterministic: the sample key (for the ray tracer's random choices) is not needed.
 ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey&) const {
   ShadedSample out;
-  const Vec3& d = ray.direction;
   if (!hit) {
-    out.color = environment(d, m_spread);
-    out.direction = d;
+    out.color = environment(ray.direction, m_spread);
+    out.direction = ray.direction;
     return out;
   }
-  const SceneObject& object = m_scene.objects()[hit->geometry_id];
+  shade_hit(ray, *hit, out, nullptr, 0);
+  return out;
+}
+
+void EnvmapRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey*, std::size_t count,
+                                ShadedSample* out) const {
+  // Lobes read the probe's map if there is one; misses always read the scene's environment,
+  // so with a probe they are read at once (probe scenes are the rare case).
+  const EnvironmentMap& lobe_map = m_options.probe ? *m_options.probe->map() : m_environment;
+  DeferredRadiance deferred(lobe_map, m_options.filter, out);
+  for (std::size_t p = 0; p < count; ++p) {
+    out[p] = ShadedSample{};
+    const std::uint32_t slot = std::uint32_t(p);
+    if (hits[p]) {
+      shade_hit(rays[p], *hits[p], out[p], &deferred, slot);
+      continue;
+    }
+    const Vec3& d = rays[p].direction;
+    out[p].direction = d;
+    if (m_options.probe) {
+      out[p].color = environment(d, m_spread);
+    } else {
+      // -0 + x is x for every x (+0 + -0 would be +0) and 1 * x is x: shade()'s bits.
+      out[p].color = Color(-0.0f);
+      deferred.add_lookup(slot, Color(1.0f), d, m_spread, false, 1.0f);
+    }
+  }
+  deferred.flush();
+}
+
+void EnvmapRenderer::shade_hit(const Ray& ray, const Hit& hit, ShadedSample& out, DeferredRadiance* deferred,
+                               std::uint32_t slot) const {
+  const Vec3& d = ray.direction;
+  const SceneObject& object = m_scene.objects()[hit.geometry_id];
   // Only trilinear and area lookups read the cone angle (environment_map.h), so only they need curvature.
   const bool need_curvature = reads_footprint(m_options.filter);
   const SurfacePoint sp =
-      surface_point(object, ray, *hit, true, uses_surface_mapping(object.material), need_curvature);
-  out.depth = hit->t;
+      surface_point(object, ray, hit, true, uses_surface_mapping(object.material), need_curvature);
+  out.depth = hit.t;
   out.position = sp.position;
   out.normal = sp.normal;
   out.object_id = float(object.id);
 
-  const RayCone cone{m_spread * hit->t, m_spread};  // the primary cone at the hit
+  const RayCone cone{m_spread * hit.t, m_spread};  // the primary cone at the hit
   const Interaction in = interact(object.material, sp.frame(), d, cone, GlassTint::EveryInterface);
   out.direction = in.direction;
+  if (in.lit) {  // the light (and texture stage) make the colour: emission and lobes play no part
+    const Light& light = m_scene.light();
+    const Color lit = fixed_function_lighting(in.surface, light, light.position, sp.position, sp.normal, -d);
+    const TextureStage& stage = in.texture;
+    switch (stage.source) {
+      case TextureStage::Source::None:
+        out.color = lit;
+        break;
+      case TextureStage::Source::Environment:
+        out.color = texture_stage(stage, lit, Vec4(lookup(sp.position, stage.direction, stage.spread), 1.0f));
+        break;
+      case TextureStage::Source::Image:
+        out.uv = texture_coordinates(object, stage, sp, m_eye_from_world);
+        out.color = texture_stage(stage, lit, sample_stage(stage, out.uv));
+        break;
+    }
+    // The environment's diffuse light, after the texture stage (untextured): SH9 irradiance of
+    // the map (not of a probe), unoccluded, at the shading normal.
+    out.color += sh_diffuse(in.bsdf, *m_sh, sp.normal);
+    return;
+  }
   // One interface, no occlusion: every lobe reads the map (or probe) from the hit point.
   out.color = in.emission;
   for (int k = 0; k < in.lobe_count; ++k) {
     const Lobe& lobe = in.lobes[k];
-    if (lobe.alpha > 0.0f && m_prefiltered) {
+    const bool split = lobe.alpha > 0.0f && m_prefiltered;
+    const Vec3 at = m_options.probe && (split || deferred)
+                        ? m_options.probe->lookup_direction(sp.position, lobe.direction)
+                        : lobe.direction;
+    if (split) {  // the split sum reads the prefiltered map: read now, added in turn
       const SplitSum s = split_sum(in, k, d);
-      const Vec3 at = m_options.probe ? m_options.probe->lookup_direction(sp.position, lobe.direction) : lobe.direction;
-      out.color += s.weight * m_prefiltered->lookup(at, s.alpha);
+      const Color term = s.weight * m_prefiltered->lookup(at, s.alpha);
+      if (deferred) {
+        deferred->add(slot, term);
+      } else {
+        out.color += term;
+      }
+    } else if (deferred) {
+      deferred->add_lookup(slot, lobe.weight(), at, lobe.spread, false, 1.0f);
     } else {
       out.color += lobe.weight() * lookup(sp.position, lobe.direction, lobe.spread);
     }
   }
-  if (!in.lit) return out;
-  const Light& light = m_scene.light();
-  const Color lit = fixed_function_lighting(in.surface, light, light.position, sp.position, sp.normal, -d);
-  const TextureStage& stage = in.texture;
-  switch (stage.source) {
-    case TextureStage::Source::None:
-      out.color = lit;
-      break;
-    case TextureStage::Source::Environment:
-      out.color = texture_stage(stage, lit, Vec4(lookup(sp.position, stage.direction, stage.spread), 1.0f));
-      break;
-    case TextureStage::Source::Image:
-      out.uv = texture_coordinates(object, stage, sp, m_eye_from_world);
-      out.color = texture_stage(stage, lit, sample_stage(stage, out.uv));
-      break;
-  }
-  // The environment's diffuse light, after the texture stage (untextured): SH9 irradiance of
-  // the map (not of a probe), unoccluded, at the shading normal.
-  out.color += sh_diffuse(in.bsdf, *m_sh, sp.normal);
-  return out;
 }
 
 }  // namespace envmap

@@ -12,7 +12,12 @@
 /// (material/shading.h's split_sum(); the map prefiltered once, environment/prefilter.h's
 /// prefiltered_environment()). Glass tints its transmitted lobe at every hit
 /// (GlassTint::EveryInterface: the one interface stands for the whole passage).
+///
+/// shade_many() shades a tile's rays with their map reads batched (render/deferred_radiance.h):
+/// the same bits as shade() one ray at a time.
 
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <optional>
 
@@ -22,6 +27,7 @@
 #include "envmap/environment/prefilter.h"
 #include "envmap/environment/sh_irradiance.h"
 #include "envmap/scene/camera.h"
+#include "envmap/render/deferred_radiance.h"
 #include "envmap/render/options.h"
 #include "envmap/scene/scene.h"
 #include "envmap/render/shaded_sample.h"
@@ -37,8 +43,16 @@ class EnvmapRenderer {
   const EmbreeScene& accel() const { return m_accel; }
   /// Shades one primary ray with its closest hit (nullopt = miss). Thread-safe, no allocation.
   ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key = {}) const;
+  /// out[p] = shade(rays[p], hits[p]) bit for bit for p < count, the lookups of misses and of
+  /// specular lobes read in batches (EnvironmentMap::sample_batch). Thread-safe, no allocation.
+  void shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys, std::size_t count,
+                  ShadedSample* out) const;
 
  private:
+  /// Shades a hit into `out`. With `deferred`, the lobes' map (probe) reads are queued there for
+  /// `slot` (out is then that slot's sample) instead of read now; every term keeps its order.
+  void shade_hit(const Ray& ray, const Hit& hit, ShadedSample& out, DeferredRadiance* deferred,
+                 std::uint32_t slot) const;
   Color environment(const Vec3& direction, float cone_angle) const;
   /// A secondary lookup from `point`: options.probe (parallax-corrected) if set, else environment().
   Color lookup(const Vec3& point, const Vec3& direction, float cone_angle) const;

@@ -51,13 +51,17 @@ void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
 }
 
 // Shades a tile's primary rays: one by one, or all at once where the renderer batches work
-// over them (the ray tracer's map reads).
+// over them (the map reads of the ray tracer and of environment mapping).
 template <typename Renderer>
 void shade_all(const Renderer& renderer, const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
                std::size_t count, ShadedSample* out) {
   for (std::size_t p = 0; p < count; ++p) out[p] = renderer.shade(rays[p], hits[p], keys[p]);
 }
 void shade_all(const RaytraceRenderer& renderer, const Ray* rays, const std::optional<Hit>* hits,
+               const SampleKey* keys, std::size_t count, ShadedSample* out) {
+  renderer.shade_many(rays, hits, keys, count, out);
+}
+void shade_all(const EnvmapRenderer& renderer, const Ray* rays, const std::optional<Hit>* hits,
                const SampleKey* keys, std::size_t count, ShadedSample* out) {
   renderer.shade_many(rays, hits, keys, count, out);
 }
