@@ -1,6 +1,7 @@
 #include "envmap/environment/lat_long_map.h"
 
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cmath>
 #include <memory>
@@ -21,10 +22,13 @@ LatLongMap::LatLongMap(Image image) {
   m_texels = std::make_shared<const FlatTexels>(std::move(image));
 }
 
-template <int C>
-void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const {
+namespace {
+
+// The read at (u, v) at mip level lod; level(l) is level l for l in [0, levels - 1].
+template <int C, typename Level>
+inline void read_uv(const Level& level, int levels, Vec2 uv, Filter filter, float lod, float* out) {
   auto read = [&](int l, float* dst) {
-    const FlatLevel& img = m_texels->pyramid.level(l);
+    const FlatLevel& img = level(l);
     const float x = uv.x * float(img.width), y = uv.y * float(img.height);
     if (filter == Filter::Nearest) {
       nearest_flat<C, true>(img, x, y, dst);
@@ -33,10 +37,19 @@ void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const 
     }
   };
   if (filter == Filter::Trilinear) {
-    trilinear<C>(lod, m_texels->pyramid.levels(), read, out);
+    trilinear<C>(lod, levels, read, out);
   } else {
-    read(level_of(lod, m_texels->pyramid.levels()), out);
+    read(level_of(lod, levels), out);
   }
+}
+
+}  // namespace
+
+template <int C>
+void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const {
+  const FlatPyramid& pyramid = m_texels->pyramid;
+  read_uv<C>([&](int l) -> const FlatLevel& { return pyramid.level(l); }, pyramid.levels(), uv, filter, lod,
+             out);
 }
 
 template <int C>
@@ -88,6 +101,11 @@ void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filt
   // As map_cone_into / map_lod_into: a cone picks the level for Trilinear only.
   const bool cone_lod = by == LevelBy::Cone && filter == Filter::Trilinear;
   const int levels = mip_levels();
+  // The levels, fetched once per batch: pyramid.level() is an atomic load (and a call) each, and
+  // a per-lookup call to sample_uv kept the bilinear reads from being inlined into this loop.
+  std::array<FlatLevel, 32> view;
+  for (int l = 0; l < levels; ++l) view[std::size_t(l)] = m_texels->pyramid.level(l);
+  auto level_at = [&](int l) -> const FlatLevel& { return view[std::size_t(l)]; };
   for (std::size_t k = 0; k < count; ++k) {
     float lod = 0.0f;
     if (level) lod = cone_lod ? lod_from_cone(level[k], texel_angle(), levels) : (by == LevelBy::Lod ? level[k] : 0.0f);
@@ -100,7 +118,7 @@ void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filt
     const int l = level_of(lod, levels);
     const bool two = filter == Filter::Trilinear && lod > float(l) && l + 1 < levels;
     for (int q = l; q <= l + (two ? 1 : 0); ++q) {
-      const FlatLevel& img = m_texels->pyramid.level(q);
+      const FlatLevel& img = level_at(q);
       prefetch_bilinear_flat<C, true>(img, u[k] * float(img.width), v[k] * float(img.height));
     }
   };
@@ -113,7 +131,7 @@ void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filt
       std::fill(o, o + C, 0.0f);
       continue;
     }
-    sample_uv<C>(Vec2(u[k], v[k]), filter, lods[k], o);
+    read_uv<C>(level_at, levels, Vec2(u[k], v[k]), filter, lods[k], o);
   }
 }
 
