@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <array>
 #include <cstddef>
 #include <cmath>
 #include <memory>
@@ -96,42 +97,82 @@ void LatLongMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle,
 template <int C>
 void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,
                             const float* level, float* out) const {
-  float u[kLookupBatch], v[kLookupBatch], lods[kLookupBatch];
+  float u[kLookupBatch], v[kLookupBatch];
   latlong_uv_batch(dirs.x, dirs.y, dirs.z, count, u, v);
   // As map_cone_into / map_lod_into: a cone picks the level for Trilinear only.
   const bool cone_lod = by == LevelBy::Cone && filter == Filter::Trilinear;
   const int levels = mip_levels();
-  // The levels, fetched once per batch: pyramid.level() is an atomic load (and a call) each, and
-  // a per-lookup call to sample_uv kept the bilinear reads from being inlined into this loop.
+  auto lod_of = [&](std::size_t k) {
+    if (!level) return 0.0f;
+    return cone_lod ? lod_from_cone(level[k], texel_angle(), levels) : (by == LevelBy::Lod ? level[k] : 0.0f);
+  };
+  if (filter == Filter::Nearest) {
+    for (std::size_t k = 0; k < count; ++k) {
+      float* o = out + k * std::size_t(C);
+      if (!valid_direction(Vec3(dirs.x[k], dirs.y[k], dirs.z[k]))) {
+        std::fill(o, o + C, 0.0f);
+        continue;
+      }
+      sample_uv<C>(Vec2(u[k], v[k]), filter, lod_of(k), o);
+    }
+    return;
+  }
+  // Bilinear and Trilinear (sample_uv's reads, the same operations): first the taps of every
+  // lookup's one or two levels, then the blends, each lookup's texels requested kPrefetchAhead
+  // lookups before they are read (the misses overlap instead of coming one after the other).
+  // The levels are fetched once: pyramid.level() is an atomic load each.
   std::array<FlatLevel, 32> view;
   for (int l = 0; l < levels; ++l) view[std::size_t(l)] = m_texels->pyramid.level(l);
-  auto level_at = [&](int l) -> const FlatLevel& { return view[std::size_t(l)]; };
+  BilinearTaps taps[kLookupBatch][2];
+  float second[kLookupBatch];  // weight of the second level (trilinear's lod - l); 0: one level, -1: invalid
   for (std::size_t k = 0; k < count; ++k) {
-    float lod = 0.0f;
-    if (level) lod = cone_lod ? lod_from_cone(level[k], texel_angle(), levels) : (by == LevelBy::Lod ? level[k] : 0.0f);
-    lods[k] = lod;
-  }
-  // Texels are requested kPrefetchAhead lookups before they are read (sampling.h).
-  auto prefetch = [&](std::size_t k) {
-    if (!(u[k] >= 0.0f && v[k] >= 0.0f)) return;  // NaN from an invalid direction
-    const float lod = lods[k];
-    const int l = level_of(lod, levels);
-    const bool two = filter == Filter::Trilinear && lod > float(l) && l + 1 < levels;
-    for (int q = l; q <= l + (two ? 1 : 0); ++q) {
-      const FlatLevel& img = level_at(q);
-      prefetch_bilinear_flat<C, true>(img, u[k] * float(img.width), v[k] * float(img.height));
+    if (!valid_direction(Vec3(dirs.x[k], dirs.y[k], dirs.z[k]))) {
+      second[k] = -1.0f;
+      continue;
     }
+    const float lod = lod_of(k);
+    int first;
+    float w = 0.0f;
+    if (filter == Filter::Bilinear) {
+      first = level_of(lod, levels);
+    } else {  // trilinear() in sampling.h
+      const float t = lod > 0.0f ? lod : 0.0f;
+      if (t >= float(levels - 1)) {
+        first = levels - 1;
+      } else {
+        first = int(t);
+        w = t - float(first);
+      }
+    }
+    const FlatLevel& a = view[std::size_t(first)];
+    taps[k][0] = bilinear_taps<C, true>(a, u[k] * float(a.width), v[k] * float(a.height));
+    if (w > 0.0f) {
+      const FlatLevel& b = view[std::size_t(first + 1)];
+      taps[k][1] = bilinear_taps<C, true>(b, u[k] * float(b.width), v[k] * float(b.height));
+    }
+    second[k] = w;
+  }
+  auto prefetch = [&](std::size_t k) {
+    if (second[k] < 0.0f) return;
+    prefetch_taps<C>(taps[k][0]);
+    if (second[k] > 0.0f) prefetch_taps<C>(taps[k][1]);
   };
   constexpr std::size_t kPrefetchAhead = 16;
   for (std::size_t k = 0; k < std::min(count, kPrefetchAhead); ++k) prefetch(k);
   for (std::size_t k = 0; k < count; ++k) {
     if (k + kPrefetchAhead < count) prefetch(k + kPrefetchAhead);
     float* o = out + k * std::size_t(C);
-    if (!valid_direction(Vec3(dirs.x[k], dirs.y[k], dirs.z[k]))) {
+    const float w = second[k];
+    if (w < 0.0f) {
       std::fill(o, o + C, 0.0f);
       continue;
     }
-    read_uv<C>(level_at, levels, Vec2(u[k], v[k]), filter, lods[k], o);
+    blend_taps<C>(taps[k][0], o);
+    if (w > 0.0f) {
+      float next[C];
+      blend_taps<C>(taps[k][1], next);
+      for (int c = 0; c < C; ++c) o[c] += w * (next[c] - o[c]);
+    }
   }
 }
 

@@ -96,13 +96,19 @@ inline void nearest_flat(const FlatLevel& img, float x, float y, float* out) {
   for (int c = 0; c < C; ++c) out[c] = p[c];
 }
 
-/// Bilinear read at continuous texel coordinates (x, y) (texel centres at integer + 0.5).
+/// The 2 x 2 texels and the weights of a bilinear read of a level (bilinear_flat).
+struct BilinearTaps {
+  const float *p00, *p10, *p01, *p11;  ///< (x0, y0), (x1, y0), (x0, y1), (x1, y1)
+  float fx, fy;                        ///< weights of x1 and of y1
+};
+
+/// The taps of a bilinear read at continuous texel coordinates (x, y) (texel centres at
+/// integer + 0.5); x wraps if WrapX, else clamps; y clamps.
 template <int C, bool WrapX>
-inline void bilinear_flat(const FlatLevel& img, float x, float y, float* out) {
+inline BilinearTaps bilinear_taps(const FlatLevel& img, float x, float y) {
   const int w = img.width, h = img.height;
   const float xf = x - 0.5f, yf = y - 0.5f;
   const float x0f = std::floor(xf), y0f = std::floor(yf);
-  const float fx = xf - x0f, fy = yf - y0f;
   int i0 = int(x0f), i1 = i0 + 1, j0 = int(y0f), j1 = j0 + 1;
   if (WrapX) {  // x in [-0.5, w + 0.5] for u in [0, 1]: one wrap at most; clamp guards the rest
     i0 = i0 < 0 ? i0 + w : (i0 >= w ? i0 - w : i0);
@@ -113,17 +119,27 @@ inline void bilinear_flat(const FlatLevel& img, float x, float y, float* out) {
   j0 = j0 < 0 ? 0 : (j0 >= h ? h - 1 : j0);
   j1 = j1 < 0 ? 0 : (j1 >= h ? h - 1 : j1);
   const std::size_t row0 = std::size_t(j0) * std::size_t(w), row1 = std::size_t(j1) * std::size_t(w);
-  const float* p00 = img.data + (row0 + std::size_t(i0)) * C;
-  const float* p10 = img.data + (row0 + std::size_t(i1)) * C;
-  const float* p01 = img.data + (row1 + std::size_t(i0)) * C;
-  const float* p11 = img.data + (row1 + std::size_t(i1)) * C;
+  return {img.data + (row0 + std::size_t(i0)) * C, img.data + (row0 + std::size_t(i1)) * C,
+          img.data + (row1 + std::size_t(i0)) * C, img.data + (row1 + std::size_t(i1)) * C,
+          xf - x0f, yf - y0f};
+}
+
+/// The bilinear blend of C channels of taps into out.
+template <int C>
+inline void blend_taps(const BilinearTaps& t, float* out) {
   float result[C];  // a local result: out may not alias the texels, so no runtime alias checks
   for (int k = 0; k < C; ++k) {
-    const float top = p00[k] + fx * (p10[k] - p00[k]);
-    const float bottom = p01[k] + fx * (p11[k] - p01[k]);
-    result[k] = top + fy * (bottom - top);
+    const float top = t.p00[k] + t.fx * (t.p10[k] - t.p00[k]);
+    const float bottom = t.p01[k] + t.fx * (t.p11[k] - t.p01[k]);
+    result[k] = top + t.fy * (bottom - top);
   }
   for (int k = 0; k < C; ++k) out[k] = result[k];
+}
+
+/// Bilinear read at continuous texel coordinates (x, y) (texel centres at integer + 0.5).
+template <int C, bool WrapX>
+inline void bilinear_flat(const FlatLevel& img, float x, float y, float* out) {
+  blend_taps<C>(bilinear_taps<C, WrapX>(img, x, y), out);
 }
 
 /// Asks the caches for the line holding *p (no value changes; nothing without GCC or Clang).
@@ -160,6 +176,16 @@ inline void prefetch_bilinear_flat(const FlatLevel& img, float x, float y) {
     prefetch_address(p0 + 2 * C - 1);
     prefetch_address(p1 + 2 * C - 1);
   }
+}
+
+/// Asks the caches for the four texels of taps (their first and last floats: a texel may
+/// straddle a cache line). Changes no value.
+template <int C>
+inline void prefetch_taps(const BilinearTaps& t) {
+  prefetch_address(t.p00);
+  prefetch_address(t.p10 + (C - 1));
+  prefetch_address(t.p01);
+  prefetch_address(t.p11 + (C - 1));
 }
 
 /// The mip pyramid of a flat image (lat-long, sphere map): level 0 is the image itself (not
