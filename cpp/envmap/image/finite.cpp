@@ -1,13 +1,34 @@
 #include "envmap/image/finite.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "envmap/core/error.h"
 
 namespace envmap {
 
+namespace {
+
+// True if no value has all exponent bits set (infinite or NaN): integer operations on the
+// bits, which the compiler vectorises (std::isfinite's float compares in a branchy loop ran at
+// ~1 ns a value, as long as a whole conversion's output took to check).
+bool all_finite(const float* values, std::size_t count) {
+  constexpr std::uint32_t kExponent = 0x7f800000u;
+  std::uint32_t bad = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, values + i, sizeof bits);
+    bad |= (bits & kExponent) == kExponent ? 1u : 0u;
+  }
+  return bad == 0;
+}
+
+}  // namespace
+
 NonFinite find_non_finite(const float* values, std::size_t count) {
   NonFinite found;
+  if (all_finite(values, count)) return found;
   for (std::size_t i = 0; i < count; ++i) {
     const float v = values[i];
     if (std::isfinite(v)) continue;
