@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "envmap/core/error.h"
 #include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
 #include "envmap/environment/mapping.h"
+#include "envmap/environment/sampling.h"
 
 namespace envmap {
 namespace {
@@ -71,6 +73,12 @@ struct FlatOut {
   Vec2 extent(int, int) const { return Vec2(projection.texel_angle(n)); }
 };
 
+// True if a trilinear read of Src at a cone takes the same mip level in every direction
+// (lat-long: one texel angle); then that level is worked out once per output texel, for all
+// six cube faces, rather than once per read (a log2 each).
+template <typename Src>
+constexpr bool kLodIndependentOfDirection = std::is_same<Src, LatLongMap>::value;
+
 // Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst.
 // Src is a concrete (final) map type, so its calls are direct, not virtual.
 template <typename Src, typename Out>
@@ -93,9 +101,9 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
     float sum[kMaxMapChannels], texel[kMaxMapChannels];
     // Per texel of a stretch of the row: sub-samples per axis and the cone each read stands for.
     int kxs[kLookupBatch], kys[kLookupBatch];
-    float cones[kLookupBatch];
+    float cones[kLookupBatch], lods[kLookupBatch];
     // Texels read once (no supersampling) are gathered and read as one batch.
-    float bx[kLookupBatch], by[kLookupBatch], bz[kLookupBatch], batch_cones[kLookupBatch];
+    float bx[kLookupBatch], by[kLookupBatch], bz[kLookupBatch], batch_levels[kLookupBatch];
     float colours[kLookupBatch * kMaxMapChannels];
     int at[kLookupBatch];
     for (std::size_t jr = begin; jr < end; ++jr) {
@@ -108,6 +116,8 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
           const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
           kxs[i - i0] = kx, kys[i - i0] = ky;
           cones[i - i0] = std::sqrt(extent.x * extent.y / float(kx * ky));
+          if (kLodIndependentOfDirection<Src>)
+            lods[i - i0] = lod_from_cone(cones[i - i0], src.texel_angle(), src.mip_levels());
         }
         for (int index = 0; index < images; ++index) {
           const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
@@ -118,7 +128,8 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
             const float cone = cones[i - i0];
             if (kx == 1 && ky == 1) {
               const Vec3 centre = out.centre(index, i, j);
-              bx[m] = centre.x, by[m] = centre.y, bz[m] = centre.z, batch_cones[m] = cone, at[m] = i;
+              bx[m] = centre.x, by[m] = centre.y, bz[m] = centre.z, at[m] = i;
+              batch_levels[m] = kLodIndependentOfDirection<Src> ? lods[i - i0] : cone;
               ++m;
               continue;
             }
@@ -139,7 +150,8 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
           if (m == 0) continue;
           const bool dense = m == std::size_t(i1 - i0);  // every texel: read straight into the row
           float* target = dense ? row + std::size_t(i0) * std::size_t(channels) : colours;
-          src.sample_batch(DirectionArrays{bx, by, bz}, m, Filter::Trilinear, LevelBy::Cone, batch_cones, target);
+          src.sample_batch(DirectionArrays{bx, by, bz}, m, Filter::Trilinear,
+                           kLodIndependentOfDirection<Src> ? LevelBy::Lod : LevelBy::Cone, batch_levels, target);
           if (!dense)
             for (std::size_t q = 0; q < m; ++q)
               std::copy(colours + q * std::size_t(channels), colours + (q + 1) * std::size_t(channels),
