@@ -20,51 +20,17 @@
 #include "envmap/render/deferred_radiance.h"
 #include "envmap/render/raytrace_renderer.h"
 #include "envmap/render/render.h"
+#include "batched_shading_check.h"
 
 namespace envmap {
 namespace {
 
-// Bitwise equality of floats (NaN payloads included), so -0 vs 0 or a rounding change fails.
-bool same(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
-bool same(const Vec3& a, const Vec3& b) { return same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z); }
+using batched_shading::rotated_sky;
+using batched_shading::same;
 
-std::shared_ptr<const EnvironmentMap> rotated_sky() {
-  const auto sky = std::make_shared<LatLongMap>(builtin_environment("sky", 128));
-  const float c = std::cos(0.7f), s = std::sin(0.7f);
-  return sky->with_transform(Mat3(c, 0, -s, 0, 1, 0, s, 0, c), 1.7f);
-}
-
-void expect_shade_many_equals_shade(const Scene& scene, RenderOptions options) {
+void expect_shade_many_equals_shade(const Scene& scene, const RenderOptions& options) {
   const Camera camera = Camera::look_at({0.0f, 1.5f, 5.0f}, {0, 0.3f, 0}, {0, 1, 0}, 45.0f, 40, 30);
-  const RaytraceRenderer tracer(scene, camera, options);
-  const std::size_t n = std::size_t(camera.width()) * std::size_t(camera.height());
-  std::vector<Ray> rays(n);
-  std::vector<std::optional<Hit>> hits(n);
-  std::vector<SampleKey> keys(n);
-  for (int y = 0; y < camera.height(); ++y) {
-    for (int x = 0; x < camera.width(); ++x) {
-      const std::size_t p = std::size_t(y) * std::size_t(camera.width()) + std::size_t(x);
-      rays[p] = camera.ray(x, y, 1, 4);
-      keys[p] = SampleKey{options.seed, std::uint32_t(p), 1};
-    }
-  }
-  tracer.accel().intersect_many(rays.data(), hits.data(), n);
-  std::vector<ShadedSample> batched(n);
-  tracer.shade_many(rays.data(), hits.data(), keys.data(), n, batched.data());
-  int lit = 0;
-  for (std::size_t p = 0; p < n; ++p) {
-    const ShadedSample one = tracer.shade(rays[p], hits[p], keys[p]);
-    const ShadedSample& many = batched[p];
-    ASSERT_TRUE(same(one.color, many.color)) << "pixel " << p << ": " << one.color.r << " vs " << many.color.r;
-    ASSERT_TRUE(same(one.depth, many.depth) && same(one.normal, many.normal) && same(one.position, many.position) &&
-                same(one.object_id, many.object_id) && same(one.direction, many.direction) &&
-                same(one.uv.x, many.uv.x) && same(one.uv.y, many.uv.y))
-        << "pixel " << p;
-    ASSERT_EQ(one.label, many.label) << "pixel " << p;
-    ASSERT_EQ(one.flags, many.flags) << "pixel " << p;
-    lit += one.color.r > 0.0f;
-  }
-  EXPECT_GT(lit, int(n) / 2);  // the comparison is not of black images
+  batched_shading::expect_shade_many_equals_shade(RaytraceRenderer(scene, camera, options), camera, options.seed);
 }
 
 TEST(BatchedShading, ShadeManyEqualsShadeOnGlassMirrorsAndWalls) {

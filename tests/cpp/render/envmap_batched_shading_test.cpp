@@ -22,58 +22,16 @@
 #include "envmap/render/deferred_radiance.h"
 #include "envmap/render/envmap_renderer.h"
 #include "envmap/render/render.h"
+#include "batched_shading_check.h"
 
 namespace envmap {
 namespace {
 
-// Bitwise equality of floats (NaN payloads included), so -0 vs 0 or a rounding change fails.
-bool same(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0; }
-bool same(const Vec3& a, const Vec3& b) { return same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z); }
+using batched_shading::rotated_sky;
 
-std::shared_ptr<const EnvironmentMap> rotated_sky() {
-  const auto sky = std::make_shared<LatLongMap>(builtin_environment("sky", 128));
-  const float c = std::cos(0.7f), s = std::sin(0.7f);
-  return sky->with_transform(Mat3(c, 0, -s, 0, 1, 0, s, 0, c), 1.7f);
-}
-
-// Compares shade_many over the whole image (more terms than DeferredRadiance::kCapacity, so
-// flushes fall inside pixels' lobe lists) with shade() pixel by pixel; returns the number of
-// pixels that hit an object, so callers can check the scene was seen.
 int expect_shade_many_equals_shade(const Scene& scene, const RenderOptions& options) {
   const Camera camera = Camera::look_at({0.0f, 1.5f, 5.0f}, {0, 0.3f, 0}, {0, 1, 0}, 45.0f, 48, 36);
-  const EnvmapRenderer renderer(scene, camera, options);
-  const std::size_t n = std::size_t(camera.width()) * std::size_t(camera.height());
-  EXPECT_GT(n, DeferredRadiance::kCapacity);
-  std::vector<Ray> rays(n);
-  std::vector<std::optional<Hit>> hits(n);
-  std::vector<SampleKey> keys(n);
-  for (int y = 0; y < camera.height(); ++y) {
-    for (int x = 0; x < camera.width(); ++x) {
-      const std::size_t p = std::size_t(y) * std::size_t(camera.width()) + std::size_t(x);
-      rays[p] = camera.ray(x, y, 1, 4);
-      keys[p] = SampleKey{options.seed, std::uint32_t(p), 1};
-    }
-  }
-  renderer.accel().intersect_many(rays.data(), hits.data(), n);
-  std::vector<ShadedSample> batched(n);
-  renderer.shade_many(rays.data(), hits.data(), keys.data(), n, batched.data());
-  int hit = 0, nonzero = 0;
-  for (std::size_t p = 0; p < n; ++p) {
-    const ShadedSample one = renderer.shade(rays[p], hits[p], keys[p]);
-    const ShadedSample& many = batched[p];
-    EXPECT_TRUE(same(one.color, many.color)) << "pixel " << p << ": " << one.color.r << " vs " << many.color.r;
-    EXPECT_TRUE(same(one.depth, many.depth) && same(one.normal, many.normal) && same(one.position, many.position) &&
-                same(one.object_id, many.object_id) && same(one.direction, many.direction) &&
-                same(one.uv.x, many.uv.x) && same(one.uv.y, many.uv.y))
-        << "pixel " << p;
-    EXPECT_EQ(one.label, many.label) << "pixel " << p;
-    EXPECT_EQ(one.flags, many.flags) << "pixel " << p;
-    if (::testing::Test::HasFailure()) return hit;  // one pixel's report, not thousands
-    hit += bool(hits[p]);
-    nonzero += one.color.r > 0.0f;
-  }
-  EXPECT_GT(nonzero, int(n) / 2);  // the comparison is not of black images
-  return hit;
+  return batched_shading::expect_shade_many_equals_shade(EnvmapRenderer(scene, camera, options), camera, options.seed);
 }
 
 constexpr Filter kFilters[] = {Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area};
