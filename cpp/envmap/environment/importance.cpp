@@ -4,10 +4,10 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <mutex>
 #include <utility>
 
 #include "envmap/core/guided_search.h"
+#include "envmap/core/object_cache.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
 
@@ -134,17 +134,8 @@ float EnvironmentSampler::pdf(const Vec3& direction) const {
 }
 
 std::shared_ptr<const EnvironmentSampler> environment_sampler(const std::shared_ptr<const EnvironmentMap>& map) {
-  static std::mutex mutex;
-  static std::vector<std::pair<std::weak_ptr<const EnvironmentMap>, std::shared_ptr<const EnvironmentSampler>>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
-              cache.end());
-  for (const auto& entry : cache) {
-    if (entry.first.lock() == map) return entry.second;
-  }
-  auto sampler = std::make_shared<const EnvironmentSampler>(*map);
-  cache.emplace_back(map, sampler);
-  return sampler;
+  static ObjectCache<EnvironmentMap, EnvironmentSampler> cache;
+  return cache.get(map, [&] { return std::make_shared<const EnvironmentSampler>(*map); });
 }
 
 }  // namespace envmap

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <mutex>
 #include <utility>
 
 #if defined(__SSE2__)
@@ -12,6 +11,7 @@
 #endif
 
 #include "envmap/core/error.h"
+#include "envmap/core/object_cache.h"
 #include "envmap/core/parallel.h"
 #include "envmap/core/rng.h"
 #include "envmap/environment/convert.h"
@@ -535,27 +535,18 @@ PrefilteredMap prefilter_ggx(const EnvironmentMap& source, const PrefilterOption
 namespace envmap {
 
 std::shared_ptr<const PrefilteredMap> prefiltered_environment(const std::shared_ptr<const EnvironmentMap>& map) {
-  static std::mutex mutex;
-  static std::vector<std::pair<std::weak_ptr<const EnvironmentMap>, std::shared_ptr<const PrefilteredMap>>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
-              cache.end());
-  for (const auto& entry : cache) {
-    if (entry.first.lock() == map) return entry.second;
-  }
-  PrefilterOptions options;
-  options.levels = kRenderPrefilterLevels;
-  options.samples = kRenderPrefilterSamples;
-  const auto* cube = dynamic_cast<const CubeMap*>(map.get());
-  const LatLongMap* latlong = map->as_lat_long();
-  std::shared_ptr<const PrefilteredMap> result;
-  if ((cube && cube->size() <= kRenderPrefilterSize) || (latlong && latlong->height() <= kRenderPrefilterSize)) {
-    result = std::make_shared<const PrefilteredMap>(prefilter_ggx(*map, options));
-  } else {
-    result = std::make_shared<const PrefilteredMap>(prefilter_ggx(*to_cube(*map, kRenderPrefilterSize), options));
-  }
-  cache.emplace_back(map, result);
-  return result;
+  static ObjectCache<EnvironmentMap, PrefilteredMap> cache;
+  return cache.get(map, [&] {
+    PrefilterOptions options;
+    options.levels = kRenderPrefilterLevels;
+    options.samples = kRenderPrefilterSamples;
+    const auto* cube = dynamic_cast<const CubeMap*>(map.get());
+    const LatLongMap* latlong = map->as_lat_long();
+    if ((cube && cube->size() <= kRenderPrefilterSize) || (latlong && latlong->height() <= kRenderPrefilterSize)) {
+      return std::make_shared<const PrefilteredMap>(prefilter_ggx(*map, options));
+    }
+    return std::make_shared<const PrefilteredMap>(prefilter_ggx(*to_cube(*map, kRenderPrefilterSize), options));
+  });
 }
 
 }  // namespace envmap

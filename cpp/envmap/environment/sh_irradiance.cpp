@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <mutex>
 #include <utility>
 
 #include "envmap/core/error.h"
+#include "envmap/core/object_cache.h"
 #include "envmap/core/parallel.h"
 #include "envmap/environment/flat_map.h"
 #include "envmap/environment/lat_long_map.h"
@@ -286,17 +286,8 @@ ShCoeffs sh_project(const EnvironmentMap& map, int order, int threads) {
 }
 
 std::shared_ptr<const ShCoeffs> sh_projection(const std::shared_ptr<const EnvironmentMap>& map) {
-  static std::mutex mutex;
-  static std::vector<std::pair<std::weak_ptr<const EnvironmentMap>, std::shared_ptr<const ShCoeffs>>> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
-              cache.end());
-  for (const auto& entry : cache) {
-    if (entry.first.lock() == map) return entry.second;
-  }
-  auto coeffs = std::make_shared<const ShCoeffs>(sh_project(*map, kMaxShOrder));
-  cache.emplace_back(map, coeffs);
-  return coeffs;
+  static ObjectCache<EnvironmentMap, ShCoeffs> cache;
+  return cache.get(map, [&] { return std::make_shared<const ShCoeffs>(sh_project(*map, kMaxShOrder)); });
 }
 
 ShCoeffs sh_rotate(const ShCoeffs& coeffs, const glm::dmat3& world_from_map) {
