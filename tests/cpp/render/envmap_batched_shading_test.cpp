@@ -36,18 +36,25 @@ int expect_shade_many_equals_shade(const Scene& scene, const RenderOptions& opti
 
 constexpr Filter kFilters[] = {Filter::Nearest, Filter::Bilinear, Filter::Trilinear, Filter::Area};
 
-TEST(EnvmapBatchedShading, ShadeManyEqualsShadeOnMirrorsAndGlass) {
-  Scene scene(rotated_sky());
-  scene.add_teapot(4, Glass{1.5f, Color(0.9f, 1.0f, 0.8f)});
-  scene.add_sphere({1.6f, 0.5f, 0}, 0.6f, Mirror{});
-  scene.add_sphere({-1.7f, 0.4f, 0}, 0.5f, Emissive{Color(0.3f, 0.2f, 0.1f)});
+// The check under every filter, with `probe` (or none) as the render's probe.
+void expect_shade_many_equals_shade_for_every_filter(const Scene& scene,
+                                                     const std::shared_ptr<const Probe>& probe = nullptr) {
   for (const Filter filter : kFilters) {
     SCOPED_TRACE(std::string(kFilterNames.name(filter)));
     RenderOptions options;
     options.mode = Mode::EnvMap;
     options.filter = filter;
+    options.probe = probe;
     EXPECT_GT(expect_shade_many_equals_shade(scene, options), 300);
   }
+}
+
+TEST(EnvmapBatchedShading, ShadeManyEqualsShadeOnMirrorsAndGlass) {
+  Scene scene(rotated_sky());
+  scene.add_teapot(4, Glass{1.5f, Color(0.9f, 1.0f, 0.8f)});
+  scene.add_sphere({1.6f, 0.5f, 0}, 0.6f, Mirror{});
+  scene.add_sphere({-1.7f, 0.4f, 0}, 0.5f, Emissive{Color(0.3f, 0.2f, 0.1f)});
+  expect_shade_many_equals_shade_for_every_filter(scene);
 }
 
 TEST(EnvmapBatchedShading, ShadeManyEqualsShadeOnRoughLitAndTexturedSurfaces) {
@@ -64,13 +71,7 @@ TEST(EnvmapBatchedShading, ShadeManyEqualsShadeOnRoughLitAndTexturedSurfaces) {
   chrome.texgen = TexGen::Reflection;
   scene.add_sphere({0.0f, 0.3f, 1.2f}, 0.4f, chrome);
   scene.add_sphere({0.0f, -100.5f, 0}, 100.0f, Diffuse{});
-  for (const Filter filter : kFilters) {
-    SCOPED_TRACE(std::string(kFilterNames.name(filter)));
-    RenderOptions options;
-    options.mode = Mode::EnvMap;
-    options.filter = filter;
-    EXPECT_GT(expect_shade_many_equals_shade(scene, options), 300);
-  }
+  expect_shade_many_equals_shade_for_every_filter(scene);
 }
 
 TEST(EnvmapBatchedShading, ShadeManyEqualsShadeWithAParallaxProbe) {
@@ -81,14 +82,8 @@ TEST(EnvmapBatchedShading, ShadeManyEqualsShadeWithAParallaxProbe) {
   scene.add_sphere({1.6f, 0.5f, 0}, 0.6f, rough_mirror);
   scene.add_sphere({-1.6f, 0.5f, 0}, 0.6f, Mirror{});
   const auto probe_map = std::make_shared<LatLongMap>(builtin_environment("axes", 64));
-  for (const Filter filter : kFilters) {
-    SCOPED_TRACE(std::string(kFilterNames.name(filter)));
-    RenderOptions options;
-    options.mode = Mode::EnvMap;
-    options.filter = filter;
-    options.probe = std::make_shared<Probe>(probe_map, Vec3(0.0f, 0.5f, 0.0f), BoxProxy{Vec3(-4.0f), Vec3(4.0f)});
-    EXPECT_GT(expect_shade_many_equals_shade(scene, options), 300);
-  }
+  expect_shade_many_equals_shade_for_every_filter(
+      scene, std::make_shared<Probe>(probe_map, Vec3(0.0f, 0.5f, 0.0f), BoxProxy{Vec3(-4.0f), Vec3(4.0f)}));
 }
 
 }  // namespace
