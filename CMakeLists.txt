@@ -35,6 +35,7 @@ target_include_directories(envmap_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
 # sqrt only with -fno-math-errno. Neither changes a value (no FP trap is ever enabled, errno is
 # never read), so results stay bit-identical to the scalar code elsewhere.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/cpp/envmap/environment/fast_latlong.cpp
+                            ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/latlong_batch.cpp
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/sampling.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 target_compile_definitions(envmap_core PUBLIC ENVMAP_VERSION="${PROJECT_VERSION}")

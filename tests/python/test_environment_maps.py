@@ -108,6 +108,17 @@ def test_trilinear_lod_and_cone_angle(rng: np.random.Generator) -> None:
     )
 
 
+def test_lods_beyond_the_last_level_read_the_last_level(rng: np.random.Generator) -> None:
+    # A lod past INT_MAX once became a negative level index (a crash) in batched bilinear reads.
+    image = rng.uniform(size=(64, 128, 3)).astype(np.float32)
+    m = envmap.LatLongMap(image)
+    d = rng.normal(size=(20, 3))
+    mean = np.broadcast_to(image.mean(axis=(0, 1)), (20, 3))
+    for filter in ("nearest", "bilinear", "trilinear"):
+        for lod in (1e30, 3e9, 7.0):
+            np.testing.assert_allclose(m.sample(d, filter, lod=lod), mean, atol=1e-5)
+
+
 def test_conversions_report_progress(rng: np.random.Generator) -> None:
     m = envmap.LatLongMap(rng.uniform(size=(64, 128, 3)).astype(np.float32))
     seen: list[float] = []

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "envmap/core/simd_path.h"
 #include "envmap/core/types.h"
 
 namespace envmap {
@@ -50,7 +51,9 @@ inline Vec2 latlong_uv_fast(const Vec3& d) {
 }
 
 /// latlong_uv_fast of directions (x[k], y[k], z[k]), k < count, into u[k], v[k]: the same bits,
-/// vectorised. No output may alias an input.
-void latlong_uv_batch(const float* x, const float* y, const float* z, std::size_t count, float* u, float* v);
+/// vectorised (`path` as core/simd_path.h; every path gives the same bits). No output may alias
+/// an input.
+void latlong_uv_batch(const float* x, const float* y, const float* z, std::size_t count, float* u, float* v,
+                      SimdPath path = best_simd_path());
 
 }  // namespace envmap

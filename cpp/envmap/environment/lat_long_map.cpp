@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <array>
-#include <array>
 #include <cstddef>
 #include <cmath>
 #include <memory>
 #include <utility>
 
 #include "envmap/core/error.h"
+#include "envmap/environment/latlong_batch.h"
 #include "envmap/image/finite.h"
 
 namespace envmap {
@@ -18,6 +18,10 @@ LatLongMap::LatLongMap(Image image) {
     throw InvalidArgument(concat("lat-long map: expected a W x H image with 1 to ", kMaxMapChannels,
                                  " channels, got ", image.width(), "x", image.height(), "x",
                                  image.channels()));
+  }
+  if (double(image.width()) * double(image.height()) >= 4294967296.0) {  // latlong_batch.h's texel indices
+    throw InvalidArgument(concat("lat-long map: at most 2^32 - 1 texels, got ", image.width(), "x",
+                                 image.height()));
   }
   require_finite(image, "lat-long map");
   m_texels = std::make_shared<const FlatTexels>(std::move(image));
@@ -102,10 +106,12 @@ void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filt
   // As map_cone_into / map_lod_into: a cone picks the level for Trilinear only.
   const bool cone_lod = by == LevelBy::Cone && filter == Filter::Trilinear;
   const int levels = mip_levels();
-  auto lod_of = [&](std::size_t k) {
-    if (!level) return 0.0f;
-    return cone_lod ? lod_from_cone(level[k], texel_angle(), levels) : (by == LevelBy::Lod ? level[k] : 0.0f);
-  };
+  float lods[kLookupBatch];
+  const float* lod = by == LevelBy::Lod ? level : nullptr;  // nullptr: level 0
+  if (cone_lod && level) {
+    for (std::size_t k = 0; k < count; ++k) lods[k] = lod_from_cone(level[k], texel_angle(), levels);
+    lod = lods;
+  }
   if (filter == Filter::Nearest) {
     for (std::size_t k = 0; k < count; ++k) {
       float* o = out + k * std::size_t(C);
@@ -113,67 +119,18 @@ void LatLongMap::batch_impl(const DirectionArrays& dirs, std::size_t count, Filt
         std::fill(o, o + C, 0.0f);
         continue;
       }
-      sample_uv<C>(Vec2(u[k], v[k]), filter, lod_of(k), o);
+      sample_uv<C>(Vec2(u[k], v[k]), filter, lod ? lod[k] : 0.0f, o);
     }
     return;
   }
-  // Bilinear and Trilinear (sample_uv's reads, the same operations): first the taps of every
-  // lookup's one or two levels, then the blends, each lookup's texels requested kPrefetchAhead
-  // lookups before they are read (the misses overlap instead of coming one after the other).
-  // The levels are fetched once: pyramid.level() is an atomic load each.
-  std::array<FlatLevel, 32> view;
+  // Bilinear and Trilinear: each lookup's level (and trilinear()'s weight of the next one), then
+  // the reads of all of them (latlong_batch.h: sample_uv's reads, vectorised, the same bits).
+  std::array<FlatLevel, 32> view;  // fetched once: pyramid.level() is an atomic load each
   for (int l = 0; l < levels; ++l) view[std::size_t(l)] = m_texels->pyramid.level(l);
-  BilinearTaps taps[kLookupBatch][2];
-  float second[kLookupBatch];  // weight of the second level (trilinear's lod - l); 0: one level, -1: invalid
-  for (std::size_t k = 0; k < count; ++k) {
-    if (!valid_direction(Vec3(dirs.x[k], dirs.y[k], dirs.z[k]))) {
-      second[k] = -1.0f;
-      continue;
-    }
-    const float lod = lod_of(k);
-    int first;
-    float w = 0.0f;
-    if (filter == Filter::Bilinear) {
-      first = level_of(lod, levels);
-    } else {  // trilinear() in sampling.h
-      const float t = lod > 0.0f ? lod : 0.0f;
-      if (t >= float(levels - 1)) {
-        first = levels - 1;
-      } else {
-        first = int(t);
-        w = t - float(first);
-      }
-    }
-    const FlatLevel& a = view[std::size_t(first)];
-    taps[k][0] = bilinear_taps<C, true>(a, u[k] * float(a.width), v[k] * float(a.height));
-    if (w > 0.0f) {
-      const FlatLevel& b = view[std::size_t(first + 1)];
-      taps[k][1] = bilinear_taps<C, true>(b, u[k] * float(b.width), v[k] * float(b.height));
-    }
-    second[k] = w;
-  }
-  auto prefetch = [&](std::size_t k) {
-    if (second[k] < 0.0f) return;
-    prefetch_taps<C>(taps[k][0]);
-    if (second[k] > 0.0f) prefetch_taps<C>(taps[k][1]);
-  };
-  constexpr std::size_t kPrefetchAhead = 16;
-  for (std::size_t k = 0; k < std::min(count, kPrefetchAhead); ++k) prefetch(k);
-  for (std::size_t k = 0; k < count; ++k) {
-    if (k + kPrefetchAhead < count) prefetch(k + kPrefetchAhead);
-    float* o = out + k * std::size_t(C);
-    const float w = second[k];
-    if (w < 0.0f) {
-      std::fill(o, o + C, 0.0f);
-      continue;
-    }
-    blend_taps<C>(taps[k][0], o);
-    if (w > 0.0f) {
-      float next[C];
-      blend_taps<C>(taps[k][1], next);
-      for (int c = 0; c < C; ++c) o[c] += w * (next[c] - o[c]);
-    }
-  }
+  int first[kLookupBatch];
+  float blend[kLookupBatch];
+  plan_latlong_reads(dirs.x, dirs.y, dirs.z, lod, count, levels, filter == Filter::Trilinear, first, blend);
+  read_latlong_batch(view.data(), levels, C, LatLongReads{u, v, first, blend}, count, out);
 }
 
 void LatLongMap::map_batch_into(const DirectionArrays& dirs, std::size_t count, Filter filter, LevelBy by,

@@ -322,8 +322,8 @@ inline void trilinear(float lod, int levels, const Read& read, float* out) {
 /// Level index for a Nearest/Bilinear read at `lod`: floor, clamped to [0, levels - 1].
 inline int level_of(float lod, int levels) {
   if (!(lod > 0.0f)) return 0;
-  const int l = int(lod);
-  return l < levels - 1 ? l : levels - 1;
+  // Clamped before the conversion: int(lod) of a lod beyond INT_MAX is undefined.
+  return lod < float(levels - 1) ? int(lod) : levels - 1;
 }
 
 /// True if d is finite and non-zero.

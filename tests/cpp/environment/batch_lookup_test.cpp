@@ -8,10 +8,13 @@
 #include <random>
 #include <vector>
 
+#include "envmap/core/error.h"
+#include "envmap/core/simd_path.h"
 #include "envmap/environment/cube_map.h"
 #include "envmap/environment/fast_latlong.h"
 #include "envmap/environment/flat_map.h"
 #include "envmap/environment/lat_long_map.h"
+#include "envmap/environment/latlong_batch.h"
 #include "envmap/environment/mapping.h"
 
 namespace envmap {
@@ -49,6 +52,8 @@ Directions test_directions(std::size_t random_count, float max_level) {
   add(0, 0, 0), add(NAN, 0, 1), add(INFINITY, 0, 0), add(-0.0f, -0.0f, -0.0f);
   return d;
 }
+
+constexpr SimdPath kSimdPaths[] = {SimdPath::Baseline, SimdPath::Avx2};
 
 void expect_batch_equals_single(const EnvironmentMap& map, const char* what) {
   const Directions d = test_directions(3000, float(map.mip_levels()));
@@ -112,6 +117,16 @@ TEST(EnvBatchLookup, UvBatchIsBitIdenticalToOneAtATimeAndCloseToLibm) {
   const std::size_t n = d.x.size();
   std::vector<float> u(n), v(n);
   latlong_uv_batch(d.x.data(), d.y.data(), d.z.data(), n, u.data(), v.data());
+  // Every instruction-set path gives the same bits (simd_path.h).
+  for (SimdPath path : kSimdPaths) {
+    std::vector<float> u_path(n, -1.0f), v_path(n, -1.0f);
+    latlong_uv_batch(d.x.data(), d.y.data(), d.z.data(), n, u_path.data(), v_path.data(), path);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (std::isnan(u[k])) continue;  // NaN in, NaN or any value out
+      ASSERT_EQ(u_path[k], u[k]) << "path " << int(path) << ", direction " << k;
+      ASSERT_EQ(v_path[k], v[k]) << "path " << int(path) << ", direction " << k;
+    }
+  }
   double worst_u = 0.0, worst_v = 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     const Vec3 dir(d.x[k], d.y[k], d.z[k]);
@@ -132,6 +147,95 @@ TEST(EnvBatchLookup, UvBatchIsBitIdenticalToOneAtATimeAndCloseToLibm) {
   EXPECT_EQ(fast_atan2(-0.0f, -0.0f), std::atan2(-0.0f, -0.0f));
   EXPECT_TRUE(std::signbit(fast_atan2(-0.0f, 0.0f)));
   EXPECT_FALSE(std::signbit(fast_atan2(0.0f, 0.0f)));
+}
+
+// read_latlong_batch (latlong_batch.h) on each instruction-set path against bilinear_flat and
+// trilinear()'s blend one read at a time: random coordinates, the wrap and clamp edges, every
+// level (the last ones 1 texel tall), blends, invalid reads, a chunk boundary (count > 256).
+TEST(EnvBatchLookup, LatLongReadBatchIsBitIdenticalToOneBilinearReadAtATime) {
+  const Image image = random_image(40, 20, 3, 12);  // not a power of two: max(1, W >> l) rounds
+  const FlatPyramid pyramid(image);
+  std::vector<FlatLevel> levels;
+  for (int l = 0; l < pyramid.levels(); ++l) levels.push_back(pyramid.level(l));
+  const int last = pyramid.levels() - 1;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  std::vector<float> u, v, blend;
+  std::vector<int> level;
+  auto add = [&](float uu, float vv, int l, float w) { u.push_back(uu), v.push_back(vv), level.push_back(l), blend.push_back(w); };
+  for (int k = 0; k < 700; ++k) {
+    const int l = int(unit(rng) * float(last + 1)) % (last + 1);
+    add(unit(rng), unit(rng), l, l < last && k % 3 ? unit(rng) : 0.0f);
+  }
+  for (float uu : {0.0f, 1e-9f, 0.5f / 40.0f, 0.999999f, 1.0f})
+    for (float vv : {0.0f, 1e-9f, 0.999999f, 1.0f})
+      for (int l = 0; l <= last; ++l) add(uu, vv, l, l < last ? 0.25f : 0.0f);
+  add(0.3f, 0.3f, -1, 0.5f);  // invalid: zeros
+  add(NAN, NAN, -1, 0.0f);    // invalid with NaN coordinates (never converted)
+  const std::size_t n = u.size();
+  for (SimdPath path : kSimdPaths) {
+    std::vector<float> out(3 * n, -1.0f);
+    read_latlong_batch(levels.data(), int(levels.size()), 3, LatLongReads{u.data(), v.data(), level.data(), blend.data()},
+                       n, out.data(), path);
+    for (std::size_t k = 0; k < n; ++k) {
+      float expected[3] = {0.0f, 0.0f, 0.0f};
+      if (level[k] >= 0) {
+        const FlatLevel& a = levels[std::size_t(level[k])];
+        bilinear_flat<3, true>(a, u[k] * float(a.width), v[k] * float(a.height), expected);
+        if (blend[k] > 0.0f) {
+          const FlatLevel& b = levels[std::size_t(level[k] + 1)];
+          float next[3];
+          bilinear_flat<3, true>(b, u[k] * float(b.width), v[k] * float(b.height), next);
+          for (int c = 0; c < 3; ++c) expected[c] += blend[k] * (next[c] - expected[c]);
+        }
+      }
+      for (int c = 0; c < 3; ++c)
+        ASSERT_EQ(out[3 * k + std::size_t(c)], expected[c])
+            << "path " << int(path) << ", read " << k << " (u " << u[k] << ", v " << v[k] << ", level " << level[k]
+            << ", blend " << blend[k] << "), channel " << c;
+    }
+  }
+  // Levels not of the pyramid's sizes are refused (the kernel computes them).
+  std::vector<FlatLevel> wrong = levels;
+  wrong[1].width += 1;
+  std::vector<float> out(3 * n);
+  EXPECT_THROW(read_latlong_batch(wrong.data(), int(wrong.size()), 3,
+                                  LatLongReads{u.data(), v.data(), level.data(), blend.data()}, n, out.data()),
+               Error);
+}
+
+// plan_latlong_reads on each path against sampling.h's rules written out: valid_direction,
+// level_of for bilinear reads, trilinear()'s floor and fraction (NaN, negative and huge lods too).
+TEST(EnvBatchLookup, ReadPlanFollowsLevelOfAndTrilinear) {
+  Directions d = test_directions(500, 9.0f);
+  const std::size_t n = d.x.size();
+  std::vector<float> lod = d.level;
+  lod[0] = NAN, lod[1] = -2.0f, lod[2] = 1e30f, lod[3] = 7.0f, lod[4] = 6.999f, lod[5] = 0.0f;
+  const int levels = 8;
+  for (bool tri : {false, true}) {
+    for (SimdPath path : kSimdPaths) {
+      std::vector<int> level(n, -7);
+      std::vector<float> blend(n, -7.0f);
+      plan_latlong_reads(d.x.data(), d.y.data(), d.z.data(), lod.data(), n, levels, tri, level.data(), blend.data(),
+                         path);
+      for (std::size_t k = 0; k < n; ++k) {
+        int expected_level = -1;
+        float expected_blend = 0.0f;
+        if (valid_direction(Vec3(d.x[k], d.y[k], d.z[k]))) {
+          const float l = lod[k];
+          if (!tri) {
+            expected_level = level_of(l, levels);
+          } else {
+            const float t = l > 0.0f ? l : 0.0f;
+            expected_level = t >= float(levels - 1) ? levels - 1 : int(t);
+            expected_blend = t >= float(levels - 1) ? 0.0f : t - float(expected_level);
+          }
+        }
+        ASSERT_EQ(level[k], expected_level) << "trilinear " << tri << ", path " << int(path) << ", lookup " << k;
+        ASSERT_EQ(blend[k], expected_blend) << "trilinear " << tri << ", path " << int(path) << ", lookup " << k;
+      }
+    }
+  }
 }
 
 }  // namespace
