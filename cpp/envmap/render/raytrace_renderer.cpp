@@ -165,6 +165,14 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
   DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out);
   for (std::size_t p = 0; p < count; ++p) {
     ShadedSample s;
+    if (!hits[p]) {  // what trace_from() does for a primary miss, without its path machinery
+      deferred.add_lookup(std::uint32_t(p), Color(1.0f), rays[p].direction, m_spread, false, 1.0f);
+      s.color = out[p].color;  // what a flush in add_lookup added already
+      s.direction = rays[p].direction;
+      s.label = std::uint8_t(Label::Background);
+      out[p] = s;
+      continue;
+    }
     const TracedPath path = trace_from(rays[p], hits[p], m_spread, &s, keys[p], false, &deferred, std::uint32_t(p));
     s.color = out[p].color;  // what a flush during this path added already
     s.label = std::uint8_t(path.label.label);
