@@ -68,6 +68,20 @@ constexpr std::uint32_t nested_uniform_scramble(std::uint32_t x, std::uint32_t s
   return reverse_bits(laine_karras(reverse_bits(x), seed));
 }
 
+/// The second dimension of the Sobol sequence at `index`, bit-reversed: bit m is the XOR of the
+/// bits k of index whose direction number v_k has bit 31 - m, i.e. (Pascal's matrix mod 2,
+/// Lucas) of every k whose bits contain m's. That superset sum runs in five shift-and-XOR
+/// steps, one per bit of m, instead of a loop over index's 32 bits.
+constexpr std::uint32_t sobol_dimension1_reversed(std::uint32_t index) {
+  std::uint32_t z = index;
+  z ^= (z >> 1) & 0x55555555u;
+  z ^= (z >> 2) & 0x33333333u;
+  z ^= (z >> 4) & 0x0f0f0f0fu;
+  z ^= (z >> 8) & 0x00ff00ffu;
+  z ^= (z >> 16) & 0x0000ffffu;
+  return z;
+}
+
 /// A stratified point (u1, u2) in [0, 1)^2 for `key`'s sample at `bounce`, pair `pair` (see the
 /// top of the file). Over the samples 0 .. 2^m - 1 of one pixel the points are stratified.
 inline void sobol_pair(const SampleKey& key, std::uint32_t bounce, std::uint32_t pair, float& u1, float& u2) {
@@ -75,13 +89,12 @@ inline void sobol_pair(const SampleKey& key, std::uint32_t bounce, std::uint32_t
   h = mix64(h ^ key.pixel);
   h = mix64(h ^ (std::uint64_t(bounce) << 32 | (0x80000000u | pair)));
   const std::uint32_t index = nested_uniform_scramble(key.sample, std::uint32_t(h));
-  std::uint32_t x = reverse_bits(index), y = 0;  // Sobol dimensions 0 and 1
-  for (std::uint32_t i = index, v = 1u << 31; i != 0; i >>= 1, v ^= v >> 1) {
-    if (i & 1u) y ^= v;
-  }
+  // Sobol dimension 0 is reverse_bits(index) and dimension 1 reverse_bits(sobol_dimension1_
+  // reversed(index)); each is Owen-scrambled, nested_uniform_scramble(reverse_bits(r)) being
+  // reverse_bits(laine_karras(r)).
   const std::uint64_t g = mix64(h);
-  x = nested_uniform_scramble(x, std::uint32_t(g));
-  y = nested_uniform_scramble(y, std::uint32_t(g >> 32));
+  const std::uint32_t x = reverse_bits(laine_karras(index, std::uint32_t(g)));
+  const std::uint32_t y = reverse_bits(laine_karras(sobol_dimension1_reversed(index), std::uint32_t(g >> 32)));
   u1 = float(x >> 8) * (1.0f / 16777216.0f);
   u2 = float(y >> 8) * (1.0f / 16777216.0f);
 }

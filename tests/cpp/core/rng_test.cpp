@@ -7,6 +7,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <random>
+#include <vector>
 
 namespace envmap {
 namespace {
@@ -100,6 +102,26 @@ TEST(Rng, SobolPairsAreStratifiedPerPixelAndUniformAcrossPixels) {
   double chi2 = 0.0;
   for (int c : counts) chi2 += (c - n / 64.0) * (c - n / 64.0) / (n / 64.0);
   EXPECT_LT(chi2, 103.4);
+}
+
+// The superset-sum form of Sobol's second dimension against its definition: the XOR of the
+// direction numbers v_0 = 2^31, v_k = v_(k-1) ^ (v_(k-1) >> 1) of the index's set bits, and the
+// first points of the unscrambled sequence, 0, 1/2, 3/4, 1/4, 5/8, 1/8, 3/8, 7/8.
+TEST(Rng, SobolDimensionOneMatchesItsDirectionNumbers) {
+  auto by_direction_numbers = [](std::uint32_t index) {
+    std::uint32_t y = 0, v = 1u << 31;
+    for (int k = 0; k < 32; ++k, v ^= v >> 1)
+      if ((index >> k) & 1u) y ^= v;
+    return y;
+  };
+  std::mt19937 rng(17);
+  std::vector<std::uint32_t> indices = {0u, 1u, 2u, 3u, 0xffffffffu, 0x80000000u, 0x55555555u};
+  for (int k = 0; k < 100000; ++k) indices.push_back(std::uint32_t(rng()));
+  for (std::uint32_t index : indices)
+    ASSERT_EQ(reverse_bits(sobol_dimension1_reversed(index)), by_direction_numbers(index)) << "index " << index;
+  const double first[8] = {0.0, 0.5, 0.75, 0.25, 0.625, 0.125, 0.375, 0.875};
+  for (std::uint32_t i = 0; i < 8; ++i)
+    EXPECT_EQ(double(reverse_bits(sobol_dimension1_reversed(i))) / 4294967296.0, first[i]) << "index " << i;
 }
 
 }  // namespace
