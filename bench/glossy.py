@@ -11,10 +11,14 @@ importance too) in the variant ``llvm_ad_rgb`` (needs DRJIT_LIBLLVM_PATH; ``scal
 is not available).
 
 1. Speed: paths/s (camera samples per second, best of 2 warm runs) at equal spp and depth.
-2. Equal-time noise: each renderer gets the wall time envmap needs for SPP samples (Mitsuba's
-   spp scaled by the speed ratio); the error is the mean absolute difference from the
-   renderer's own reference (REF_SPP samples, another seed) relative to its mean, so it measures
-   noise alone. The error at equal spp (per-sample efficiency of the estimators) is printed too.
+2. Equal-time noise: each renderer's error against wall time (bench/convergence.py: renders at
+   1, 2, 4, ... spp, each the best of three timed runs after a warm one): envmap's up to SPP
+   samples, Mitsuba's until one render takes longer than envmap's SPP-sample render; Mitsuba's
+   error at that same wall time is interpolated between its two renders enclosing it (log-log).
+   The error is the mean absolute difference from the renderer's own reference (REF_SPP
+   samples, another seed) relative to its mean, so it measures noise alone (the agreement check
+   below shows that both converge to the same image). Goal: envmap's error lower than
+   Mitsuba's. The error at equal spp (per-sample efficiency of the estimators) is printed too.
 3. Agreement: at depth 32 (where neither renderer's cut matters: envmap's cut paths read the
    map, Mitsuba's end black), 64 x 64, both at REF_SPP: the mean relative difference of the two
    images must be below 3 sqrt(2) times the larger renderer's noise, or the comparison is void.
@@ -32,6 +36,7 @@ from typing import Any
 
 import envmap
 import numpy as np
+from convergence import error_at_time, error_curve, mean_relative_error
 from machine import describe
 
 os.environ.setdefault("DRJIT_LIBLLVM_PATH", "/usr/lib/x86_64-linux-gnu/libLLVM-19.so")
@@ -74,18 +79,16 @@ class Mitsuba:
         return np.asarray(image, dtype=np.float32)[..., :3]
 
 
-def _mre(image: np.ndarray, reference: np.ndarray) -> float:
-    return float(np.abs(image - reference).mean() / reference.mean())
-
-
 def _agree(mi: Any, material: Any, sky: np.ndarray, spp: int) -> bool:
     """Agreement at CHECK_DEPTH, where neither renderer's cut matters (envmap's cut paths read
     the map, Mitsuba's end black: 1.8 % brighter for envmap's rough glass at depth 8)."""
     ours = Envmap(material, CHECK_SIZE, sky, CHECK_DEPTH)
     theirs = Mitsuba(mi, ours)
     a, b = ours.render(spp, 21), theirs.render(spp, 21)
-    noise = max(_mre(ours.render(spp, 22), a), _mre(theirs.render(spp, 22), b)) / np.sqrt(2.0)
-    difference = _mre(a, b)
+    noise = max(
+        mean_relative_error(ours.render(spp, 22), a), mean_relative_error(theirs.render(spp, 22), b)
+    ) / np.sqrt(2.0)
+    difference = mean_relative_error(a, b)
     agrees = difference < 3.0 * np.sqrt(2.0) * noise
     print(f"  at depth {CHECK_DEPTH}, {CHECK_SIZE} x {CHECK_SIZE}, {spp} spp: means {a.mean():.4f} vs {b.mean():.4f}, "
           f"images differ by {difference:.4f} (relative), noise {noise:.4f}: "
@@ -119,16 +122,23 @@ def main() -> int:
         print(f"\n{name}: envmap {paths / t_ours / 1e6:.2f} M paths/s, Mitsuba {paths / t_theirs / 1e6:.2f} "
               f"M paths/s at {SPP} spp: envmap {ratio:.2f}x")  # fmt: skip
         ref_ours, ref_theirs = ours.render(ref_spp, 7), theirs.render(ref_spp, 7)
-        theirs_spp = max(1, round(SPP / ratio))
-        e_ours, e_theirs = (
-            _mre(ours.render(SPP, 11), ref_ours),
-            _mre(theirs.render(SPP, 11), ref_theirs),
-        )
-        print(f"  equal spp ({SPP}): envmap error {e_ours:.4f}, Mitsuba error "
-              f"{_mre(theirs.render(SPP, 11), ref_theirs):.4f}")  # fmt: skip
-        e_theirs = _mre(theirs.render(theirs_spp, 11), ref_theirs)
-        print(f"  equal time ({t_ours:.2f} s): envmap {SPP} spp error {e_ours:.4f}, "
-              f"Mitsuba {theirs_spp} spp error {e_theirs:.4f}")  # fmt: skip
+        # Error against wall time (bench/convergence.py), envmap's curve up to SPP, Mitsuba's
+        # until a render takes longer than envmap's SPP-sample one, so it encloses that time.
+        curve_ours = error_curve(lambda spp, r=ours: lambda: r.render(spp, 11), ref_ours, 0.0, SPP)
+        t_equal = curve_ours[-1].seconds
+        curve_theirs = error_curve(lambda spp, r=theirs: lambda: r.render(spp, 11), ref_theirs,
+                                   0.0, 64 * SPP, max_seconds=t_equal)  # fmt: skip
+        e_ours = curve_ours[-1].error
+        e_theirs_spp = next((p.error for p in curve_theirs if p.spp == SPP), None)
+        if e_theirs_spp is None:  # Mitsuba took envmap's time before SPP samples
+            e_theirs_spp = mean_relative_error(theirs.render(SPP, 11), ref_theirs)
+        print(f"  equal spp ({SPP}): envmap error {e_ours:.4f}, Mitsuba error {e_theirs_spp:.4f}")
+        e_theirs = error_at_time(curve_theirs, t_equal)
+        print(f"  equal time ({t_equal:.3f} s, envmap {SPP} spp): envmap error {e_ours:.4f}, "
+              f"Mitsuba error {e_theirs:.4f} (interpolated between its renders at "
+              + ", ".join(f"{p.spp} spp {p.seconds:.3f} s" for p in curve_theirs[-2:])
+              + f"); Mitsuba's error / envmap's {e_theirs / e_ours:.2f}, goal > 1: "
+              f"{'met' if e_ours < e_theirs else 'NOT met'}")  # fmt: skip
         void |= not _agree(mi, material, sky, ref_spp)
     return 1 if void else 0
 
