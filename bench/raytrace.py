@@ -313,11 +313,17 @@ def _variant_runs(variant: str) -> bool:
     return proc.returncode == 0
 
 
+def _modes(name: str) -> tuple[str, ...]:
+    """envmap's fresnel modes worth timing on scene `name`: both where it has glass (they are the
+    same on mirrors)."""
+    return ("split", "sample") if any(_Geometry(name).glass) else ("split",)
+
+
 def _speed(mi: Any, variants: list[str], name: str) -> None:
     """Paths/s and rays/s of envmap (split; sample where there is glass) and of each Mitsuba
     variant at SPEED_SIZE, 1 spp, DEPTH; the ray counts; the agreement check."""
     print(f"\n{name}")
-    modes = ("split", "sample") if any(_Geometry(name).glass) else ("split",)
+    modes = _modes(name)
     eye, dirs = _pixel_rays(name, SPEED_SIZE)
     paths = SPEED_SIZE * SPEED_SIZE
     split_rays, sample_rays = _count_rays(name, dirs, eye)
@@ -378,22 +384,23 @@ def _time_to_error(mi: Any, variants: list[str], name: str) -> None:
     quarter = _ours(name, size, REFERENCE_SPP // 4, CHECK_DEPTH)[0]()
     print(f"\n{name}: reference envmap split {REFERENCE_SPP} spp; its {REFERENCE_SPP // 4}-spp "
           f"render differs from it by {mean_relative_error(quarter, reference):.3%}")  # fmt: skip
-    runners: dict[str, Callable[[int], Callable[[], np.ndarray]]] = {}
-    for mode in ("split", "sample") if any(_Geometry(name).glass) else ("split",):
-        runners[f"envmap {mode}"] = lambda spp, mode=mode: _ours(
-            name, size, spp, CHECK_DEPTH, mode, seed=spp
-        )[0]
-    for variant in variants:
+    Runner = Callable[[int], Callable[[], np.ndarray]]
+
+    def ours(mode: str) -> Runner:
+        return lambda spp: _ours(name, size, spp, CHECK_DEPTH, mode, seed=spp)[0]
+
+    def theirs(variant: str) -> Runner:  # sets the variant: call it just before its curve
         mi.set_variant(variant)
         scene = mi.load_dict(_mitsuba_scene(name, size, CHECK_DEPTH))
-        runners[f"mitsuba {variant}"] = lambda spp, scene=scene, variant=variant: (
-            lambda: (mi.set_variant(variant), _mitsuba_render(mi, scene, spp, seed=spp))[1]
-        )
+        return lambda spp: lambda: _mitsuba_render(mi, scene, spp, seed=spp)
+
+    renderers: dict[str, Callable[[], Runner]] = {
+        **{f"envmap {mode}": lambda mode=mode: ours(mode) for mode in _modes(name)},
+        **{f"mitsuba {variant}": lambda variant=variant: theirs(variant) for variant in variants},
+    }
     times: dict[str, float | None] = {}
-    for label, runner in runners.items():
-        if label.startswith("mitsuba"):
-            mi.set_variant(label.split()[1])
-        points = error_curve(runner, reference, ERROR_TARGET, MAX_SPP)
+    for label, runner in renderers.items():
+        points = error_curve(runner(), reference, ERROR_TARGET, MAX_SPP)
         times[label] = time_to_error(points, ERROR_TARGET)
         below = first_below(points, ERROR_TARGET)
         curve = ", ".join(f"{p.spp}: {p.error:.2%}" for p in points)
