@@ -125,7 +125,7 @@ def main() -> int:
         # Error against wall time (bench/convergence.py), envmap's curve up to SPP, Mitsuba's
         # until a render takes longer than envmap's SPP-sample one, so it encloses that time.
         curve_ours = error_curve(lambda spp, r=ours: lambda: r.render(spp, 11), ref_ours, 0.0, SPP)
-        t_equal = curve_ours[-1].seconds
+        t_equal = min(curve_ours[-1].seconds, t_ours)  # the same work, timed five times
         curve_theirs = error_curve(lambda spp, r=theirs: lambda: r.render(spp, 11), ref_theirs,
                                    0.0, 64 * SPP, max_seconds=t_equal)  # fmt: skip
         e_ours = curve_ours[-1].error
