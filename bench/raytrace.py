@@ -33,7 +33,7 @@ measured in both renderers (spheres only): cut at k interactions, with only a wh
 shining (Mitsuba: a constant emitter; envmap: an emissive enclosure and a black map, since its
 cut paths read the map), the image mean is the fraction of paths that left within k
 interactions, and 1 + the sum over k = 1..depth of the fractions still inside is the rays per
-path. The three agree to 1e-3 rays per path (numpy's is an expectation, the renderers' one draw
+path. The three agree within 2e-3 rays per path (numpy's is an expectation, the renderers' one draw
 of 512^2 paths; Mitsuba also jitters its camera rays inside the pixel).
 
 Agreement: at 128 x 128 and depth 32, Mitsuba renders two independent estimates A, B with n samples each,
