@@ -18,6 +18,9 @@ SimdPath best_simd_path();
 /// True if `path` can run on this CPU (Baseline always).
 bool simd_path_available(SimdPath path);
 
+/// Whether a kernel asked to run `path` runs its AVX2 version (asked for and available).
+inline bool runs_avx2(SimdPath path) { return path == SimdPath::Avx2 && simd_path_available(SimdPath::Avx2); }
+
 }  // namespace envmap
 
 // The attribute that compiles a function for AVX2 (GCC and Clang on x86-64; empty elsewhere, where

@@ -33,7 +33,7 @@ ENVMAP_TARGET_AVX2 void uv_avx2(const float* x, const float* y, const float* z, 
 
 void latlong_uv_batch(const float* x, const float* y, const float* z, std::size_t count, float* u, float* v,
                       SimdPath path) {
-  if (path == SimdPath::Avx2 && simd_path_available(SimdPath::Avx2)) {
+  if (runs_avx2(path)) {
     uv_avx2(x, y, z, count, u, v);
   } else {
     uv_baseline(x, y, z, count, u, v);

@@ -70,7 +70,7 @@ ENVMAP_TARGET_AVX2 void address_avx2(const LevelSizes& sizes, int last, const fl
 
 void address(SimdPath path, const LevelSizes& sizes, int last, const float* u, const float* v, const int* level,
              int add, std::size_t n, Addresses& a) {
-  if (path == SimdPath::Avx2 && simd_path_available(SimdPath::Avx2)) {
+  if (runs_avx2(path)) {
     address_avx2(sizes, last, u, v, level, add, n, a);
   } else {
     address_baseline(sizes, last, u, v, level, add, n, a);
@@ -163,7 +163,7 @@ void plan_latlong_reads(const float* x, const float* y, const float* z, const fl
     }
     return;
   }
-  if (path == SimdPath::Avx2 && simd_path_available(SimdPath::Avx2)) {
+  if (runs_avx2(path)) {
     plan_avx2(x, y, z, lod, count, levels, trilinear, level, blend);
   } else {
     plan_baseline(x, y, z, lod, count, levels, trilinear, level, blend);
