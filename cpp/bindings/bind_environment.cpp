@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include "envmap/environment/convert.h"
 #include "envmap/environment/map_io.h"
 #include "envmap/environment/mapping.h"
+#include "envmap/environment/sampling.h"
 #include "envmap/environment/sh_irradiance.h"
 #include "job.h"
 #include "numpy_convert.h"
@@ -53,7 +55,8 @@ CArray<T> last_dim(const py::array& array, py::ssize_t k, const char* what) {
 // Throws naming `what` and the flat index of the first vector that is non-finite (or zero, for
 // directions).
 template <typename T>
-void check_vectors(const T* v, std::size_t count, int dim, bool direction, const char* what) {
+void check_vectors(const T* v, std::size_t count, int dim, bool direction, const char* what,
+                   std::size_t first_index = 0) {
   for (std::size_t k = 0; k < count; ++k) {
     bool finite = true, zero = true;
     for (int c = 0; c < dim; ++c) {
@@ -64,7 +67,7 @@ void check_vectors(const T* v, std::size_t count, int dim, bool direction, const
     if (!finite || (direction && zero)) {
       throw InvalidArgument(
           concat(what, ": ", direction ? "directions must be finite and non-zero" : "values must be finite",
-                 "; vector ", k, " (flat index) is ", finite ? "zero" : "not finite"));
+                 "; vector ", first_index + k, " (flat index) is ", finite ? "zero" : "not finite"));
     }
   }
 }
@@ -214,7 +217,6 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
   is_float32(dirs_in, "dirs");
   CArray<float> dirs = last_dim<float>(dirs_in, 3, "dirs");
   const std::size_t n = std::size_t(dirs.size()) / 3;
-  check_vectors(dirs.data(), n, 3, true, "dirs");
   if (!lod_in.is_none() && !cone_in.is_none())
     throw InvalidArgument("lod and cone_angle: give at most one of them");
   const bool by_cone = !cone_in.is_none();
@@ -235,6 +237,10 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
   const float* lv = has_levels ? levels.data() : nullptr;
   const std::size_t lv_step = has_levels && levels.size() > 1 ? 1 : 0;
   float* o = out.mutable_data();
+  // The directions are checked (check_vectors' rule and message) as they are copied, in the
+  // parallel loop: a separate scalar pass over them took a third of a large lookup. Lookups of
+  // invalid directions read zeros meanwhile; the first invalid one is reported after the loop.
+  std::atomic<std::size_t> first_invalid{n};
   {
     py::gil_scoped_release release;
     parallel_for(n, 4096, 0, [&](std::size_t begin, std::size_t end) {
@@ -242,15 +248,26 @@ py::array sample_map(const EnvironmentMap& map, const py::array& dirs_in, const 
       float x[kLookupBatch], y[kLookupBatch], z[kLookupBatch], lv_batch[kLookupBatch];
       for (std::size_t b = begin; b < end; b += kLookupBatch) {
         const std::size_t m = std::min(kLookupBatch, end - b);
+        int invalid = 0;  // an int of bitwise ORs: the copy loop stays branch-free
         for (std::size_t k = 0; k < m; ++k) {
           x[k] = d[3 * (b + k)], y[k] = d[3 * (b + k) + 1], z[k] = d[3 * (b + k) + 2];
-          if (lv) lv_batch[k] = lv[(b + k) * lv_step];
+          invalid |= !valid_direction(Vec3(x[k], y[k], z[k]));
+        }
+        if (lv)
+          for (std::size_t k = 0; k < m; ++k) lv_batch[k] = lv[(b + k) * lv_step];
+        if (invalid) {
+          std::size_t k = 0;
+          while (valid_direction(Vec3(x[k], y[k], z[k]))) ++k;
+          std::size_t seen = first_invalid.load();
+          while (b + k < seen && !first_invalid.compare_exchange_weak(seen, b + k)) {
+          }
         }
         map.sample_batch(DirectionArrays{x, y, z}, m, filter, by_cone ? LevelBy::Cone : LevelBy::Lod,
                          lv ? lv_batch : nullptr, o + b * std::size_t(c));
       }
     });
   }
+  if (const std::size_t k = first_invalid.load(); k < n) check_vectors(d + 3 * k, 1, 3, true, "dirs", k);
   return out;
 }
 

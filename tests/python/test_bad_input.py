@@ -192,6 +192,15 @@ def _cube() -> envmap.CubeMap:
     return envmap.CubeMap(np.full((6, 8, 8, 3), 0.5, np.float32))
 
 
+def _dirs_with_invalid() -> np.ndarray:
+    """200 000 unit-ish directions with a NaN at 70 001 and zero vectors at 130 000 and 199 999."""
+    d = np.ones((200_000, 3), np.float32)
+    d[70_001, 2] = np.nan
+    d[130_000] = 0.0
+    d[199_999] = 0.0
+    return d
+
+
 def _with_nan(shape: tuple[int, ...], index: tuple[int, ...], value: float = np.nan) -> np.ndarray:
     a = np.full(shape, 0.5, np.float32)
     a[index] = value
@@ -324,6 +333,10 @@ CASES += [
          InvalidInputError, r"r: directions must be finite and non-zero"),
     Case("sample-zero-direction", lambda f: envmap.LatLongMap(_image()).sample(np.zeros((2, 3))),
          InvalidInputError, r"dirs: directions must be finite and non-zero; vector 0"),
+    # Checked in the parallel lookup loop: the first invalid direction of all is named, not the
+    # first one a thread happened to find.
+    Case("sample-first-invalid-of-many", lambda f: envmap.LatLongMap(_image()).sample(_dirs_with_invalid()),
+         InvalidInputError, r"^dirs: directions must be finite and non-zero; vector 70001 \(flat index\) is not finite$"),
     Case("reflect-zero-normal", lambda f: envmap.reflect([1, 0, 0], [0, 0, 0]),
          InvalidInputError, r"n is \[0\.0, 0\.0, 0\.0\]; expected a nonzero direction"),
     Case("reflect-nan-normal", lambda f: envmap.reflect([1, 0, 0], [[0, 1, 0], [0, np.nan, 0]]),
