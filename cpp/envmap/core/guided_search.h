@@ -22,13 +22,28 @@ inline void build_guide(const float* values, std::size_t count, std::uint32_t* g
   }
 }
 
+/// std::upper_bound(first, first + count, key) - first for a key that is not NaN, without
+/// branches on the values (Khuong and Morin's layout-free form: the halving step is a
+/// conditional move), so a search at random keys does not mispredict once per level.
+inline std::size_t branchless_upper_bound(const float* first, std::size_t count, float key) {
+  if (count == 0) return 0;
+  const float* base = first;
+  // The answer stays in [base, base + count]: past base[half] if base[half] <= key.
+  while (count > 1) {
+    const std::size_t half = count / 2;
+    base = base[half] <= key ? base + half : base;
+    count -= half;
+  }
+  return std::size_t(base - first) + (*base <= key ? 1 : 0);
+}
+
 /// std::upper_bound(values, values + count, key) - values, through `guide` (build_guide's).
 inline std::size_t guided_upper_bound(const float* values, std::size_t count, const std::uint32_t* guide,
                                       float key) {
   if (!(key >= 0.0f && key < 1.0f))  // outside the guided range (NaN too): the full search
     return std::size_t(std::upper_bound(values, values + count, key) - values);
   const int g = int(key * float(kGuideBuckets));
-  return std::size_t(std::upper_bound(values + guide[g], values + guide[g + 1], key) - values);
+  return guide[g] + branchless_upper_bound(values + guide[g], guide[g + 1] - guide[g], key);
 }
 
 }  // namespace envmap

@@ -58,5 +58,28 @@ TEST(GuidedUpperBound, EqualsStdUpperBound) {
   }
 }
 
+// The branch-free search on its own: every length 0..40 of sorted arrays with ties, keys at and
+// between every value and beyond both ends.
+TEST(GuidedUpperBound, BranchlessSearchEqualsStdUpperBound) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> level(0, 9);
+  for (std::size_t n = 0; n <= 40; ++n) {
+    for (int trial = 0; trial < 20; ++trial) {
+      std::vector<float> values(n);
+      for (float& v : values) v = float(level(rng)) / 9.0f;  // many ties
+      std::sort(values.begin(), values.end());
+      std::vector<float> keys = {-1.0f, 2.0f};
+      for (int k = 0; k <= 9; ++k) {
+        const float v = float(k) / 9.0f;
+        keys.insert(keys.end(), {v, std::nextafter(v, 2.0f), std::nextafter(v, -1.0f)});
+      }
+      for (float key : keys) {
+        const auto expected = std::size_t(std::upper_bound(values.begin(), values.end(), key) - values.begin());
+        ASSERT_EQ(branchless_upper_bound(values.data(), n, key), expected) << "n " << n << " key " << key;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace envmap
