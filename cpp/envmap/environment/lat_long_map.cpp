@@ -27,13 +27,11 @@ LatLongMap::LatLongMap(Image image) {
   m_texels = std::make_shared<const FlatTexels>(std::move(image));
 }
 
-namespace {
-
-// The read at (u, v) at mip level lod; level(l) is level l for l in [0, levels - 1].
-template <int C, typename Level>
-inline void read_uv(const Level& level, int levels, Vec2 uv, Filter filter, float lod, float* out) {
+template <int C>
+void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const {
+  const FlatPyramid& pyramid = m_texels->pyramid;
   auto read = [&](int l, float* dst) {
-    const FlatLevel& img = level(l);
+    const FlatLevel& img = pyramid.level(l);
     const float x = uv.x * float(img.width), y = uv.y * float(img.height);
     if (filter == Filter::Nearest) {
       nearest_flat<C, true>(img, x, y, dst);
@@ -42,19 +40,10 @@ inline void read_uv(const Level& level, int levels, Vec2 uv, Filter filter, floa
     }
   };
   if (filter == Filter::Trilinear) {
-    trilinear<C>(lod, levels, read, out);
+    trilinear<C>(lod, pyramid.levels(), read, out);
   } else {
-    read(level_of(lod, levels), out);
+    read(level_of(lod, pyramid.levels()), out);
   }
-}
-
-}  // namespace
-
-template <int C>
-void LatLongMap::sample_uv(Vec2 uv, Filter filter, float lod, float* out) const {
-  const FlatPyramid& pyramid = m_texels->pyramid;
-  read_uv<C>([&](int l) -> const FlatLevel& { return pyramid.level(l); }, pyramid.levels(), uv, filter, lod,
-             out);
 }
 
 template <int C>

@@ -154,32 +154,10 @@ inline void prefetch_address(const float* p) {
 #endif
 }
 
-/// Asks the caches for the 2 x 2 texels bilinear_flat<C, WrapX>(img, x, y) will read. A batch
-/// requests its texels some lookups before it reads them, so the cache misses overlap instead
-/// of coming one after the other (lookups along a cube face's rows or at random directions
-/// are bound by them). Changes no value.
-template <int C, bool WrapX>
-inline void prefetch_bilinear_flat(const FlatLevel& img, float x, float y) {
-  const int w = img.width, h = img.height;
-  int i0 = int(std::floor(x - 0.5f)), j0 = int(std::floor(y - 0.5f));
-  if (WrapX) i0 = i0 < 0 ? i0 + w : i0;
-  i0 = i0 < 0 ? 0 : (i0 >= w ? w - 1 : i0);
-  j0 = j0 < 0 ? 0 : (j0 >= h ? h - 1 : j0);
-  const int j1 = j0 + 1 < h ? j0 + 1 : j0;
-  const float* p0 = img.data + (std::size_t(j0) * std::size_t(w) + std::size_t(i0)) * C;
-  const float* p1 = img.data + (std::size_t(j1) * std::size_t(w) + std::size_t(i0)) * C;
-  // First and last float of the two texels of each row (they may straddle a cache line); the
-  // texel after the last column (wrapped) is rare enough to miss.
-  prefetch_address(p0);
-  prefetch_address(p1);
-  if (i0 + 1 < w) {
-    prefetch_address(p0 + 2 * C - 1);
-    prefetch_address(p1 + 2 * C - 1);
-  }
-}
-
 /// Asks the caches for the four texels of taps (their first and last floats: a texel may
-/// straddle a cache line). Changes no value.
+/// straddle a cache line). A batch requests its texels some lookups before it reads them, so
+/// the cache misses overlap instead of coming one after the other (lookups along a cube face's
+/// rows or at random directions are bound by them). Changes no value.
 template <int C>
 inline void prefetch_taps(const BilinearTaps& t) {
   prefetch_address(t.p00);
