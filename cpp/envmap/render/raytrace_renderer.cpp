@@ -161,23 +161,15 @@ TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const Sam
 
 void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
                                   std::size_t count, ShadedSample* out) const {
-  for (std::size_t p = 0; p < count; ++p) out[p].color = Color(0.0f);
+  // Each sample is filled in place: trace_from() writes its AOVs (not its colour, which the
+  // deferred terms sum into, flushes included).
+  for (std::size_t p = 0; p < count; ++p) out[p] = ShadedSample{};
   DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out);
   for (std::size_t p = 0; p < count; ++p) {
-    ShadedSample s;
-    if (!hits[p]) {  // what trace_from() does for a primary miss, without its path machinery
-      deferred.add_lookup(std::uint32_t(p), Color(1.0f), rays[p].direction, m_spread, false, 1.0f);
-      s.color = out[p].color;  // what a flush in add_lookup added already
-      s.direction = rays[p].direction;
-      s.label = std::uint8_t(Label::Background);
-      out[p] = s;
-      continue;
-    }
-    const TracedPath path = trace_from(rays[p], hits[p], m_spread, &s, keys[p], false, &deferred, std::uint32_t(p));
-    s.color = out[p].color;  // what a flush during this path added already
-    s.label = std::uint8_t(path.label.label);
-    s.flags = path.label.flags;
-    out[p] = s;
+    const TracedPath path =
+        trace_from(rays[p], hits[p], m_spread, &out[p], keys[p], false, &deferred, std::uint32_t(p));
+    out[p].label = std::uint8_t(path.label.label);
+    out[p].flags = path.label.flags;
   }
   deferred.flush();
 }
@@ -232,6 +224,14 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
       stack.push(child);
     }
   };
+
+  // A primary ray that hits nothing reads the map (the loop's first step, and its label
+  // BACKGROUND with no flags), without the loop: most pixels of many images are such misses.
+  if (!primary_hit) {
+    escape(first, first.radiance_scale);
+    if (primary) primary->direction = primary_ray.direction;
+    return out;
+  }
 
   while (!stack.empty()) {
     const Frame f = stack.pop();
