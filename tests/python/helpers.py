@@ -40,6 +40,26 @@ def latlong_dir(uv: np.ndarray) -> np.ndarray:
     return np.stack([np.sin(2 * np.pi * u) * s, np.cos(np.pi * v), -np.cos(2 * np.pi * u) * s], -1)
 
 
+def look_at_directions(
+    eye: np.ndarray, target: np.ndarray, fov_y: float, w: int, h: int, up: np.ndarray | None = None
+) -> np.ndarray:
+    """Unit directions through the pixel centres, H x W x 3, of envmap's look-at camera at `eye`
+    looking at `target` (vertical field of view `fov_y` degrees, `up` default +y; pixel row 0 at
+    the top), in float64 and independent of envmap's code."""
+
+    def normalize(v: np.ndarray) -> np.ndarray:
+        return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+    back = normalize(np.asarray(eye, np.float64) - np.asarray(target, np.float64))
+    right = normalize(np.cross(np.array([0.0, 1.0, 0.0]) if up is None else up, back))
+    true_up = np.cross(back, right)
+    i, j = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
+    th = np.tan(np.radians(fov_y) / 2)
+    x = (2 * i / w - 1) * th * w / h
+    y = (1 - 2 * j / h) * th
+    return normalize(x[..., None] * right + y[..., None] * true_up - back)
+
+
 def latlong_nearest(texels: np.ndarray, d: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The nearest texel of the H x W (x C) lat-long ``texels`` in direction d, and the
     lookup's distance (in texels) to a texel edge (small: the filter's choice is ambiguous)."""

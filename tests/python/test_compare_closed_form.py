@@ -14,7 +14,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
-from helpers import latlong_nearest
+from helpers import latlong_nearest, look_at_directions
 
 MAP_W, MAP_H = 64, 32
 FOV = 40.0
@@ -26,18 +26,6 @@ def _normalize(v: np.ndarray) -> np.ndarray:
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.sum(a * b, axis=-1)
-
-
-def _primary(eye: np.ndarray, target: np.ndarray, w: int, h: int) -> np.ndarray:
-    """Unit primary directions, H x W x 3 (up = +y)."""
-    back = _normalize(eye - target)
-    right = _normalize(np.cross([0.0, 1.0, 0.0], back))
-    up = np.cross(back, right)
-    i, j = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
-    th = np.tan(np.radians(FOV) / 2)
-    x = (2 * i / w - 1) * th * w / h
-    y = (1 - 2 * j / h) * th
-    return _normalize(x[..., None] * right + y[..., None] * up - back)
 
 
 def _camera(eye: np.ndarray, target: np.ndarray, w: int, h: int) -> envmap.Camera:
@@ -93,7 +81,7 @@ def test_two_mirror_spheres_labels_match_closed_form(latlong) -> None:
         scene.add_sphere(c, 1.0, envmap.Mirror())
     result = envmap.compare(scene, _camera(eye, target, w, h), filter="nearest")
 
-    d = _primary(eye, target, w, h)
+    d = look_at_directions(eye, target, FOV, w, h)
     t = np.stack([_sphere_t(eye, d, c, 1.0) for c in SPHERES])
     first, t_hit = np.argmin(t, axis=0), np.min(t, axis=0)
     hit = np.isfinite(t_hit)
@@ -209,7 +197,9 @@ def test_glass_sphere_raytrace_matches_two_interface_closed_form(latlong, ior: f
         scene, _camera(eye, target, w, h), max_depth=MAX_DEPTH, filter="nearest"
     )
 
-    reference, judged, hit = _glass_reference(texels, eye, _primary(eye, target, w, h), ior)
+    reference, judged, hit = _glass_reference(
+        texels, eye, look_at_directions(eye, target, FOV, w, h), ior
+    )
     assert judged.sum() > 0.8 * hit.sum(), f"too many pixels excluded: {judged.sum()}/{hit.sum()}"
     diff = np.abs(result.raytrace - reference).max(axis=-1)
     worst = np.unravel_index(np.argmax(np.where(judged, diff, 0)), diff.shape)
@@ -237,7 +227,7 @@ def test_single_mirror_sphere_agrees_within_filter_tolerance(latlong) -> None:
     nearest = envmap.compare(scene, camera, filter="nearest")
     bilinear = envmap.compare(scene, camera, filter="bilinear", spp=4)
 
-    d = _primary(eye, target, w, h)
+    d = look_at_directions(eye, target, FOV, w, h)
     t = _sphere_t(eye, d, center, 1.0)
     hit = np.isfinite(t)
     n = _normalize(eye + np.where(hit, t, 0)[..., None] * d - center)
@@ -306,7 +296,7 @@ def test_room_parallax_labels_and_box_correction(latlong) -> None:
         filter="bilinear",
     )
 
-    d = _primary(eye, target, w, h)
+    d = look_at_directions(eye, target, FOV, w, h)
     t_ball = _sphere_t(eye, d, BALL_CENTER, BALL_RADIUS)
     t_wall = np.min([_box_t(eye, d, lo, hi) for lo, hi, _ in panels], axis=0)
     hit = t_ball < t_wall

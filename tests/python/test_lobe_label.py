@@ -10,6 +10,7 @@ import envmap
 import numpy as np
 from embreex import rtcore_scene
 from embreex.mesh_construction import TriangleMesh
+from helpers import look_at_directions
 
 FOV, W, H = 40.0, 96, 72
 EYE, TARGET = np.array([0.3, 0.4, 5.0]), np.zeros(3)
@@ -23,21 +24,9 @@ def _normalize(v: np.ndarray) -> np.ndarray:
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def _primary() -> np.ndarray:
-    """Unit primary directions, H x W x 3 (docs/conventions.md's pinhole, up = +y)."""
-    back = _normalize(EYE - TARGET)
-    right = _normalize(np.cross([0.0, 1.0, 0.0], back))
-    up = np.cross(back, right)
-    i, j = np.meshgrid(np.arange(W) + 0.5, np.arange(H) + 0.5)
-    th = np.tan(np.radians(FOV) / 2)
-    x = (2 * i / W - 1) * th * W / H
-    y = (1 - 2 * j / H) * th
-    return _normalize(x[..., None] * right + y[..., None] * up - back)
-
-
 def _sphere_hits() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(hit mask, hit points, reflected directions) of the primary rays on the sphere."""
-    d = _primary()
+    d = look_at_directions(EYE, TARGET, FOV, W, H)
     oc = EYE - CENTER
     b = np.sum(d * oc, -1)
     disc = b * b - (oc @ oc - RADIUS**2)

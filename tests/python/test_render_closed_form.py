@@ -10,7 +10,7 @@ from __future__ import annotations
 import envmap
 import numpy as np
 import pytest
-from helpers import latlong_nearest
+from helpers import latlong_nearest, look_at_directions
 
 W = H = 256
 EYE = np.array([0.0, 0.0, 4.0])
@@ -33,12 +33,7 @@ def _frame() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _primary_directions(w: int = W, h: int = H) -> np.ndarray:
-    right, true_up, back = _frame()
-    i, j = np.meshgrid(np.arange(w) + 0.5, np.arange(h) + 0.5)
-    th = np.tan(np.radians(FOV) / 2)
-    x = (2 * i / w - 1) * th * w / h
-    y = (1 - 2 * j / h) * th
-    return _normalize(x[..., None] * right + y[..., None] * true_up - back)
+    return look_at_directions(EYE, TARGET, FOV, w, h, UP)
 
 
 def _sphere_hits(d: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
