@@ -97,21 +97,13 @@ LABEL_MEANINGS: dict[Label, str] = {
 }
 """What each label means (docs/compare.md)."""
 
-STAT_FIELDS = (
-    "pixels",
-    "fraction",
-    "mean_error",
-    "max_error",
-    "mean_flip",
-    "mean_prefilter_error",
-    "mean_visibility_error",
-)
-"""The per-label statistics, in table order (``mean_flip`` only with FLIP, the last two only
-with the error decomposition)."""
-
 DECOMPOSITION_FIELDS = ("mean_prefilter_error", "mean_visibility_error")
 """The per-label statistics of the error decomposition (means of ``|prefilter_error|`` and
 ``|visibility_error|`` over the label's pixels)."""
+
+STAT_FIELDS = ("pixels", "fraction", "mean_error", "max_error", "mean_flip", *DECOMPOSITION_FIELDS)
+"""The per-label statistics, in table order (``mean_flip`` only with FLIP, the last two only
+with the error decomposition)."""
 
 ERROR_PNG_NOTE = (
     "error.png: mean |envmap - raytrace| over RGB (linear), log scale 1e-4 (and below, "
@@ -507,10 +499,7 @@ def _with_decomposition(c: Comparison, reference: np.ndarray) -> Comparison:
     stats = {name: dict(s) for name, s in c.stats.items()}
     for label in Label:
         mask = c.labels == label
-        for key, part in (
-            ("mean_prefilter_error", prefilter),
-            ("mean_visibility_error", visibility),
-        ):
+        for key, part in zip(DECOMPOSITION_FIELDS, (prefilter, visibility)):
             stats[label.name][key] = float(np.abs(part[mask]).mean()) if mask.any() else 0.0
     return dataclasses.replace(
         c,
