@@ -48,19 +48,17 @@ Color EnvmapRenderer::lookup(const Vec3& point, const Vec3& direction, float con
 // Deterministic: the sample key (for the ray tracer's random choices) is not needed.
 ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey&) const {
   ShadedSample out;
-  if (!hit) {
-    out.color = environment(ray.direction, m_spread);
-    out.direction = ray.direction;
-    return out;
+  if (hit) {
+    shade_hit(ray, *hit, out, nullptr, 0);
+  } else {
+    shade_miss(ray, out, nullptr, 0);
   }
-  shade_hit(ray, *hit, out, nullptr, 0);
   return out;
 }
 
 void EnvmapRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey*, std::size_t count,
                                 ShadedSample* out) const {
-  // Lobes read the probe's map if there is one; misses always read the scene's environment,
-  // so with a probe they are read at once (probe scenes are the rare case).
+  // Lobes read the probe's map if there is one (misses then read the scene's at once: shade_miss).
   const EnvironmentMap& lobe_map = m_options.probe ? *m_options.probe->map() : m_environment;
   DeferredRadiance deferred(lobe_map, m_options.filter, out);
   for (std::size_t p = 0; p < count; ++p) {
@@ -68,19 +66,25 @@ void EnvmapRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits,
     const std::uint32_t slot = std::uint32_t(p);
     if (hits[p]) {
       shade_hit(rays[p], *hits[p], out[p], &deferred, slot);
-      continue;
-    }
-    const Vec3& d = rays[p].direction;
-    out[p].direction = d;
-    if (m_options.probe) {
-      out[p].color = environment(d, m_spread);
     } else {
-      // -0 + x is x for every x (+0 + -0 would be +0) and 1 * x is x: shade()'s bits.
-      out[p].color = Color(-0.0f);
-      deferred.add_lookup(slot, Color(1.0f), d, m_spread, false, 1.0f);
+      shade_miss(rays[p], out[p], &deferred, slot);
     }
   }
   deferred.flush();
+}
+
+void EnvmapRenderer::shade_miss(const Ray& ray, ShadedSample& out, DeferredRadiance* deferred,
+                                std::uint32_t slot) const {
+  const Vec3& d = ray.direction;
+  out.direction = d;
+  // The deferred queue reads the lobes' map, the probe's when there is one: then read at once.
+  if (!deferred || m_options.probe) {
+    out.color = environment(d, m_spread);
+    return;
+  }
+  // -0 + x is x for every x (+0 + -0 would be +0) and 1 * x is x: the direct read's bits.
+  out.color = Color(-0.0f);
+  deferred->add_lookup(slot, Color(1.0f), d, m_spread, false, 1.0f);
 }
 
 void EnvmapRenderer::shade_hit(const Ray& ray, const Hit& hit, ShadedSample& out, DeferredRadiance* deferred,

@@ -53,6 +53,9 @@ class EnvmapRenderer {
   /// `slot` (out is then that slot's sample) instead of read now; every term keeps its order.
   void shade_hit(const Ray& ray, const Hit& hit, ShadedSample& out, DeferredRadiance* deferred,
                  std::uint32_t slot) const;
+  /// Shades a primary ray that hits nothing (the scene's environment; never the probe) into
+  /// `out`, queued in `deferred` as shade_hit does.
+  void shade_miss(const Ray& ray, ShadedSample& out, DeferredRadiance* deferred, std::uint32_t slot) const;
   Color environment(const Vec3& direction, float cone_angle) const;
   /// A secondary lookup from `point`: options.probe (parallax-corrected) if set, else environment().
   Color lookup(const Vec3& point, const Vec3& direction, float cone_angle) const;
