@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "envmap/core/rng.h"
@@ -84,6 +85,21 @@ TEST(EnvmapBatchedShading, ShadeManyEqualsShadeWithAParallaxProbe) {
   const auto probe_map = std::make_shared<LatLongMap>(builtin_environment("axes", 64));
   expect_shade_many_equals_shade_for_every_filter(
       scene, std::make_shared<Probe>(probe_map, Vec3(0.0f, 0.5f, 0.0f), BoxProxy{Vec3(-4.0f), Vec3(4.0f)}));
+}
+
+// A miss's queued lookup starts from -0 so that a texel of -0 (read as it is by Nearest) sums
+// to -0 as shade()'s direct read does; starting from +0 would give +0 there.
+TEST(EnvmapBatchedShading, MissesKeepTheSignOfANegativeZeroTexel) {
+  Image sky = builtin_environment("sky", 128);
+  for (int y = sky.height() / 2; y < sky.height(); ++y)  // below the horizon, every other column
+    for (int x = 0; x < sky.width(); x += 2)
+      for (int c = 0; c < sky.channels(); ++c) sky.at(x, y, c) = -0.0f;
+  Scene scene(std::make_shared<LatLongMap>(std::move(sky)));
+  scene.add_sphere({0, 0.3f, 0}, 0.6f, Mirror{});
+  RenderOptions options;
+  options.mode = Mode::EnvMap;
+  options.filter = Filter::Nearest;
+  EXPECT_GT(expect_shade_many_equals_shade(scene, options), 50);  // the mirror is in view
 }
 
 }  // namespace
