@@ -23,6 +23,7 @@ class FixedStack {
 
   bool empty() const { return m_size == 0; }
   std::size_t size() const { return m_size; }
+  void clear() { m_size = 0; }
   void push(const T& value) {
     assert(m_size < N);
     std::memcpy(static_cast<void*>(&m_storage[m_size * sizeof(T)]), &value, sizeof(T));

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
+#include <memory>
+#include <optional>
 #include <variant>
 
 #include "envmap/core/fixed_stack.h"
@@ -102,6 +106,45 @@ struct RaytraceRenderer::Frame {
   bool labelled = true;             // takes part in the classification (not after a lit hit)
 };
 
+// One path in flight: what it starts from, its stack of pending rays and what it has found.
+// trace_from() runs one path to its end; shade_many() runs a tile's paths in rounds of one ray
+// each (a wavefront), so that their rays are intersected together.
+struct RaytraceRenderer::Path {
+  void start(const Ray& ray, const std::optional<Hit>& hit, float spread_angle, ShadedSample* aovs,
+             const SampleKey& sample_key, bool skeleton_only, DeferredRadiance* terms, std::uint32_t term_slot) {
+    primary_ray = ray;
+    primary_hit = hit;
+    spread = spread_angle;
+    primary = aovs;
+    key = sample_key;
+    skeleton = skeleton_only;
+    deferred = terms;
+    slot = term_slot;
+    stack.clear();
+    classifier = Classifier{};
+    classify = irradiance = rough_primary = false;
+    out = TracedPath{};
+  }
+
+  Ray primary_ray;
+  std::optional<Hit> primary_hit;
+  float spread = 0.0f;
+  ShadedSample* primary = nullptr;  // receives the primary hit's AOVs (nullptr: not wanted)
+  SampleKey key;
+  bool skeleton = false;  // trace the specular skeleton (trace_from's `skeleton`)
+  DeferredRadiance* deferred = nullptr;  // takes the radiance as terms of `slot` (else out.color)
+  std::uint32_t slot = 0;
+
+  // A stack of at most one pending sibling per depth plus the current ray (binary splits).
+  FixedStack<Frame, kMaxRaytraceDepth + 2> stack;  // uninitialised storage: see fixed_stack.h
+  Frame current;  // popped by next_ray(), waiting for its hit
+  Classifier classifier;
+  bool classify = false;
+  bool irradiance = false;     // the primary hit is labelled IRRADIANCE (path_label.h)
+  bool rough_primary = false;  // labelled by its skeleton afterwards (path_label.h's LOBE rule)
+  TracedPath out;              // out.color: the radiance when not deferred
+};
+
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
     : RaytraceRenderer(scene, options, camera.pixel_spread_angle(), false) {
   m_eye_from_world = camera.eye_from_world();
@@ -147,11 +190,9 @@ Color RaytraceRenderer::environment(const Vec3& direction, float cone_angle) con
 }
 
 ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key) const {
+  // One path through the wavefront of shade_many(): its rays are intersected as the tile's are.
   ShadedSample out;
-  const TracedPath path = trace_from(ray, hit, m_spread, &out, key, false);
-  out.color = path.color;
-  out.label = std::uint8_t(path.label.label);
-  out.flags = path.label.flags;
+  shade_many(&ray, &hit, &key, 1, &out);
   return out;
 }
 
@@ -161,263 +202,311 @@ TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const Sam
 
 void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
                                   std::size_t count, ShadedSample* out) const {
-  // Each sample is filled in place: trace_from() writes its AOVs (not its colour, which the
+  // Each sample is filled in place: begin() and step() write its AOVs (not its colour, which the
   // deferred terms sum into, flushes included).
   for (std::size_t p = 0; p < count; ++p) out[p] = ShadedSample{};
   DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out);
-  for (std::size_t p = 0; p < count; ++p) {
-    const TracedPath path =
-        trace_from(rays[p], hits[p], m_spread, &out[p], keys[p], false, &deferred, std::uint32_t(p));
-    out[p].label = std::uint8_t(path.label.label);
-    out[p].flags = path.label.flags;
+  // The paths in flight, one array per thread reused by every call (a path holds its stack of
+  // pending rays, 5 KB): nothing in here runs other tasks, so no call nests in another's.
+  thread_local std::unique_ptr<Path[]> paths = std::make_unique<Path[]>(kWavefrontPaths);
+  std::array<std::uint32_t, kWavefrontPaths> waiting;  // paths whose current ray waits for its hit
+  std::array<Ray, kWavefrontPaths> batch;
+  std::array<std::optional<Hit>, kWavefrontPaths> found;
+  for (std::size_t base = 0; base < count; base += kWavefrontPaths) {
+    const std::size_t n = std::min(kWavefrontPaths, count - base);
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      Path& path = paths[k];
+      const std::size_t p = base + k;
+      path.start(rays[p], hits[p], m_spread, &out[p], keys[p], false, &deferred, std::uint32_t(p));
+      begin(path);
+      // The primary hit is known: its step runs now, and the path's first secondary ray waits.
+      if (next_ray(path)) {
+        step(path, path.primary_hit);
+        if (next_ray(path)) waiting[w++] = std::uint32_t(k);
+      }
+    }
+    // Rounds: every waiting path's ray is intersected with the others', then each path takes its
+    // step and, if it goes on, waits with its next ray. Round r holds each path's r-th secondary
+    // ray, so how a ray is intersected depends on it alone, never on the other rays (shade()
+    // of one ray gives shade_many()'s bits; Embree's lanes are independent).
+    int round = 0;
+    while (w > 0) {
+      for (std::size_t i = 0; i < w; ++i) batch[i] = paths[waiting[i]].current.ray;
+      if (round < kCoherentRounds) {
+        m_accel->intersect_many(batch.data(), found.data(), w);
+      } else {
+        for (std::size_t i = 0; i < w; ++i) found[i] = intersect(batch[i]);
+      }
+      ++round;
+      std::size_t still = 0;
+      for (std::size_t i = 0; i < w; ++i) {
+        Path& path = paths[waiting[i]];
+        step(path, found[i]);
+        if (next_ray(path)) waiting[still++] = waiting[i];
+      }
+      w = still;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const TracedPath path = finish(paths[k]);
+      out[base + k].label = std::uint8_t(path.label.label);
+      out[base + k].flags = path.label.flags;
+    }
   }
   deferred.flush();
 }
 
 TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
                                         float spread, ShadedSample* primary, const SampleKey& key,
-                                        bool skeleton, DeferredRadiance* deferred, std::uint32_t slot) const {
-  TracedPath out;
-  const auto& objects = m_scene.objects();
-  const int max_depth = m_max_depth;
-  // A stack of at most one pending sibling per depth plus the current ray (binary splits).
-  FixedStack<Frame, kMaxRaytraceDepth + 2> stack;  // uninitialised storage: see fixed_stack.h
+                                        bool skeleton) const {
+  Path path;
+  path.start(primary_ray, primary_hit, spread, primary, key, skeleton, nullptr, 0);
+  begin(path);
+  while (next_ray(path)) step(path, path.current.depth == 0 ? path.primary_hit : intersect(path.current.ray));
+  return finish(path);
+}
+
+void RaytraceRenderer::add(Path& path, const Color& c) const {
+  if (path.deferred) {
+    path.deferred->add(path.slot, c);
+  } else {
+    path.out.color += c;
+  }
+}
+
+void RaytraceRenderer::escape(Path& path, const Frame& fr, float scale) const {
+  const Color factor = fr.weight * scale;
+  const bool weighted = fr.bsdf_pdf > 0.0f;
+  const float mis = weighted ? escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : 1.0f;
+  if (path.deferred) {
+    path.deferred->add_lookup(path.slot, factor, fr.ray.direction, fr.spread, weighted, mis);
+    return;
+  }
+  const Color l = factor * environment(fr.ray.direction, fr.spread);
+  path.out.color += weighted ? l * mis : l;
+}
+
+void RaytraceRenderer::push(Path& path, const Frame& child) const {
+  if (max_component(child.weight) < kMinBranchWeight) {
+    escape(path, child);
+  } else {
+    path.stack.push(child);
+  }
+}
+
+void RaytraceRenderer::begin(Path& path) const {
   Frame first;
-  first.ray = primary_ray;
-  first.spread = spread;
-  stack.push(first);
+  first.ray = path.primary_ray;
+  first.spread = path.spread;
+  // A primary ray that hits nothing reads the map (label BACKGROUND, no flags) without a step:
+  // most pixels of many images are such misses.
+  if (!path.primary_hit) {
+    escape(path, first, first.radiance_scale);
+    if (path.primary) path.primary->direction = path.primary_ray.direction;
+    return;
+  }
+  path.stack.push(first);
+}
 
-  Classifier classifier;
-  bool classify = false;
-  bool irradiance = false;  // the primary hit is labelled IRRADIANCE (path_label.h)
-  bool rough_primary = false;  // labelled by its skeleton afterwards (path_label.h's LOBE rule)
+bool RaytraceRenderer::next_ray(Path& path) const {
+  while (!path.stack.empty()) {
+    const Frame f = path.stack.pop();
+    // A ray past the last interaction is intersected only to classify what it misses.
+    if (f.depth == m_max_depth && !(path.classify && f.labelled)) {
+      escape(path, f);
+      continue;
+    }
+    path.current = f;
+    return true;
+  }
+  return false;
+}
 
-  // Every term of the path's radiance goes through add() / escape(), in order (a deferred
-  // path's sum must round as this one's).
-  auto add = [&](const Color& c) {
-    if (deferred) {
-      deferred->add(slot, c);
+void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
+  const auto& objects = m_scene.objects();
+  const Frame f = path.current;
+  const Vec3& d = f.ray.direction;
+  ShadedSample* primary = path.primary;
+  if (!hit) {
+    escape(path, f, f.radiance_scale);
+    if (f.depth == 0 && primary) primary->direction = d;
+    return;
+  }
+  const std::uint32_t id = m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];
+  const SceneObject& object = objects[id];
+  Color weight = f.weight;  // Beer-Lambert along a segment inside glass
+  if (const auto* medium = f.inside != kOutside ? std::get_if<Glass>(&objects[f.inside].material) : nullptr) {
+    if (medium->absorption != Color(0.0f)) weight *= glm::exp(-medium->absorption * hit->t);
+  }
+
+  Label event = Label::Agree;  // Agree = no event
+  if (f.depth == 0) {
+    path.rough_primary = object.role == Role::Object && is_rough(object.material);
+    path.classify = object.role == Role::Object &&
+                    (is_specular(object.material) || (path.skeleton && path.rough_primary)) &&
+                    !m_options.environment_at_infinity;  // no ray after the primary hit is intersected
+    path.classifier.result.label = object.role == Role::Object ? Label::Agree : Label::Background;
+    if (object.role == Role::Object && is_lit(object.material) && m_env_sampler && !m_env_sampler->black()) {
+      path.classifier.result.label = Label::Irradiance;
+      path.classifier.result.flags = label_bit(Label::Irradiance);
+      path.irradiance = true;
+    }
+  } else if (path.classify && f.labelled) {
+    const bool is_object = object.role == Role::Object;
+    if (f.inside != kOutside) {
+      event = id == f.inside ? Label::Refraction : is_object ? Label::Inter : Label::Parallax;
     } else {
-      out.color += c;
+      event = id == f.from ? Label::Self : is_object ? Label::Inter : Label::Parallax;
+    }
+  }
+  if (f.depth == m_max_depth) {  // cut: classify, then read the map as if the ray escaped
+    if (event != Label::Agree) path.classifier.event(event, f.dominant);
+    path.classifier.event(Label::Depth, f.dominant);
+    escape(path, f);  // as next_ray()'s unclassified cut
+    return;
+  }
+
+  // Object-space data (a sphere's uv: atan2 and acos) only for a surface texture mapping.
+  const SurfacePoint sp = surface_point(object, f.ray, *hit, true, uses_surface_mapping(object.material));
+  const Vec3& n = sp.normal;
+  const RayCone cone{f.width + f.spread * hit->t, f.spread};  // the cone at the hit
+  const Vec3& ng = hit->geometric_normal;                     // outward (winding / sphere)
+  const Vec3 facing_ng = sp.front_face ? ng : -ng;
+  const float offset = ray_offset(sp.position, f.ray, hit->t);
+  const ShadingFrame frame = arrival_frame(sp, d);
+  const Interaction in = path.skeleton && is_rough(object.material)
+                             ? interact(skeleton_of(object.material), frame, d, cone, GlassTint::Entering)
+                             : interact(object.material, frame, d, cone, GlassTint::Entering);
+  if (f.depth == 0 && primary) {
+    primary->depth = hit->t;
+    primary->position = sp.position;
+    primary->normal = n;
+    primary->object_id = float(id);
+    primary->direction = in.direction;
+  }
+  // TIR leaving the glass the ray travels in: the second interface totally reflects.
+  if (event == Label::Refraction && in.tir) event = Label::Tir;
+  if (event != Label::Agree) path.classifier.event(event, f.dominant);
+
+  // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
+  // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
+  auto sampled_step = [&](float scale) {
+    const RoughChild next =
+        rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, path.key);
+    add(path, weight * f.radiance_scale * next.direct);
+    if (next.continues) {
+      Frame child;
+      child.ray = next.ray;
+      child.weight = weight * next.weight;
+      child.width = cone.width;
+      child.spread = f.spread;
+      child.radiance_scale = f.radiance_scale * (next.transmitted ? scale : 1.0f);
+      // The medium as for smooth glass below (a rough mirror has no interior).
+      const bool goes_in = glm::dot(ng, next.ray.direction) < 0.0f;
+      child.inside = !has_interior(object.material) ? f.inside
+                     : goes_in                      ? id
+                     : f.inside == id               ? kOutside
+                                                    : f.inside;
+      child.from = id;
+      child.depth = f.depth + 1;
+      child.dominant = f.dominant;
+      child.bsdf_pdf = next.pdf;
+      child.labelled = f.labelled && !in.lit;
+      push(path, child);
     }
   };
-  // Adds the map along a ray that leaves the scene (MIS-weighted if a rough BSDF sampled it), times
-  // `scale`. Reads of the map that stand for rays not traced (culled or cut by max_depth) pass 1,
-  // leaving out radiance_scale: they assume the ray escapes, which takes it back through the
-  // interfaces it is inside of.
-  auto escape = [&](const Frame& fr, float scale = 1.0f) {
-    const Color factor = fr.weight * scale;
-    const bool weighted = fr.bsdf_pdf > 0.0f;
-    const float mis = weighted ? escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : 1.0f;
-    if (deferred) {
-      deferred->add_lookup(slot, factor, fr.ray.direction, fr.spread, weighted, mis);
+  if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
+    sampled_step(transmission_scale(object.material, frame));
+    return;
+  }
+  if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
+    std::array<Frame, 2> children;
+    int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance
+    for (int k = 0; k < in.lobe_count; ++k) {
+      const Lobe& lobe = in.lobes[k];
+      Frame& c = children[k];
+      // Glass: the origin moves to the side of the geometric surface the child leaves into
+      // (as Mitsuba's spawn_ray, pbrt's OffsetRayOrigin): a lobe about the shading normal may
+      // leave on the other side than its kind suggests. A mirror's reflection always starts
+      // on the side the ray came from (near silhouettes it may then hit the mirror: SELF).
+      const bool goes_in = has_interior(object.material) ? glm::dot(ng, lobe.direction) < 0.0f : !sp.front_face;
+      c.ray.origin = sp.position + (goes_in ? -offset : offset) * ng;
+      c.ray.direction = lobe.direction;
+      c.weight = weight * lobe.fresnel * lobe.tint;
+      c.width = cone.width;
+      c.spread = lobe.spread;
+      c.radiance_scale = f.radiance_scale;
+      if (lobe.kind == LobeKind::Transmission) c.radiance_scale *= transmission_scale(object.material, frame);
+      // The medium (for absorption and labels only): a child into a glass's interior travels
+      // in it; one out of it leaves it if the ray was in it, else stays where it was. A
+      // mirror has no interior (a ray off either side stays in what it travelled in).
+      c.inside = !has_interior(object.material) ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
+      c.from = id;
+      c.depth = f.depth + 1;
+      c.labelled = f.labelled;
+      if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
+    }
+    if (in.lobe_count == 2 && m_options.fresnel == FresnelMode::Sample) {
+      // One lobe, reflection with probability F: its weight F / P(F) = 1 (and 1 - F over
+      // 1 - F for transmission), so only the tint stays. The path is one chain, so its
+      // depth names the draw uniquely.
+      const int k = uniform_float(path.key, std::uint32_t(f.depth)) < in.lobes[0].fresnel ? 0 : 1;
+      Frame& chosen = children[k];
+      chosen.weight = weight * in.lobes[k].tint;
+      chosen.dominant = f.dominant;
+      push(path, chosen);
       return;
     }
-    const Color l = factor * environment(fr.ray.direction, fr.spread);
-    out.color += weighted ? l * mis : l;
-  };
-  // A child ray: traced later, or, below the weight threshold, the map now.
-  auto push = [&](const Frame& child) {
-    if (max_component(child.weight) < kMinBranchWeight) {
-      escape(child);
-    } else {
-      stack.push(child);
+    // Pushed last first, so lobes[0] (the reflection) is traced first.
+    for (int k = in.lobe_count - 1; k >= 0; --k) {
+      children[k].dominant = f.dominant && k == dominant;
+      push(path, children[k]);
     }
-  };
-
-  // A primary ray that hits nothing reads the map (the loop's first step, and its label
-  // BACKGROUND with no flags), without the loop: most pixels of many images are such misses.
-  if (!primary_hit) {
-    escape(first, first.radiance_scale);
-    if (primary) primary->direction = primary_ray.direction;
-    return out;
+    return;
   }
-
-  while (!stack.empty()) {
-    const Frame f = stack.pop();
-    const Vec3& d = f.ray.direction;
-    // A ray past the last interaction is intersected only to classify what it misses.
-    if (f.depth == max_depth && !(classify && f.labelled)) {
-      escape(f);
-      continue;
+  Color c = in.emission;
+  if (in.lit) {
+    const Light& light = m_scene.light();
+    // The shadow ray: only where the light is in front of the surface (else only ambient anyway).
+    const Vec3 to_light = light.position - sp.position;
+    const float distance = glm::length(to_light);
+    bool lit = distance > 0.0f && glm::dot(n, to_light) > 0.0f;
+    if (lit) {
+      Ray shadow;
+      shadow.origin = sp.position + offset * facing_ng;
+      shadow.direction = to_light / distance;
+      shadow.t_max = distance - offset;
+      lit = m_options.environment_at_infinity || !m_accel->occluded(shadow);
     }
-    const std::optional<Hit> hit = f.depth == 0 ? primary_hit : intersect(f.ray);
-    if (!hit) {
-      escape(f, f.radiance_scale);
-      if (f.depth == 0 && primary) primary->direction = d;
-      continue;
+    c = lit ? fixed_function_lighting(in.surface, light, light.position, sp.position, n, -d)
+            : in.surface.ambient_diffuse * light.ambient;
+    const TextureStage& stage = in.texture;
+    if (stage.source == TextureStage::Source::Environment) {
+      // A texture lookup (GL_REFLECTION_MAP), not a ray: the map, unoccluded.
+      c = texture_stage(stage, c, Vec4(environment(stage.direction, stage.spread), 1.0f));
+    } else if (stage.source == TextureStage::Source::Image) {
+      const Vec2 uv = texture_coordinates(object, stage, sp, m_eye_from_world);
+      if (f.depth == 0 && primary) primary->uv = uv;
+      c = texture_stage(stage, c, sample_stage(stage, uv));
     }
-    const std::uint32_t id =
-        m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];
-    const SceneObject& object = objects[id];
-    Color weight = f.weight;  // Beer-Lambert along a segment inside glass
-    if (const auto* medium =
-            f.inside != kOutside ? std::get_if<Glass>(&objects[f.inside].material) : nullptr) {
-      if (medium->absorption != Color(0.0f)) weight *= glm::exp(-medium->absorption * hit->t);
-    }
-
-    Label event = Label::Agree;  // Agree = no event
-    if (f.depth == 0) {
-      rough_primary = object.role == Role::Object && is_rough(object.material);
-      classify = object.role == Role::Object && (is_specular(object.material) || (skeleton && rough_primary)) &&
-                 !m_options.environment_at_infinity;  // no ray after the primary hit is intersected
-      classifier.result.label = object.role == Role::Object ? Label::Agree : Label::Background;
-      if (object.role == Role::Object && is_lit(object.material) && m_env_sampler && !m_env_sampler->black()) {
-        classifier.result.label = Label::Irradiance;
-        classifier.result.flags = label_bit(Label::Irradiance);
-        irradiance = true;
-      }
-    } else if (classify && f.labelled) {
-      const bool is_object = object.role == Role::Object;
-      if (f.inside != kOutside) {
-        event = id == f.inside ? Label::Refraction : is_object ? Label::Inter : Label::Parallax;
-      } else {
-        event = id == f.from ? Label::Self : is_object ? Label::Inter : Label::Parallax;
-      }
-    }
-    if (f.depth == max_depth) {  // cut: classify, then read the map as if the ray escaped
-      if (event != Label::Agree) classifier.event(event, f.dominant);
-      classifier.event(Label::Depth, f.dominant);
-      escape(f);  // as the unclassified cut above
-      continue;
-    }
-
-    // Object-space data (a sphere's uv: atan2 and acos) only for a surface texture mapping.
-    const SurfacePoint sp = surface_point(object, f.ray, *hit, true, uses_surface_mapping(object.material));
-    const Vec3& n = sp.normal;
-    const RayCone cone{f.width + f.spread * hit->t, f.spread};  // the cone at the hit
-    const Vec3& ng = hit->geometric_normal;  // outward (winding / sphere)
-    const Vec3 facing_ng = sp.front_face ? ng : -ng;
-    const float offset = ray_offset(sp.position, f.ray, hit->t);
-    const ShadingFrame frame = arrival_frame(sp, d);
-    const Interaction in = skeleton && is_rough(object.material)
-                               ? interact(skeleton_of(object.material), frame, d, cone, GlassTint::Entering)
-                               : interact(object.material, frame, d, cone, GlassTint::Entering);
-    if (f.depth == 0 && primary) {
-      primary->depth = hit->t;
-      primary->position = sp.position;
-      primary->normal = n;
-      primary->object_id = float(id);
-      primary->direction = in.direction;
-    }
-    // TIR leaving the glass the ray travels in: the second interface totally reflects.
-    if (event == Label::Refraction && in.tir) event = Label::Tir;
-    if (event != Label::Agree) classifier.event(event, f.dominant);
-
-    // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
-    // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
-    auto sampled_step = [&](float scale) {
-      const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, key);
-      add(weight * f.radiance_scale * next.direct);
-      if (next.continues) {
-        Frame child;
-        child.ray = next.ray;
-        child.weight = weight * next.weight;
-        child.width = cone.width;
-        child.spread = f.spread;
-        child.radiance_scale = f.radiance_scale * (next.transmitted ? scale : 1.0f);
-        // The medium as for smooth glass below (a rough mirror has no interior).
-        const bool goes_in = glm::dot(ng, next.ray.direction) < 0.0f;
-        child.inside = !has_interior(object.material) ? f.inside
-                       : goes_in                      ? id
-                       : f.inside == id               ? kOutside
-                                                      : f.inside;
-        child.from = id;
-        child.depth = f.depth + 1;
-        child.dominant = f.dominant;
-        child.bsdf_pdf = next.pdf;
-        child.labelled = f.labelled && !in.lit;
-        push(child);
-      }
-    };
-    if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
-      sampled_step(transmission_scale(object.material, frame));
-      continue;
-    }
-    if (in.lobe_count > 0) {  // specular: the path goes on along every lobe (Split) or one (Sample)
-      std::array<Frame, 2> children;
-      int dominant = 0;  // the heaviest lobe (the first on ties) carries the path's dominance
-      for (int k = 0; k < in.lobe_count; ++k) {
-        const Lobe& lobe = in.lobes[k];
-        Frame& c = children[k];
-        // Glass: the origin moves to the side of the geometric surface the child leaves into
-        // (as Mitsuba's spawn_ray, pbrt's OffsetRayOrigin): a lobe about the shading normal may
-        // leave on the other side than its kind suggests. A mirror's reflection always starts
-        // on the side the ray came from (near silhouettes it may then hit the mirror: SELF).
-        const bool goes_in = has_interior(object.material) ? glm::dot(ng, lobe.direction) < 0.0f : !sp.front_face;
-        c.ray.origin = sp.position + (goes_in ? -offset : offset) * ng;
-        c.ray.direction = lobe.direction;
-        c.weight = weight * lobe.fresnel * lobe.tint;
-        c.width = cone.width;
-        c.spread = lobe.spread;
-        c.radiance_scale = f.radiance_scale;
-        if (lobe.kind == LobeKind::Transmission) c.radiance_scale *= transmission_scale(object.material, frame);
-        // The medium (for absorption and labels only): a child into a glass's interior travels
-        // in it; one out of it leaves it if the ray was in it, else stays where it was. A
-        // mirror has no interior (a ray off either side stays in what it travelled in).
-        c.inside = !has_interior(object.material) ? f.inside : goes_in ? id : f.inside == id ? kOutside : f.inside;
-        c.from = id;
-        c.depth = f.depth + 1;
-        c.labelled = f.labelled;
-        if (max_component(c.weight) > max_component(children[dominant].weight)) dominant = k;
-      }
-      if (in.lobe_count == 2 && m_options.fresnel == FresnelMode::Sample) {
-        // One lobe, reflection with probability F: its weight F / P(F) = 1 (and 1 - F over
-        // 1 - F for transmission), so only the tint stays. The path is one chain, so its
-        // depth names the draw uniquely.
-        const int k = uniform_float(key, std::uint32_t(f.depth)) < in.lobes[0].fresnel ? 0 : 1;
-        Frame& chosen = children[k];
-        chosen.weight = weight * in.lobes[k].tint;
-        chosen.dominant = f.dominant;
-        push(chosen);
-        continue;
-      }
-      // Pushed last first, so lobes[0] (the reflection) is traced first.
-      for (int k = in.lobe_count - 1; k >= 0; --k) {
-        children[k].dominant = f.dominant && k == dominant;
-        push(children[k]);
-      }
-      continue;
-    }
-    Color c = in.emission;
-    if (in.lit) {
-      const Light& light = m_scene.light();
-      // The shadow ray: only where the light is in front of the surface (else only ambient anyway).
-      const Vec3 to_light = light.position - sp.position;
-      const float distance = glm::length(to_light);
-      bool lit = distance > 0.0f && glm::dot(n, to_light) > 0.0f;
-      if (lit) {
-        Ray shadow;
-        shadow.origin = sp.position + offset * facing_ng;
-        shadow.direction = to_light / distance;
-        shadow.t_max = distance - offset;
-        lit = m_options.environment_at_infinity || !m_accel->occluded(shadow);
-      }
-      c = lit ? fixed_function_lighting(in.surface, light, light.position, sp.position, n, -d)
-              : in.surface.ambient_diffuse * light.ambient;
-      const TextureStage& stage = in.texture;
-      if (stage.source == TextureStage::Source::Environment) {
-        // A texture lookup (GL_REFLECTION_MAP), not a ray: the map, unoccluded.
-        c = texture_stage(stage, c, Vec4(environment(stage.direction, stage.spread), 1.0f));
-      } else if (stage.source == TextureStage::Source::Image) {
-        const Vec2 uv = texture_coordinates(object, stage, sp, m_eye_from_world);
-        if (f.depth == 0 && primary) primary->uv = uv;
-        c = texture_stage(stage, c, sample_stage(stage, uv));
-      }
-    }
-    add(weight * f.radiance_scale * c);
-    // Diffuse / Phong are lit by the environment too, after the texture stage (untextured):
-    // Lambert of the colour, sampled as a rough surface, the path going on (inter-reflection).
-    if (in.lit && m_env_sampler) sampled_step(1.0f);
   }
-  out.label = classifier.result;
-  if (!classify && !irradiance) out.label.flags = 0;
+  add(path, weight * f.radiance_scale * c);
+  // Diffuse / Phong are lit by the environment too, after the texture stage (untextured):
+  // Lambert of the colour, sampled as a rough surface, the path going on (inter-reflection).
+  if (in.lit && m_env_sampler) sampled_step(1.0f);
+}
+
+TracedPath RaytraceRenderer::finish(Path& path) const {
+  TracedPath out;
+  out.color = path.out.color;
+  out.label = path.classifier.result;
+  if (!path.classify && !path.irradiance) out.label.flags = 0;
   // Only on the sample whose label is kept: render.cpp's AOV pass through the pixel centres
   // (sample index spp, or 0 at 1 spp); the others' labels are discarded.
-  const bool labelled_sample = key.sample == (m_options.spp > 1 ? std::uint32_t(m_options.spp) : 0u);
-  if (rough_primary && !skeleton && m_label_rough && labelled_sample) {
+  const bool labelled_sample = path.key.sample == (m_options.spp > 1 ? std::uint32_t(m_options.spp) : 0u);
+  if (path.rough_primary && !path.skeleton && m_label_rough && labelled_sample) {
     // LOBE (path_label.h): the skeleton's label, AGREE becoming LOBE, and LOBE's bit.
-    out.label = trace_from(primary_ray, primary_hit, spread, nullptr, key, true).label;
+    out.label = trace_from(path.primary_ray, path.primary_hit, path.spread, nullptr, path.key, true).label;
     if (out.label.label == Label::Agree) out.label.label = Label::Lobe;
     out.label.flags |= label_bit(Label::Lobe);
   }

@@ -67,10 +67,14 @@
 /// Float hit points are accurate to a few 1e-7 of these, so the offset is scale-free (a scene
 /// a millimetre across works as well as one a kilometre across).
 ///
-/// The tracer is iterative over a fixed-size stack (max_depth <= kMaxRaytraceDepth), no heap
-/// allocation per ray. Thread-safe and deterministic. render() shades a tile's primary rays
-/// through shade_many(), which batches the map reads of escaping rays over the tile
-/// (render/deferred_radiance.h) and gives bit for bit shade()'s results.
+/// The tracer is iterative over a fixed-size stack per path (max_depth <= kMaxRaytraceDepth),
+/// no heap allocation per ray. Thread-safe and deterministic. render() shades a tile's primary
+/// rays through shade_many(), a wavefront: the tile's paths advance in rounds of one ray each,
+/// every round's rays are intersected together (the first kCoherentRounds in Embree's 16-wide
+/// packets, the later, scattered ones one by one) and the map reads of escaping rays are batched
+/// over the tile (render/deferred_radiance.h). Each path still pops its own stack depth first,
+/// so its terms come in the order a lone path makes them; shade() is the wavefront of one ray
+/// and gives bit for bit shade_many()'s results.
 
 #include <cstddef>
 #include <cstdint>
@@ -95,6 +99,15 @@ namespace envmap {
 constexpr float kMinBranchWeight = 1e-3f;
 /// Relative origin offset of secondary rays (see the top of the file).
 constexpr float kRayOffset = 1e-4f;
+/// Paths shade_many() keeps in flight at once (a 16 x 16 tile's primary rays).
+constexpr std::size_t kWavefrontPaths = 256;
+/// The rounds of a wavefront whose rays are intersected in 16-wide packets. The first secondary
+/// rays of a tile's paths are coherent (neighbouring pixels' reflections and refractions);
+/// later ones scatter, and Embree traverses a scattered packet slower than its rays one by one
+/// (envmap-render, 512^2, 16 spp, 1 thread, least of 6: every round in packets made the glass
+/// teapot 7 % slower than single rays, the glass sphere 8 % faster; with three rounds both are
+/// 4-5 % faster than tracing one path at a time).
+constexpr int kCoherentRounds = 3;
 
 /// The radiance and classification of one traced ray.
 struct TracedPath {
@@ -123,26 +136,44 @@ class RaytraceRenderer {
   /// Shades one primary ray given its closest hit in accel() (nullopt = miss): the colour,
   /// the AOVs of the primary hit as the envmap mode (direction: the first reflected direction
   /// for Mirror, the transmitted one for Glass, the reflected one under TIR) and label/flags.
-  /// With fresnel Sample, `key` names the random numbers (core/rng.h). Thread-safe, no allocation.
+  /// With fresnel Sample, `key` names the random numbers (core/rng.h). shade_many() of one ray.
   ShadedSample shade(const Ray& ray, const std::optional<Hit>& hit, const SampleKey& key = {}) const;
   /// Traces a ray from scratch (intersects it first) whose cone starts with `spread_angle`
   /// (radians; width 0 at the origin); `key` as for shade(). Thread-safe, no allocation.
   TracedPath trace(const Ray& ray, float spread_angle, const SampleKey& key = {}) const;
-  /// shade() of `count` primary rays (a tile's) into out[0 .. count), bit for bit the same: the
+  /// shade() of `count` primary rays (a tile's) into out[0 .. count), bit for bit the same: up to
+  /// kWavefrontPaths paths are traced in rounds, each round's rays intersected together; the
   /// map reads of rays that escape are collected over all of them and done in batches
-  /// (render/deferred_radiance.h), then added to each path's colour in the order shade() adds
-  /// them. Thread-safe, no allocation.
+  /// (render/deferred_radiance.h), then added to each path's colour in the order the path made
+  /// them. Thread-safe; allocates only once per thread (the paths in flight, at its first call).
   void shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys, std::size_t count,
                   ShadedSample* out) const;
 
  private:
   struct Frame;
-  // `skeleton`: trace the specular skeleton of path_label.h (rough materials as alpha 0), for
-  // the label of a rough primary hit only. With `deferred`, the path's radiance goes there as
-  // terms of `slot` (out.color stays 0).
+  struct Path;
+  // One path from its primary ray to its end, intersecting one ray at a time (trace(), and the
+  // label of a rough primary hit). `skeleton`: trace the specular skeleton of path_label.h
+  // (rough materials as alpha 0), for that label only.
   TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
-                        const SampleKey& key, bool skeleton, DeferredRadiance* deferred = nullptr,
-                        std::uint32_t slot = 0) const;
+                        const SampleKey& key, bool skeleton) const;
+  // A path's steps, which trace_from() and shade_many() drive: begin() starts it (a primary miss
+  // ends it at once); next_ray() pops the next ray that needs its hit into path.current (false:
+  // the path has ended); step() shades path.current with its hit, adding terms and pushing
+  // children; finish() gives the colour (if not deferred) and the label.
+  void begin(Path& path) const;
+  bool next_ray(Path& path) const;
+  void step(Path& path, const std::optional<Hit>& hit) const;
+  TracedPath finish(Path& path) const;
+  // Every term of a path's radiance goes through add() / escape(), in order (a deferred path's
+  // sum must round as this one's). escape(): the map along a ray that leaves the scene
+  // (MIS-weighted if a rough BSDF sampled it), times `scale`; reads that stand for rays not
+  // traced (culled or cut by max_depth) pass 1, leaving out radiance_scale: they assume the ray
+  // escapes, which takes it back through the interfaces it is inside of. push(): a child ray,
+  // traced later or, below the weight threshold, the map now.
+  void add(Path& path, const Color& c) const;
+  void escape(Path& path, const Frame& frame, float scale = 1.0f) const;
+  void push(Path& path, const Frame& child) const;
   // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate and the
   // BSDF-sampled child ray, if any (its weight and density, for MIS where it escapes).
   struct RoughChild {
