@@ -1,7 +1,8 @@
 #pragma once
 /// The ray tracer's map reads, deferred and done in batches. A path's radiance is a sum of
-/// terms, each either known at once (a next-event estimate, an emission) or the map along a ray
-/// that left the scene times a factor (and an MIS weight). Read one at a time, those lookups
+/// terms, each either known at once (an emission, a lit surface's colour) or the map along a
+/// direction times a factor (and an MIS weight): a ray that left the scene, or a next-event
+/// estimate's light sample. Read one at a time, those lookups
 /// wait on a cache miss each (perf: a quarter of a glass render); collected over a tile's paths
 /// they go through EnvironmentMap::sample_batch (vectorised lat-long coordinates, texels
 /// prefetched ahead), bit for bit the single lookups' values. flush() then adds every term to

@@ -220,25 +220,23 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
       const std::size_t p = base + k;
       path.start(rays[p], hits[p], m_spread, &out[p], keys[p], false, &deferred, std::uint32_t(p));
       begin(path);
-      // The primary hit is known: its step runs now, and the path's first secondary ray waits.
-      if (next_ray(path)) {
-        step(path, path.primary_hit);
-        if (next_ray(path)) waiting[w++] = std::uint32_t(k);
-      }
+      if (next_ray(path)) waiting[w++] = std::uint32_t(k);
     }
-    // Rounds: every waiting path's ray is intersected with the others', then each path takes its
-    // step and, if it goes on, waits with its next ray. Round r holds each path's r-th secondary
-    // ray, so how a ray is intersected depends on it alone, never on the other rays (shade()
-    // of one ray gives shade_many()'s bits; Embree's lanes are independent).
-    int round = 0;
-    while (w > 0) {
-      for (std::size_t i = 0; i < w; ++i) batch[i] = paths[waiting[i]].current.ray;
-      if (round < kCoherentRounds) {
-        m_accel->intersect_many(batch.data(), found.data(), w);
+    // Rounds: every waiting path's ray gets its hit (round 0: the primary hits, known), then
+    // each path takes its step and, if it goes on, waits with its next ray. Round r holds each
+    // path's r-th ray, so how a ray is intersected depends on it alone, never on the other
+    // rays (shade() of one ray gives shade_many()'s bits; Embree's lanes are independent).
+    for (int round = 0; w > 0; ++round) {
+      if (round == 0) {
+        for (std::size_t i = 0; i < w; ++i) found[i] = paths[waiting[i]].primary_hit;
       } else {
-        for (std::size_t i = 0; i < w; ++i) found[i] = intersect(batch[i]);
+        for (std::size_t i = 0; i < w; ++i) batch[i] = paths[waiting[i]].current.ray;
+        if (round <= kCoherentRounds) {
+          m_accel->intersect_many(batch.data(), found.data(), w);
+        } else {
+          for (std::size_t i = 0; i < w; ++i) found[i] = intersect(batch[i]);
+        }
       }
-      ++round;
       std::size_t still = 0;
       for (std::size_t i = 0; i < w; ++i) {
         Path& path = paths[waiting[i]];
@@ -275,14 +273,18 @@ void RaytraceRenderer::add(Path& path, const Color& c) const {
 }
 
 void RaytraceRenderer::escape(Path& path, const Frame& fr, float scale) const {
-  const Color factor = fr.weight * scale;
   const bool weighted = fr.bsdf_pdf > 0.0f;
   const float mis = weighted ? escape_weight(m_env_sampler.get(), fr.bsdf_pdf, fr.ray.direction) : 1.0f;
+  add_map(path, fr.weight * scale, fr.ray.direction, fr.spread, weighted, mis);
+}
+
+void RaytraceRenderer::add_map(Path& path, const Color& factor, const Vec3& direction, float spread, bool weighted,
+                               float mis) const {
   if (path.deferred) {
-    path.deferred->add_lookup(path.slot, factor, fr.ray.direction, fr.spread, weighted, mis);
+    path.deferred->add_lookup(path.slot, factor, direction, spread, weighted, mis);
     return;
   }
-  const Color l = factor * environment(fr.ray.direction, fr.spread);
+  const Color l = factor * environment(direction, spread);
   path.out.color += weighted ? l * mis : l;
 }
 
@@ -391,9 +393,8 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
   // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
   // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
   auto sampled_step = [&](float scale) {
-    const RoughChild next =
-        rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, f.spread, path.key);
-    add(path, weight * f.radiance_scale * next.direct);
+    const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, path.key);
+    if (next.lit) add_map(path, weight * f.radiance_scale * next.light_weight, next.light_direction, f.spread, false, 1.0f);
     if (next.continues) {
       Frame child;
       child.ray = next.ray;

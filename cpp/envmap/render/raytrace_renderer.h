@@ -173,11 +173,17 @@ class RaytraceRenderer {
   // traced later or, below the weight threshold, the map now.
   void add(Path& path, const Color& c) const;
   void escape(Path& path, const Frame& frame, float scale = 1.0f) const;
+  // The map along `direction` (cone `spread`) times `factor` (then * mis if weighted): escape()'s
+  // term, and a next-event estimate's.
+  void add_map(Path& path, const Color& factor, const Vec3& direction, float spread, bool weighted, float mis) const;
   void push(Path& path, const Frame& child) const;
-  // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate and the
-  // BSDF-sampled child ray, if any (its weight and density, for MIS where it escapes).
+  // What rough_hit() (render/raytrace_rough.cpp) returns: the next-event estimate, if it counts
+  // (light_weight times the map along light_direction), and the BSDF-sampled child ray, if any
+  // (its weight and density, for MIS where it escapes).
   struct RoughChild {
-    Color direct{0.0f};
+    bool lit = false;
+    Vec3 light_direction{0.0f};
+    Color light_weight{0.0f};
     bool continues = false;
     Ray ray;
     Color weight{0.0f};
@@ -187,8 +193,7 @@ class RaytraceRenderer {
   /// The step at a rough surface; `transmission_scale` the radiance factor of a transmission
   /// there (transmission_scale() in the .cpp: (n1/n2)^2 for RoughGlass).
   RoughChild rough_hit(const RoughBsdf& bsdf, const Vec3& wo, const Vec3& position, const Vec3& facing_ng,
-                       float offset, float transmission_scale, int depth, float spread,
-                       const SampleKey& key) const;
+                       float offset, float transmission_scale, int depth, const SampleKey& key) const;
   std::optional<Hit> intersect(const Ray& ray) const;
   Color environment(const Vec3& direction, float cone_angle) const;
 

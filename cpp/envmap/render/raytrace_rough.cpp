@@ -10,8 +10,7 @@ namespace envmap {
 
 RaytraceRenderer::RoughChild RaytraceRenderer::rough_hit(const RoughBsdf& bsdf, const Vec3& wo, const Vec3& position,
                                                          const Vec3& facing_ng, float offset, float transmission_scale,
-                                                         int depth, float spread,
-                                                         const SampleKey& key) const {
+                                                         int depth, const SampleKey& key) const {
   // The origin moved off the surface to the side a direction leaves into.
   auto origin = [&](const Vec3& w) { return position + (glm::dot(w, facing_ng) >= 0.0f ? offset : -offset) * facing_ng; };
   // The child is the last ray (depth + 1 = max_depth): it reads the map unoccluded, so the
@@ -24,15 +23,14 @@ RaytraceRenderer::RoughChild RaytraceRenderer::rough_hit(const RoughBsdf& bsdf, 
     shadow.direction = w;
     return !m_accel->occluded(shadow);
   };
+  const RoughStep step = rough_step(bsdf, wo, m_env_sampler.get(), key, std::uint32_t(depth), visible);
+  RoughChild out;
+  out.lit = step.lit;
+  out.light_direction = step.light_direction;
   // Light arriving through the surface (from the far side) is scaled as a transmitted ray's
   // radiance (raytrace_renderer.cpp's radiance_scale; the BSDF is in its symmetric form).
-  auto radiance = [&](const Vec3& w) {
-    const Color l = environment(w, spread);
-    return glm::dot(w, facing_ng) < 0.0f ? l * transmission_scale : l;
-  };
-  const RoughStep step = rough_step(bsdf, wo, m_env_sampler.get(), key, std::uint32_t(depth), visible, radiance);
-  RoughChild out;
-  out.direct = step.direct;
+  out.light_weight = glm::dot(step.light_direction, facing_ng) < 0.0f ? step.light_weight * transmission_scale
+                                                                      : step.light_weight;
   out.continues = step.continues;
   if (!step.continues) return out;
   out.ray.origin = origin(step.next.direction);

@@ -35,9 +35,14 @@ inline float power_heuristic(float a, float b) {
 }
 
 struct RoughStep {
-  Color direct{0.0f};     ///< the next-event estimate (already weighted)
-  bool continues = false;  ///< the BSDF sample survived
-  BsdfSample next;        ///< the continuation; its `pdf` feeds escape_weight()
+  /// The next-event estimate, if it counts (the light sample is unoccluded and f > 0):
+  /// light_weight times the map's radiance along light_direction, which the caller reads (the
+  /// ray tracer batches those reads with the escaping rays').
+  bool lit = false;
+  Vec3 light_direction{0.0f};
+  Color light_weight{0.0f};  ///< f |cos| w_l / p_l
+  bool continues = false;    ///< the BSDF sample survived
+  BsdfSample next;           ///< the continuation; its `pdf` feeds escape_weight()
 };
 
 /// The weight of the map's radiance along a BSDF-sampled direction `d` that escaped, drawn with
@@ -50,12 +55,11 @@ inline float escape_weight(const EnvironmentSampler* env, float bsdf_pdf, const 
 }
 
 /// The step at a rough surface seen from `wo` (unit, away from the surface). `visible(w)`:
-/// whether the environment is unoccluded along w (a shadow ray); `radiance(w)`: the map's
-/// radiance along w. `env` may be null (no next-event estimation: BSDF sampling alone).
-template <typename Visible, typename Radiance>
+/// whether the environment is unoccluded along w (a shadow ray). `env` may be null (no
+/// next-event estimation: BSDF sampling alone).
+template <typename Visible>
 RoughStep rough_step(const RoughBsdf& bsdf, const Vec3& wo, const EnvironmentSampler* env, const SampleKey& key,
-                     std::uint32_t bounce, Visible&& visible, Radiance&& radiance,
-                     LightStrategy strategy = LightStrategy::Mis) {
+                     std::uint32_t bounce, Visible&& visible, LightStrategy strategy = LightStrategy::Mis) {
   RoughStep out;
   if (env && strategy != LightStrategy::Bsdf) {
     float v1 = 0.0f, v2 = 0.0f;
@@ -64,7 +68,9 @@ RoughStep rough_step(const RoughBsdf& bsdf, const Vec3& wo, const EnvironmentSam
     const BsdfValue f = evaluate(bsdf, wo, light.direction);
     if ((f.value.r > 0.0f || f.value.g > 0.0f || f.value.b > 0.0f) && visible(light.direction)) {
       const float w = strategy == LightStrategy::Mis ? power_heuristic(light.pdf, f.pdf) : 1.0f;
-      out.direct = f.value * radiance(light.direction) * (w / light.pdf);
+      out.lit = true;
+      out.light_direction = light.direction;
+      out.light_weight = f.value * (w / light.pdf);
     }
   }
   float u1 = 0.0f, u2 = 0.0f;

@@ -173,9 +173,8 @@ TEST(RoughSampling, BsdfEnvironmentAndMisEstimatesAgree) {
       for (int k = 0; k < n; ++k) {
         const SampleKey key{9, 0, std::uint32_t(k)};
         // Light through the far side (transmission) is unoccluded too: no geometry here.
-        const RoughStep step = rough_step(b, wo, env.get(), key, 0, [](const Vec3&) { return true; }, radiance,
-                                          strategies[s]);
-        double v = step.direct.r;
+        const RoughStep step = rough_step(b, wo, env.get(), key, 0, [](const Vec3&) { return true; }, strategies[s]);
+        double v = step.lit ? step.light_weight.r * radiance(step.light_direction).r : 0.0;
         if (step.continues) {
           v += step.next.weight.r * radiance(step.next.direction).r *
                escape_weight(env.get(), step.next.pdf, step.next.direction, strategies[s]);
