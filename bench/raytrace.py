@@ -42,10 +42,11 @@ below 1%; envmap renders 256 stratified samples per pixel. The images agree if t
 relative difference of envmap from (A + B) / 2 is within twice Mitsuba's noise; otherwise the
 script says the speed comparison is void.
 
-Profile: envmap's per-stage timers (``RenderResult.profile``, render.h's RenderProfile) of one
+Profile: envmap's per-stage timers (``RenderResult.profile``, render_profile.h's RenderProfile) of one
 speed run per mode: CPU ns (summed over threads) per path for generating and intersecting the
-primary rays and for shading (here: every secondary ray, its intersection and the map lookups),
-and the shading time per counted secondary ray.
+primary rays and for shading, split into the secondary rays' intersection (the wavefront's
+rounds; with the count per path and the time per ray), the batched map reads (time per read) and
+the rest (the shading steps: surface points, lobes, Fresnel, and any shadow rays).
 
 Time to 1% mean relative error (glass sphere, two mirror spheres; 256 x 256, depth 32 as in the
 agreement check, so that neither renderer's depth cut matters): each renderer renders at 1, 2,
@@ -342,10 +343,15 @@ def _speed(mi: Any, variants: list[str], name: str) -> None:
               f"M paths/s  {rays[mode] / seconds[mode] / 1e6:6.2f} M rays/s")  # fmt: skip
     for mode in modes:
         p = _ours_result(name, SPEED_SIZE, 1, DEPTH, mode)[1]().profile
+        rest = p["shade_ns"] - p["secondary_intersect_ns"] - p["lookup_ns"]
         print(f"  profile {mode} (CPU ns per path): generated {p['generate_ns'] / p['rays']:.1f}, "
               f"primary intersected {p['intersect_ns'] / p['rays']:.1f}, shaded "
-              f"{p['shade_ns'] / p['rays']:.1f} (secondary rays and lookups: "
-              f"{p['shade_ns'] / max(rays[mode] - paths, 1):.1f} per secondary ray)")  # fmt: skip
+              f"{p['shade_ns'] / p['rays']:.1f} = secondary rays intersected "
+              f"{p['secondary_intersect_ns'] / p['rays']:.1f} ({p['secondary_rays'] / p['rays']:.3f} "
+              f"a path, {p['secondary_intersect_ns'] / max(p['secondary_rays'], 1):.1f} ns each) "
+              f"+ map reads {p['lookup_ns'] / p['rays']:.1f} "
+              f"({p['lookup_ns'] / max(p['lookups'], 1):.1f} ns each) + shading steps "
+              f"{rest / p['rays']:.1f}")  # fmt: skip
     fastest = None
     for variant in variants:
         try:

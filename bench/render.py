@@ -14,7 +14,7 @@ A mirror Utah teapot tessellated to >= 100k triangles, 1024 x 1024 pixels, 1 spp
 Goals (issue 3): render >= 2x embreex's bare intersection, within 25% of (b), and >= 1.8x
 from 1 to 2 threads. Mrays/s counts primary rays (one per pixel).
 
-Profile: the render's own per-stage timers (``RenderResult.profile``, render.h's RenderProfile:
+Profile: the render's own per-stage timers (``RenderResult.profile``, render_profile.h's RenderProfile:
 ns per primary ray of CPU time summed over threads) for generating, intersecting and shading
 the rays; shading includes the map lookups, which are also timed on their own: the render's
 reflected directions (its ``direction`` AOV) read by one ``LatLongMap.sample`` call (wall
@@ -146,7 +146,9 @@ def print_profile(scene: envmap.Scene, camera: envmap.Camera, threads: int) -> N
     print()
     print(f"profile, ns per ray (CPU, summed over {threads} threads): generated "
           f"{p['generate_ns'] / p['rays']:.1f}, intersected {p['intersect_ns'] / p['rays']:.1f}, "
-          f"shaded {p['shade_ns'] / p['rays']:.1f} (incl. lookups); looked up alone "
+          f"shaded {p['shade_ns'] / p['rays']:.1f} (of which batched map reads "
+          f"{p['lookup_ns'] / p['rays']:.1f}, {p['lookup_ns'] / max(p['lookups'], 1):.1f} ns each); "
+          f"looked up alone "
           f"{lookup / len(dirs) * 1e9:.1f} ns per lookup (wall, one batch of {len(dirs)})")  # fmt: skip
 
 

@@ -463,17 +463,21 @@ void bind_render_function(py::module_& m) {
           if (aov_channels(Aov(a)) == 1) array = array.attr("reshape")(camera.height(), camera.width());
           arrays[aov_name(Aov(a))] = array;
         }
-        py::dict profile;  // render.h's RenderProfile
+        py::dict profile;  // render_profile.h's RenderProfile
         profile["generate_ns"] = result.profile.generate_ns;
         profile["intersect_ns"] = result.profile.intersect_ns;
         profile["shade_ns"] = result.profile.shade_ns;
         profile["rays"] = result.profile.rays;
+        profile["secondary_intersect_ns"] = result.profile.secondary_intersect_ns;
+        profile["secondary_rays"] = result.profile.secondary_rays;
+        profile["lookup_ns"] = result.profile.lookup_ns;
+        profile["lookups"] = result.profile.lookups;
         return py::make_tuple(array_from_image(std::move(result.image)), arrays, profile);
       },
       py::arg("scene"), py::arg("camera"), py::arg("options") = py::none(), py::arg("progress") = py::none(),
       "Renders with `options` (a RenderOptions, None = the defaults) and the keyword arguments (its "
       "fields) over them; returns (image H x W x 3 float32, {aov name: array}, {stage: ns summed over "
-      "threads, and rays}: render.h's RenderProfile). The GIL is released while it runs.");
+      "threads, and rays}: render_profile.h's RenderProfile). The GIL is released while it runs.");
 }
 
 void bind_overrides(py::module_& m) {

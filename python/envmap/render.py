@@ -64,9 +64,12 @@ class RenderResult:
     image: np.ndarray
     aovs: dict[str, np.ndarray] = field(default_factory=dict)
     profile: dict[str, float] = field(default_factory=dict)
-    """Where the time went (cpp/envmap/render/render.h, RenderProfile): ``generate_ns``,
-    ``intersect_ns``, ``shade_ns`` summed over threads, and ``rays`` (primary rays). bench/
-    prints them as ns per ray. Timing only: the image does not depend on it."""
+    """Where the time went (cpp/envmap/render/render_profile.h, RenderProfile), summed over
+    threads: ``generate_ns``, ``intersect_ns``, ``shade_ns`` for the tile loop's stages and
+    ``rays`` (primary rays); within shading, ``secondary_intersect_ns`` for ``secondary_rays``
+    (the ray tracer's rays after the primary ones) and ``lookup_ns`` for ``lookups`` (the
+    batched map reads). bench/ prints them as ns per ray. Timing only: the image does not
+    depend on it."""
 
     def __getitem__(self, name: str) -> np.ndarray:
         """``result["depth"]`` is ``result.aovs["depth"]``."""

@@ -15,6 +15,7 @@
 
 #include "envmap/core/types.h"
 #include "envmap/environment/environment_map.h"
+#include "envmap/render/render_profile.h"
 #include "envmap/render/shaded_sample.h"
 
 namespace envmap {
@@ -26,7 +27,9 @@ class DeferredRadiance {
 
   /// Reads `map` with `filter` (the cone angle picks the level, as EnvironmentMap::sample).
   /// `samples[slot].color` receives the terms; they must stay valid while terms are pending.
-  DeferredRadiance(const EnvironmentMap& map, Filter filter, ShadedSample* samples);
+  /// With `profile`, each flush's time and reads are added to its lookup_ns and lookups.
+  DeferredRadiance(const EnvironmentMap& map, Filter filter, ShadedSample* samples,
+                   RenderProfile* profile = nullptr);
   DeferredRadiance(const DeferredRadiance&) = delete;
   DeferredRadiance& operator=(const DeferredRadiance&) = delete;
 
@@ -49,6 +52,7 @@ class DeferredRadiance {
   const EnvironmentMap& m_map;
   Filter m_filter;
   ShadedSample* m_samples;
+  RenderProfile* m_profile;
   std::size_t m_terms = 0, m_lookups = 0;
   Term m_term[kCapacity];
   float m_x[kCapacity], m_y[kCapacity], m_z[kCapacity], m_cone[kCapacity];

@@ -57,10 +57,10 @@ ShadedSample EnvmapRenderer::shade(const Ray& ray, const std::optional<Hit>& hit
 }
 
 void EnvmapRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey*, std::size_t count,
-                                ShadedSample* out) const {
+                                ShadedSample* out, RenderProfile* profile) const {
   // Lobes read the probe's map if there is one (misses then read the scene's at once: shade_miss).
   const EnvironmentMap& lobe_map = m_options.probe ? *m_options.probe->map() : m_environment;
-  DeferredRadiance deferred(lobe_map, m_options.filter, out);
+  DeferredRadiance deferred(lobe_map, m_options.filter, out, profile);
   for (std::size_t p = 0; p < count; ++p) {
     out[p] = ShadedSample{};
     const std::uint32_t slot = std::uint32_t(p);

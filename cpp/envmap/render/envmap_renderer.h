@@ -29,6 +29,7 @@
 #include "envmap/scene/camera.h"
 #include "envmap/render/deferred_radiance.h"
 #include "envmap/render/options.h"
+#include "envmap/render/render_profile.h"
 #include "envmap/scene/scene.h"
 #include "envmap/render/shaded_sample.h"
 
@@ -46,7 +47,7 @@ class EnvmapRenderer {
   /// out[p] = shade(rays[p], hits[p]) bit for bit for p < count, the lookups of misses and of
   /// specular lobes read in batches (EnvironmentMap::sample_batch). Thread-safe, no allocation.
   void shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys, std::size_t count,
-                  ShadedSample* out) const;
+                  ShadedSample* out, RenderProfile* profile = nullptr) const;
 
  private:
   /// Shades a hit into `out`. With `deferred`, the lobes' map (probe) reads are queued there for

@@ -201,11 +201,11 @@ TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const Sam
 }
 
 void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
-                                  std::size_t count, ShadedSample* out) const {
+                                  std::size_t count, ShadedSample* out, RenderProfile* profile) const {
   // Each sample is filled in place: begin() and step() write its AOVs (not its colour, which the
   // deferred terms sum into, flushes included).
   for (std::size_t p = 0; p < count; ++p) out[p] = ShadedSample{};
-  DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out);
+  DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out, profile);
   // The paths in flight, one array per thread reused by every call (a path holds its stack of
   // pending rays, 5 KB): nothing in here runs other tasks, so no call nests in another's.
   thread_local std::unique_ptr<Path[]> paths = std::make_unique<Path[]>(kWavefrontPaths);
@@ -230,11 +230,16 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
       if (round == 0) {
         for (std::size_t i = 0; i < w; ++i) found[i] = paths[waiting[i]].primary_hit;
       } else {
+        const ProfileClock::time_point start = profile ? ProfileClock::now() : ProfileClock::time_point{};
         for (std::size_t i = 0; i < w; ++i) batch[i] = paths[waiting[i]].current.ray;
         if (round <= kCoherentRounds) {
           m_accel->intersect_many(batch.data(), found.data(), w);
         } else {
           for (std::size_t i = 0; i < w; ++i) found[i] = intersect(batch[i]);
+        }
+        if (profile) {
+          profile->secondary_intersect_ns += nanoseconds(start, ProfileClock::now());
+          profile->secondary_rays += double(w);
         }
       }
       std::size_t still = 0;

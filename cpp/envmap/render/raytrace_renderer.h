@@ -89,6 +89,7 @@
 #include "envmap/scene/camera.h"
 #include "envmap/render/deferred_radiance.h"
 #include "envmap/render/options.h"
+#include "envmap/render/render_profile.h"
 #include "envmap/render/path_label.h"
 #include "envmap/scene/scene.h"
 #include "envmap/render/shaded_sample.h"
@@ -147,7 +148,7 @@ class RaytraceRenderer {
   /// (render/deferred_radiance.h), then added to each path's colour in the order the path made
   /// them. Thread-safe; allocates only once per thread (the paths in flight, at its first call).
   void shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys, std::size_t count,
-                  ShadedSample* out) const;
+                  ShadedSample* out, RenderProfile* profile = nullptr) const;
 
  private:
   struct Frame;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -27,11 +26,7 @@ struct Tile {
   int pixels() const { return (x1 - x0) * (y1 - y0); }
 };
 
-using Clock = std::chrono::steady_clock;
-
-double nanoseconds(Clock::time_point from, Clock::time_point to) {
-  return double(std::chrono::duration_cast<std::chrono::nanoseconds>(to - from).count());
-}
+using Clock = ProfileClock;
 
 void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
   auto put = [&](Aov aov, std::initializer_list<float> values) {
@@ -54,16 +49,16 @@ void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
 // over them (the map reads of the ray tracer and of environment mapping).
 template <typename Renderer>
 void shade_all(const Renderer& renderer, const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
-               std::size_t count, ShadedSample* out) {
+               std::size_t count, ShadedSample* out, RenderProfile&) {
   for (std::size_t p = 0; p < count; ++p) out[p] = renderer.shade(rays[p], hits[p], keys[p]);
 }
 void shade_all(const RaytraceRenderer& renderer, const Ray* rays, const std::optional<Hit>* hits,
-               const SampleKey* keys, std::size_t count, ShadedSample* out) {
-  renderer.shade_many(rays, hits, keys, count, out);
+               const SampleKey* keys, std::size_t count, ShadedSample* out, RenderProfile& profile) {
+  renderer.shade_many(rays, hits, keys, count, out, &profile);
 }
 void shade_all(const EnvmapRenderer& renderer, const Ray* rays, const std::optional<Hit>* hits,
-               const SampleKey* keys, std::size_t count, ShadedSample* out) {
-  renderer.shade_many(rays, hits, keys, count, out);
+               const SampleKey* keys, std::size_t count, ShadedSample* out, RenderProfile& profile) {
+  renderer.shade_many(rays, hits, keys, count, out, &profile);
 }
 
 // One tile: for each sample index, the tile's rays are generated, intersected together
@@ -98,7 +93,7 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
       for (int x = tile.x0; x < tile.x1; ++x, ++p)
         keys[p] = SampleKey{options.seed, std::uint32_t(y) * std::uint32_t(camera.width()) + std::uint32_t(x),
                             std::uint32_t(k)};
-    shade_all(renderer, rays.data(), hits.data(), keys.data(), std::size_t(n), samples.data());
+    shade_all(renderer, rays.data(), hits.data(), keys.data(), std::size_t(n), samples.data(), profile);
     p = 0;
     for (int y = tile.y0; y < tile.y1; ++y) {
       for (int x = tile.x0; x < tile.x1; ++x, ++p) {
@@ -137,10 +132,7 @@ void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOp
                    advance(progress, std::size_t(tile.pixels()));
                  }
                  const std::lock_guard<std::mutex> lock(profile_mutex);
-                 result.profile.generate_ns += profile.generate_ns;
-                 result.profile.intersect_ns += profile.intersect_ns;
-                 result.profile.shade_ns += profile.shade_ns;
-                 result.profile.rays += profile.rays;
+                 result.profile += profile;
                });
 }
 

@@ -11,24 +11,12 @@
 #include "envmap/image/image.h"
 #include "envmap/scene/camera.h"
 #include "envmap/render/options.h"
+#include "envmap/render/render_profile.h"
 #include "envmap/scene/scene.h"
 
 namespace envmap {
 
 constexpr int kTileSize = 16;
-
-/// Where a render's time went, summed over all threads (so with T threads, about T times the
-/// wall time), per stage of the tile loop (render.cpp): camera rays generated, primary rays
-/// intersected (16-wide packets), and shaded (the mode's renderer: surface point, shading core,
-/// map lookups; in raytrace mode also every secondary ray). Measured per tile pass with
-/// std::chrono::steady_clock (three readings per 256 rays, a cost of well under 1%); never
-/// changes the image. Divide by `rays` for ns per ray.
-struct RenderProfile {
-  double generate_ns = 0.0;
-  double intersect_ns = 0.0;
-  double shade_ns = 0.0;
-  double rays = 0.0;  ///< primary rays (pixels x passes)
-};
 
 struct RenderResult {
   /// height x width x 3, float32, linear RGB radiance.
