@@ -8,6 +8,7 @@
 
 #include "envmap/accel/embree_compat.h"
 #include "envmap/accel/embree_device.h"
+#include "envmap/accel/sphere_intersect.h"
 #include "envmap/core/error.h"
 
 namespace envmap {
@@ -26,6 +27,7 @@ using GeometryPtr = std::unique_ptr<RTCGeometryTy, GeometryRelease>;
 // and deriving it from our own data keeps hit.h's conventions independent of Embree's.
 struct GeometryData {
   bool is_sphere = false;
+  bool in_embree = false;  // attached to the Embree scene (every mesh; spheres past kDirectSpheres)
   Vec3 center{0.0f};
   float radius = 0.0f;
   std::vector<Vec3> positions;  // one padding element at the end: Embree reads 16 bytes per vertex
@@ -36,10 +38,19 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 
 }  // namespace
 
+// A sphere EmbreeScene intersects itself (sphere_intersect.h).
+struct DirectSphere {
+  Vec3 center;
+  float radius;
+  std::uint32_t id;
+};
+
 struct EmbreeScene::Impl {
   EmbreeDevice device;  // declared first: outlives the scene
   ScenePtr scene;
   std::vector<GeometryData> geometries;
+  std::vector<DirectSphere> direct;  // empty once the spheres are in Embree
+  bool embree_empty = true;          // nothing attached: Embree is not called
   bool committed = false;
 
   Impl() {
@@ -51,16 +62,41 @@ struct EmbreeScene::Impl {
     device.check("EmbreeScene: scene setup");
   }
 
-  std::uint32_t attach(GeometryPtr geometry, GeometryData data) {
-    const auto id = static_cast<std::uint32_t>(geometries.size());
-    // Owned before Embree sees the shared buffers, so they stay valid even if attaching fails.
-    geometries.push_back(std::move(data));
-    committed = false;
+  void attach(GeometryPtr geometry, std::uint32_t id) {
     rtcSetGeometryBuildQuality(geometry.get(), RTC_BUILD_QUALITY_HIGH);
     rtcCommitGeometry(geometry.get());
     rtcAttachGeometryByID(scene.get(), geometry.get(), id);
     device.check("EmbreeScene: attaching geometry");
-    return id;  // `geometry` released here; the scene keeps its own reference
+    geometries[id].in_embree = true;
+    embree_empty = false;
+  }  // `geometry` released here; the scene keeps its own reference
+
+  void attach_sphere(std::uint32_t id) {
+    const GeometryData& g = geometries[id];
+    // RTC_GEOMETRY_TYPE_SPHERE_POINT intersects the exact sphere and reports the far root when
+    // the near one is below tnear, so rays starting inside (glass) hit the inside of the surface.
+    GeometryPtr geometry(rtcNewGeometry(device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT));
+    device.check("EmbreeScene::add_sphere: rtcNewGeometry");
+    auto* point = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
+    device.check("EmbreeScene::add_sphere: buffer");
+    point[0] = g.center.x, point[1] = g.center.y, point[2] = g.center.z, point[3] = g.radius;
+    attach(std::move(geometry), id);
+  }
+
+  // The nearest direct sphere hit in [t_min, t_max], narrowing `best_t` (a miss leaves it).
+  bool nearest_direct(const Ray& ray, float& best_t, std::uint32_t& best_id) const {
+    bool found = false;
+    Ray r = ray;
+    for (const DirectSphere& s : direct) {
+      float t;
+      if (intersect_sphere(s.center, s.radius, r, t)) {
+        best_t = r.t_max = t;
+        best_id = s.id;
+        found = true;
+      }
+    }
+    return found;
   }
 
   void require_committed() const {
@@ -121,16 +157,22 @@ std::uint32_t EmbreeScene::add_mesh(const Mesh& mesh) {
   data.positions.assign(mesh.positions.begin(), mesh.positions.end());
   data.positions.push_back(Vec3(0.0f));
   data.triangles = mesh.triangles;
+  const auto id = static_cast<std::uint32_t>(impl.geometries.size());
+  // Owned before Embree sees the shared buffers, so they stay valid even if attaching fails.
+  impl.geometries.push_back(std::move(data));
+  impl.committed = false;
+  const GeometryData& owned = impl.geometries.back();
 
   GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
   impl.device.check("EmbreeScene::add_mesh: rtcNewGeometry");
   // Shared buffers point into `data`, whose vectors keep their storage when moved into `geometries`.
   rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                             data.positions.data(), 0, sizeof(Vec3), mesh.positions.size());
+                             owned.positions.data(), 0, sizeof(Vec3), mesh.positions.size());
   rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                             data.triangles.data(), 0, sizeof(IVec3), data.triangles.size());
+                             owned.triangles.data(), 0, sizeof(IVec3), owned.triangles.size());
   impl.device.check("EmbreeScene::add_mesh: buffers");
-  return impl.attach(std::move(geometry), std::move(data));
+  impl.attach(std::move(geometry), id);
+  return id;
 }
 
 std::uint32_t EmbreeScene::add_sphere(const Vec3& center, float radius) {
@@ -140,22 +182,30 @@ std::uint32_t EmbreeScene::add_sphere(const Vec3& center, float radius) {
                center.x, ", ", center.y, ", ", center.z, ") radius ", radius));
   }
   Impl& impl = *m_impl;
-  // RTC_GEOMETRY_TYPE_SPHERE_POINT intersects the exact sphere and reports the far root when the
-  // near one is below tnear, so rays starting inside (glass) hit the inside of the surface.
-  GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_SPHERE_POINT));
-  impl.device.check("EmbreeScene::add_sphere: rtcNewGeometry");
-  auto* point = static_cast<float*>(rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0,
-                                                            RTC_FORMAT_FLOAT4, 4 * sizeof(float), 1));
-  impl.device.check("EmbreeScene::add_sphere: buffer");
-  point[0] = center.x, point[1] = center.y, point[2] = center.z, point[3] = radius;
   GeometryData data;
   data.is_sphere = true;
   data.center = center;
   data.radius = radius;
-  return impl.attach(std::move(geometry), std::move(data));
+  const auto id = static_cast<std::uint32_t>(impl.geometries.size());
+  impl.geometries.push_back(std::move(data));
+  impl.committed = false;
+  return id;  // intersected directly or attached to Embree at commit()
 }
 
 void EmbreeScene::commit() {
+  Impl& impl = *m_impl;
+  std::size_t spheres = 0;
+  for (const GeometryData& g : impl.geometries) spheres += g.is_sphere;
+  impl.direct.clear();
+  for (std::uint32_t id = 0; id < impl.geometries.size(); ++id) {
+    const GeometryData& g = impl.geometries[id];
+    if (!g.is_sphere || g.in_embree) continue;
+    if (spheres <= kDirectSpheres) {
+      impl.direct.push_back({g.center, g.radius, id});
+    } else {
+      impl.attach_sphere(id);
+    }
+  }
   rtcCommitScene(m_impl->scene.get());
   m_impl->device.check("EmbreeScene::commit");
   m_impl->committed = true;
@@ -164,16 +214,29 @@ void EmbreeScene::commit() {
 std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
   const Impl& impl = *m_impl;
   impl.require_committed();
-  RTCRayHit rh = Impl::make_rayhit(ray);
-  embree::intersect1(impl.scene.get(), rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return impl.make_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
-                       Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+  float t = ray.t_max;
+  std::uint32_t id = 0;
+  const bool sphere = impl.nearest_direct(ray, t, id);
+  if (!impl.embree_empty) {
+    RTCRayHit rh = Impl::make_rayhit(ray);
+    rh.ray.tfar = t;  // only what is nearer than the nearest direct sphere
+    embree::intersect1(impl.scene.get(), rh);
+    if (rh.hit.geomID != RTC_INVALID_GEOMETRY_ID)
+      return impl.make_hit(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v,
+                           Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+  }
+  if (!sphere) return std::nullopt;
+  return impl.make_hit(ray, t, id, 0, 0.0f, 0.0f, Vec3(0.0f));
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
   const Impl& impl = *m_impl;
   impl.require_committed();
+  for (const DirectSphere& s : impl.direct) {
+    float t;
+    if (intersect_sphere(s.center, s.radius, ray, t)) return true;
+  }
+  if (impl.embree_empty) return false;
   RTCRayHit rh = Impl::make_rayhit(ray);
   embree::occluded1(impl.scene.get(), rh.ray);
   return rh.ray.tfar == -std::numeric_limits<float>::infinity();
@@ -182,23 +245,34 @@ bool EmbreeScene::occluded(const Ray& ray) const {
 void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count) const {
   const Impl& impl = *m_impl;
   impl.require_committed();
+  if (impl.embree_empty) {  // direct spheres only: intersect()'s loop, ray by ray
+    for (std::size_t k = 0; k < count; ++k) hits[k] = intersect(rays[k]);
+    return;
+  }
   for (std::size_t base = 0; base < count; base += 16) {
     const std::size_t n = std::min<std::size_t>(16, count - base);
     RTCRayHit16 rh;
     alignas(64) int valid[16];  // Embree requires the mask, like the packet, 64-byte aligned
+    float sphere_t[16];
+    std::uint32_t sphere_id[16];
+    bool sphere[16];
     for (std::size_t k = 0; k < 16; ++k) {
       const Ray& r = rays[base + std::min(k, n - 1)];  // inactive lanes copy a real ray: no garbage
+      sphere_t[k] = r.t_max;
+      sphere[k] = k < n && impl.nearest_direct(r, sphere_t[k], sphere_id[k]);
       valid[k] = k < n ? -1 : 0;
       rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
       rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
-      rh.ray.tnear[k] = r.t_min, rh.ray.tfar[k] = r.t_max, rh.ray.time[k] = 0.0f;
+      rh.ray.tnear[k] = r.t_min, rh.ray.tfar[k] = sphere_t[k], rh.ray.time[k] = 0.0f;
       rh.ray.mask[k] = std::numeric_limits<unsigned>::max(), rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
       rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
     }
     embree::intersect16(valid, impl.scene.get(), rh);
     for (std::size_t k = 0; k < n; ++k) {
       if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-        hits[base + k] = std::nullopt;
+        hits[base + k] = sphere[k] ? std::optional<Hit>(impl.make_hit(rays[base + k], sphere_t[k], sphere_id[k], 0,
+                                                                        0.0f, 0.0f, Vec3(0.0f)))
+                                   : std::nullopt;
       } else {
         hits[base + k] =
             impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],

@@ -2,6 +2,13 @@
 /// Ray intersection through Embree (with embree_device.h, the only Embree user; Embree 3 and 4
 /// differences stay in the .cpp). Build with add_*(), then commit(), then intersect from any
 /// number of threads. Geometry ids are dense, in order of addition, starting at 0.
+///
+/// A scene of at most kDirectSpheres spheres intersects them itself, in closed form
+/// (sphere_intersect.h), and Embree only its meshes: Embree's traversal costs more than a few
+/// sphere tests (render profile, 512^2, one or two spheres: 39-42 -> 11-12 ns a primary ray in
+/// packets, 52-62 -> 17-18 ns a secondary one). The same per-ray test runs in intersect(),
+/// occluded() and intersect_many(), so they agree bit for bit on sphere hits. With more
+/// spheres, all go to Embree.
 
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +20,9 @@
 #include "envmap/geometry/ray.h"
 
 namespace envmap {
+
+/// Scenes with at most this many spheres intersect them without Embree.
+constexpr std::size_t kDirectSpheres = 8;
 
 class EmbreeScene {
  public:

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <optional>
 #include <random>
@@ -217,14 +218,64 @@ TEST(EmbreeSceneTest, IntersectManyEqualsIntersect) {
   std::vector<std::optional<Hit>> many(rays.size());
   scene.intersect_many(rays.data(), many.data(), rays.size());
   int hits = 0;
-  // Embree's 16-wide and single-ray sphere kernels round differently (seen: 2 ulp of t), so
-  // these agree to 1e-5, not bitwise; ids must be equal.
+  // Bit for bit: the sphere is intersected directly, by one test for both; Embree's kernels
+  // give the torus the same bits in packets as alone. (Embree's own 16-wide and single-ray
+  // sphere kernels differ by 2 ulp of t: kDirectSpheres + 1 spheres are checked below.)
   for (std::size_t k = 0; k < rays.size(); ++k) {
-    expect_same(many[k], scene.intersect(rays[k]), k, 1e-5f);
+    expect_same(many[k], scene.intersect(rays[k]), k);
     hits += bool(many[k]);
   }
   EXPECT_GT(hits, 500);
   EXPECT_LT(hits, 1003);
+}
+
+// More than kDirectSpheres spheres go to Embree: the nearest hit of each ray, its id and
+// occluded() against the closed form in double over all of them, through both paths
+// (intersect and intersect_many), so that Embree's spheres and the direct ones agree.
+TEST(EmbreeSceneTest, SpheresPastTheDirectLimitGoToEmbreeAndMatchTheClosedForm) {
+  for (const std::size_t count : {kDirectSpheres, kDirectSpheres + 1}) {
+    EmbreeScene scene;
+    std::vector<std::pair<Vec3, float>> spheres;
+    for (std::size_t k = 0; k < count; ++k) {
+      const float a = 2.0f * 3.14159265f * float(k) / float(count);
+      spheres.push_back({Vec3(2.0f * std::cos(a), 0.3f * float(k % 3), 2.0f * std::sin(a)), 0.4f + 0.05f * float(k)});
+      EXPECT_EQ(scene.add_sphere(spheres.back().first, spheres.back().second), k);
+    }
+    scene.commit();
+    const auto rays = random_rays_at_origin(2000, 3);
+    std::vector<std::optional<Hit>> many(rays.size());
+    scene.intersect_many(rays.data(), many.data(), rays.size());
+    int hits = 0;
+    for (std::size_t k = 0; k < rays.size(); ++k) {
+      double best = INFINITY;
+      std::uint32_t best_id = 0;
+      bool grazing = false;  // hit or miss, and t, are ill-conditioned: not compared
+      for (std::size_t s = 0; s < count; ++s) {
+        const DVec3 oc = DVec3(rays[k].origin) - DVec3(spheres[s].first), d(rays[k].direction);
+        const double b = glm::dot(d, oc), r = spheres[s].second;
+        const double disc = b * b - (glm::dot(oc, oc) - r * r);
+        grazing |= std::abs(disc) < 1e-3;
+        if (disc < 0) continue;
+        const double t0 = -b - std::sqrt(disc), t1 = -b + std::sqrt(disc);
+        const double t = t0 > 0 ? t0 : t1;
+        if (t > 0 && t < best) best = t, best_id = std::uint32_t(s);
+      }
+      if (grazing) continue;
+      const auto one = scene.intersect(rays[k]);
+      ASSERT_EQ(bool(one), best < INFINITY) << "count " << count << " ray " << k;
+      ASSERT_EQ(bool(many[k]), bool(one)) << "count " << count << " ray " << k;
+      EXPECT_EQ(scene.occluded(rays[k]), bool(one)) << "count " << count << " ray " << k;
+      if (!one) continue;
+      ++hits;
+      EXPECT_EQ(one->geometry_id, best_id) << "count " << count << " ray " << k;
+      EXPECT_NEAR(one->t, best, 1e-5 * best) << "count " << count << " ray " << k;
+      expect_same(many[k], one, k, 1e-5f);
+      Ray shorter = rays[k];
+      shorter.t_max = one->t * 0.999f;
+      EXPECT_FALSE(scene.occluded(shorter)) << "count " << count << " ray " << k;
+    }
+    EXPECT_GT(hits, 400);
+  }
 }
 
 TEST(EmbreeSceneTest, ParallelIntersectGivesTheSerialHits) {
