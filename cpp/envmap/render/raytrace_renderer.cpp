@@ -112,8 +112,8 @@ struct RaytraceRenderer::Frame {
 struct RaytraceRenderer::Path {
   void start(const Ray& ray, const std::optional<Hit>& hit, float spread_angle, ShadedSample* aovs,
              const SampleKey& sample_key, bool skeleton_only, DeferredRadiance* terms, std::uint32_t term_slot) {
-    primary_ray = ray;
-    primary_hit = hit;
+    primary_ray = &ray;
+    primary_hit = &hit;
     spread = spread_angle;
     primary = aovs;
     key = sample_key;
@@ -126,8 +126,8 @@ struct RaytraceRenderer::Path {
     out = TracedPath{};
   }
 
-  Ray primary_ray;
-  std::optional<Hit> primary_hit;
+  const Ray* primary_ray = nullptr;  // the caller's, alive until finish()
+  const std::optional<Hit>* primary_hit = nullptr;
   float spread = 0.0f;
   ShadedSample* primary = nullptr;  // receives the primary hit's AOVs (nullptr: not wanted)
   SampleKey key;
@@ -219,17 +219,14 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
       Path& path = paths[k];
       const std::size_t p = base + k;
       path.start(rays[p], hits[p], m_spread, &out[p], keys[p], false, &deferred, std::uint32_t(p));
-      begin(path);
-      if (next_ray(path)) waiting[w++] = std::uint32_t(k);
+      if (begin(path)) waiting[w++] = std::uint32_t(k);
     }
     // Rounds: every waiting path's ray gets its hit (round 0: the primary hits, known), then
     // each path takes its step and, if it goes on, waits with its next ray. Round r holds each
     // path's r-th ray, so how a ray is intersected depends on it alone, never on the other
     // rays (shade() of one ray gives shade_many()'s bits; Embree's lanes are independent).
     for (int round = 0; w > 0; ++round) {
-      if (round == 0) {
-        for (std::size_t i = 0; i < w; ++i) found[i] = paths[waiting[i]].primary_hit;
-      } else {
+      if (round > 0) {
         const ProfileClock::time_point start = profile ? ProfileClock::now() : ProfileClock::time_point{};
         for (std::size_t i = 0; i < w; ++i) batch[i] = paths[waiting[i]].current.ray;
         if (round <= kCoherentRounds) {
@@ -245,7 +242,7 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
       std::size_t still = 0;
       for (std::size_t i = 0; i < w; ++i) {
         Path& path = paths[waiting[i]];
-        step(path, found[i]);
+        step(path, round == 0 ? *path.primary_hit : found[i]);
         if (next_ray(path)) waiting[still++] = waiting[i];
       }
       w = still;
@@ -264,8 +261,8 @@ TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optio
                                         bool skeleton) const {
   Path path;
   path.start(primary_ray, primary_hit, spread, primary, key, skeleton, nullptr, 0);
-  begin(path);
-  while (next_ray(path)) step(path, path.current.depth == 0 ? path.primary_hit : intersect(path.current.ray));
+  if (begin(path)) step(path, primary_hit);
+  while (next_ray(path)) step(path, intersect(path.current.ray));
   return finish(path);
 }
 
@@ -301,29 +298,28 @@ void RaytraceRenderer::push(Path& path, const Frame& child) const {
   }
 }
 
-void RaytraceRenderer::begin(Path& path) const {
-  Frame first;
-  first.ray = path.primary_ray;
+bool RaytraceRenderer::begin(Path& path) const {
+  Frame& first = path.current;
+  first = Frame{};
+  first.ray = *path.primary_ray;
   first.spread = path.spread;
+  if (*path.primary_hit) return true;  // max_depth >= 1: the primary hit is always shaded
   // A primary ray that hits nothing reads the map (label BACKGROUND, no flags) without a step:
   // most pixels of many images are such misses.
-  if (!path.primary_hit) {
-    escape(path, first, first.radiance_scale);
-    if (path.primary) path.primary->direction = path.primary_ray.direction;
-    return;
-  }
-  path.stack.push(first);
+  escape(path, first, first.radiance_scale);
+  if (path.primary) path.primary->direction = path.primary_ray->direction;
+  return false;
 }
 
 bool RaytraceRenderer::next_ray(Path& path) const {
   while (!path.stack.empty()) {
-    const Frame f = path.stack.pop();
+    path.current = path.stack.pop();
+    const Frame& f = path.current;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == m_max_depth && !(path.classify && f.labelled)) {
       escape(path, f);
       continue;
     }
-    path.current = f;
     return true;
   }
   return false;
@@ -331,7 +327,7 @@ bool RaytraceRenderer::next_ray(Path& path) const {
 
 void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
   const auto& objects = m_scene.objects();
-  const Frame f = path.current;
+  const Frame& f = path.current;  // step() pushes children onto the stack, never into current
   const Vec3& d = f.ray.direction;
   ShadedSample* primary = path.primary;
   if (!hit) {
@@ -512,7 +508,7 @@ TracedPath RaytraceRenderer::finish(Path& path) const {
   const bool labelled_sample = path.key.sample == (m_options.spp > 1 ? std::uint32_t(m_options.spp) : 0u);
   if (path.rough_primary && !path.skeleton && m_label_rough && labelled_sample) {
     // LOBE (path_label.h): the skeleton's label, AGREE becoming LOBE, and LOBE's bit.
-    out.label = trace_from(path.primary_ray, path.primary_hit, path.spread, nullptr, path.key, true).label;
+    out.label = trace_from(*path.primary_ray, *path.primary_hit, path.spread, nullptr, path.key, true).label;
     if (out.label.label == Label::Agree) out.label.label = Label::Lobe;
     out.label.flags |= label_bit(Label::Lobe);
   }

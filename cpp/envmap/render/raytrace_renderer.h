@@ -158,11 +158,12 @@ class RaytraceRenderer {
   // (rough materials as alpha 0), for that label only.
   TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
                         const SampleKey& key, bool skeleton) const;
-  // A path's steps, which trace_from() and shade_many() drive: begin() starts it (a primary miss
-  // ends it at once); next_ray() pops the next ray that needs its hit into path.current (false:
-  // the path has ended); step() shades path.current with its hit, adding terms and pushing
-  // children; finish() gives the colour (if not deferred) and the label.
-  void begin(Path& path) const;
+  // A path's steps, which trace_from() and shade_many() drive: begin() starts it, the primary ray
+  // in path.current (false: it missed, and the path has ended reading the map); step() shades
+  // path.current with its hit, adding terms and pushing children; next_ray() pops the next ray
+  // that needs its hit into path.current (false: the path has ended); finish() gives the colour
+  // (if not deferred) and the label.
+  bool begin(Path& path) const;
   bool next_ray(Path& path) const;
   void step(Path& path, const std::optional<Hit>& hit) const;
   TracedPath finish(Path& path) const;
