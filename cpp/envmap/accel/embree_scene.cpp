@@ -89,7 +89,7 @@ struct EmbreeScene::Impl {
     bool found = false;
     Ray r = ray;
     for (const DirectSphere& s : direct) {
-      float t;
+      float t = 0.0f;
       if (intersect_sphere(s.center, s.radius, r, t)) {
         best_t = r.t_max = t;
         best_id = s.id;
@@ -233,7 +233,7 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   const Impl& impl = *m_impl;
   impl.require_committed();
   for (const DirectSphere& s : impl.direct) {
-    float t;
+    float t = 0.0f;
     if (intersect_sphere(s.center, s.radius, ray, t)) return true;
   }
   if (impl.embree_empty) return false;
@@ -254,7 +254,7 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
     RTCRayHit16 rh;
     alignas(64) int valid[16];  // Embree requires the mask, like the packet, 64-byte aligned
     float sphere_t[16];
-    std::uint32_t sphere_id[16];
+    std::uint32_t sphere_id[16] = {};
     bool sphere[16];
     for (std::size_t k = 0; k < 16; ++k) {
       const Ray& r = rays[base + std::min(k, n - 1)];  // inactive lanes copy a real ray: no garbage
