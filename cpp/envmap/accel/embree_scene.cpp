@@ -84,6 +84,9 @@ struct EmbreeScene::Impl {
     attach(std::move(geometry), id);
   }
 
+  // The Hit of direct sphere `id` at ray parameter t.
+  Hit sphere_hit(const Ray& ray, float t, std::uint32_t id) const { return make_hit(ray, t, id, 0, 0.0f, 0.0f, Vec3(0.0f)); }
+
   // The nearest direct sphere hit in [t_min, t_max], narrowing `best_t` (a miss leaves it).
   bool nearest_direct(const Ray& ray, float& best_t, std::uint32_t& best_id) const {
     bool found = false;
@@ -165,7 +168,8 @@ std::uint32_t EmbreeScene::add_mesh(const Mesh& mesh) {
 
   GeometryPtr geometry(rtcNewGeometry(impl.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
   impl.device.check("EmbreeScene::add_mesh: rtcNewGeometry");
-  // Shared buffers point into `data`, whose vectors keep their storage when moved into `geometries`.
+  // Shared buffers point into the owned copy's vectors, whose storage stays put when `geometries`
+  // grows (moving a GeometryData keeps its vectors' buffers).
   rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
                              owned.positions.data(), 0, sizeof(Vec3), mesh.positions.size());
   rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
@@ -206,9 +210,9 @@ void EmbreeScene::commit() {
       impl.attach_sphere(id);
     }
   }
-  rtcCommitScene(m_impl->scene.get());
-  m_impl->device.check("EmbreeScene::commit");
-  m_impl->committed = true;
+  rtcCommitScene(impl.scene.get());
+  impl.device.check("EmbreeScene::commit");
+  impl.committed = true;
 }
 
 std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
@@ -226,7 +230,7 @@ std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
                            Vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
   }
   if (!sphere) return std::nullopt;
-  return impl.make_hit(ray, t, id, 0, 0.0f, 0.0f, Vec3(0.0f));
+  return impl.sphere_hit(ray, t, id);
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
@@ -270,9 +274,8 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
     embree::intersect16(valid, impl.scene.get(), rh);
     for (std::size_t k = 0; k < n; ++k) {
       if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-        hits[base + k] = sphere[k] ? std::optional<Hit>(impl.make_hit(rays[base + k], sphere_t[k], sphere_id[k], 0,
-                                                                        0.0f, 0.0f, Vec3(0.0f)))
-                                   : std::nullopt;
+        hits[base + k] =
+            sphere[k] ? std::optional<Hit>(impl.sphere_hit(rays[base + k], sphere_t[k], sphere_id[k])) : std::nullopt;
       } else {
         hits[base + k] =
             impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],

@@ -135,7 +135,7 @@ struct RaytraceRenderer::Path {
   DeferredRadiance* deferred = nullptr;  // takes the radiance as terms of `slot` (else out.color)
   std::uint32_t slot = 0;
 
-  // A stack of at most one pending sibling per depth plus the current ray (binary splits).
+  // At most one pending sibling per depth (binary splits; the ray being shaded is `current`).
   FixedStack<Frame, kMaxRaytraceDepth + 2> stack;  // uninitialised storage: see fixed_stack.h
   Frame current;  // popped by next_ray(), waiting for its hit
   Classifier classifier;
@@ -330,9 +330,8 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
   const Frame& f = path.current;  // step() pushes children onto the stack, never into current
   const Vec3& d = f.ray.direction;
   ShadedSample* primary = path.primary;
-  if (!hit) {
+  if (!hit) {  // a secondary ray (a primary miss ends in begin())
     escape(path, f, f.radiance_scale);
-    if (f.depth == 0 && primary) primary->direction = d;
     return;
   }
   const std::uint32_t id = m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];

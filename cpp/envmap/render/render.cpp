@@ -26,8 +26,6 @@ struct Tile {
   int pixels() const { return (x1 - x0) * (y1 - y0); }
 };
 
-using Clock = ProfileClock;
-
 void write_aovs(RenderResult& result, int x, int y, const ShadedSample& s) {
   auto put = [&](Aov aov, std::initializer_list<float> values) {
     Image& image = result.aovs[std::size_t(aov)];
@@ -79,14 +77,14 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
   const int passes = options.spp + (want_aovs && options.spp > 1 ? 1 : 0);
   // Pixels are visited row by row (p = (y - y0) * width + (x - x0)) without per-pixel division.
   for (int k = 0; k < passes; ++k) {
-    const Clock::time_point start = Clock::now();
+    const ProfileClock::time_point start = ProfileClock::now();
     std::size_t p = 0;
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x, ++p)
         rays[p] = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
-    const Clock::time_point generated = Clock::now();
+    const ProfileClock::time_point generated = ProfileClock::now();
     renderer.accel().intersect_many(rays.data(), hits.data(), std::size_t(n));
-    const Clock::time_point intersected = Clock::now();
+    const ProfileClock::time_point intersected = ProfileClock::now();
     const bool aov_pass = want_aovs && (k == options.spp || options.spp == 1);
     p = 0;
     for (int y = tile.y0; y < tile.y1; ++y)
@@ -101,7 +99,7 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
         if (aov_pass) write_aovs(result, x, y, samples[p]);
       }
     }
-    const Clock::time_point shaded = Clock::now();
+    const ProfileClock::time_point shaded = ProfileClock::now();
     profile.generate_ns += nanoseconds(start, generated);
     profile.intersect_ns += nanoseconds(generated, intersected);
     profile.shade_ns += nanoseconds(intersected, shaded);
