@@ -507,7 +507,7 @@ void bind_environment(py::module_& m) {
              auto a = CArray<float>::ensure(faces_in);
              const int n = int(a.shape(1)), c = a.ndim() == 4 ? int(a.shape(3)) : 1;
              return transformed(
-                 std::make_shared<CubeMap>(n, c, std::vector<float>(a.data(), a.data() + a.size())), to_world,
+                 std::make_shared<CubeMap>(n, c, FloatBuffer(a.data(), a.data() + a.size())), to_world,
                  scale);
            }),
            py::arg("faces"), py::arg("to_world") = py::none(), py::arg("scale") = 1.0)

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "envmap/core/error.h"
+#include "envmap/core/float_buffer.h"
 #include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
 #include "envmap/environment/mapping.h"
@@ -196,7 +197,7 @@ std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, 
   check_size("lat-long width", width, 2);
   if (width % 2 != 0)
     throw InvalidArgument(concat("lat-long width must be even (height = width / 2), got ", width));
-  Image image(width, width / 2, source.channels());
+  Image image = Image::for_overwrite(width, width / 2, source.channels());  // every texel is converted
   convert_any(source, LatLongOut{width, width / 2}, width, width / 2, 1, image.data(), progress, threads);
   return std::make_shared<LatLongMap>(std::move(image));
 }
@@ -205,7 +206,8 @@ std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progres
   check_size("cube face size", size, 1);
   check_allocation(6.0 * size * size * source.channels() * sizeof(float),
                    concat("a cube map of 6 x ", size, "x", size, "x", source.channels(), " floats"));
-  std::vector<float> faces(6 * std::size_t(size) * std::size_t(size) * std::size_t(source.channels()));
+  // Every texel is written by the conversion, whose threads also fault the pages in.
+  FloatBuffer faces(6 * std::size_t(size) * std::size_t(size) * std::size_t(source.channels()));
   convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
   return std::make_shared<CubeMap>(size, source.channels(), std::move(faces));
 }
@@ -214,7 +216,7 @@ std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, con
                                      Progress* progress, int threads) {
   check_size("sphere map size", size, 1);
   check_rotation(eye_from_world, "sphere map view");
-  Image image(size, size, source.channels());
+  Image image = Image::for_overwrite(size, size, source.channels());  // every texel is converted
   convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress,
               threads);
   return std::make_shared<SphereMap>(std::move(image), eye_from_world);
@@ -225,7 +227,7 @@ std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const F
   if (projection.kind == Layout::Sphere) return to_sphere(source, size, projection.eye_from_world, progress, threads);
   check_size(concat(layout_name(projection.kind), " map size").c_str(), size, 1);
   const int width = projection.width_for(size);
-  Image image(width, size, source.channels());
+  Image image = Image::for_overwrite(width, size, source.channels());  // every texel is converted
   // Validates the projection before the work; the converted image replaces this one's.
   make_flat_map(Image(width, size, 1), projection);
   convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);

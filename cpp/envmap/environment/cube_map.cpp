@@ -13,9 +13,9 @@
 
 namespace envmap {
 
-CubeMap::CubeMap(int size, int channels, std::vector<float> faces)
+CubeMap::CubeMap(int size, int channels, FloatBuffer faces)
     : m_size(size), m_channels(channels), m_texels(std::make_shared<Texels>()) {
-  std::vector<float>& faces_in = m_texels->data;
+  FloatBuffer& faces_in = m_texels->data;
   faces_in = std::move(faces);
   if (size < 1 || channels < 1 || channels > kMaxMapChannels) {
     throw InvalidArgument(concat("cube map: expected face size >= 1 and 1 to ", kMaxMapChannels,
@@ -37,7 +37,7 @@ CubeMap::CubeMap(int size, int channels, std::vector<float> faces)
 }
 
 namespace {
-std::vector<float> gather_faces(const std::array<Image, 6>& faces) {
+FloatBuffer gather_faces(const std::array<Image, 6>& faces) {
   const Image& first = faces[0];
   for (int f = 0; f < 6; ++f) {
     const Image& face = faces[std::size_t(f)];
@@ -49,7 +49,7 @@ std::vector<float> gather_faces(const std::array<Image, 6>& faces) {
                                    first.channels()));
     }
   }
-  std::vector<float> data;
+  FloatBuffer data;
   data.reserve(6 * first.size());
   for (const Image& face : faces) data.insert(data.end(), face.data(), face.data() + face.size());
   return data;

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <vector>
 
+#include "envmap/core/float_buffer.h"
 #include "envmap/environment/area_filter.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/sampling.h"
@@ -20,7 +21,7 @@ class CubeMap final : public EnvironmentMap {
  public:
   /// `faces` holds 6 * size * size * channels floats as described above; size >= 1,
   /// channels 1..4. Throws InvalidArgument otherwise.
-  CubeMap(int size, int channels, std::vector<float> faces);
+  CubeMap(int size, int channels, FloatBuffer faces);
   /// Six square images of equal size and channel count, in face order. Throws
   /// InvalidArgument naming the first face that differs.
   explicit CubeMap(const std::array<Image, 6>& faces);
@@ -61,7 +62,7 @@ class CubeMap final : public EnvironmentMap {
 
   /// Level 0 and its mips, shared by every transformed view of the map.
   struct Texels {
-    std::vector<float> data;
+    FloatBuffer data;
     std::unique_ptr<CubeLevel> level0;
     mutable std::once_flag mips_once;
     mutable std::vector<std::unique_ptr<CubeLevel>> mips;  // levels 1..

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "envmap/core/error.h"
+#include "envmap/core/float_buffer.h"
 #include "envmap/core/memory_budget.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
@@ -220,7 +221,7 @@ std::shared_ptr<CubeMap> cube_from_image(const Image& image, FileLayout layout, 
   check_allocation(
       6.0 * n * n * c * sizeof(float),
       concat(what.empty() ? std::string() : what + ": ", "a cube map of 6 x ", n, "x", n, "x", c, " floats"));
-  std::vector<float> faces(6 * std::size_t(n) * std::size_t(n) * std::size_t(c));
+  FloatBuffer faces(6 * std::size_t(n) * std::size_t(n) * std::size_t(c));  // copy_face fills each face
   const std::size_t face_stride = std::size_t(n) * std::size_t(c),
                     image_stride = std::size_t(image.width()) * std::size_t(c);
   const auto placed = cells(layout, convention);

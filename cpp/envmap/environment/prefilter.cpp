@@ -11,6 +11,7 @@
 #endif
 
 #include "envmap/core/error.h"
+#include "envmap/core/float_buffer.h"
 #include "envmap/core/object_cache.h"
 #include "envmap/core/parallel.h"
 #include "envmap/core/rng.h"
@@ -408,7 +409,7 @@ struct CubeLayout {
     const int face = int(row / std::size_t(n)), j = int(row % std::size_t(n));
     return cube_dir(face, Vec2((float(i) + 0.5f) / float(n), (float(j) + 0.5f) / float(n)));
   }
-  std::shared_ptr<EnvironmentMap> make(int k, int channels, std::vector<float> texels) const {
+  std::shared_ptr<EnvironmentMap> make(int k, int channels, FloatBuffer texels) const {
     return std::make_shared<CubeMap>(width(k), channels, std::move(texels));
   }
 };
@@ -422,7 +423,7 @@ struct LatLongLayout {
   Vec3 direction(int k, std::size_t row, std::size_t i) const {
     return latlong_dir(Vec2((float(i) + 0.5f) / float(width(k)), (float(row) + 0.5f) / float(height(k))));
   }
-  std::shared_ptr<EnvironmentMap> make(int k, int channels, std::vector<float> texels) const {
+  std::shared_ptr<EnvironmentMap> make(int k, int channels, FloatBuffer texels) const {
     Image image(width(k), height(k), channels);
     std::copy(texels.begin(), texels.end(), image.data());
     return std::make_shared<LatLongMap>(std::move(image));
@@ -452,7 +453,7 @@ std::vector<std::shared_ptr<const EnvironmentMap>> prefilter_levels(const Enviro
   // the largest first; each texel is a function of its direction alone.
   const int source_levels = int(source.levels.size());
   std::vector<typename Source::Lobe> lobes(std::size_t(o.levels));
-  std::vector<std::vector<float>> texels(std::size_t(o.levels));
+  std::vector<FloatBuffer> texels(std::size_t(o.levels));  // every texel written below
   std::vector<std::size_t> first_row(std::size_t(o.levels) + 1, 0);  // of the loop, per level
   for (int k = 0; k < o.levels; ++k) {
     const std::size_t rows = layout.rows(k);

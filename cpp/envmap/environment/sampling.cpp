@@ -97,7 +97,7 @@ Image box_downsample(const Image& src, int width, int height) {
     throw InvalidArgument(concat("box_downsample: target ", width, "x", height,
                                  " must be between 1x1 and the source ", src.width(), "x", src.height()));
   }
-  Image dst(width, height, src.channels());
+  Image dst = Image::for_overwrite(width, height, src.channels());  // box_downsample_raw sets every value
   box_downsample_raw(src.data(), src.width(), src.height(), src.channels(), dst.data(), width, height);
   return dst;
 }

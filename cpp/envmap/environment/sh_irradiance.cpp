@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "envmap/core/error.h"
+#include "envmap/core/float_buffer.h"
 #include "envmap/core/object_cache.h"
 #include "envmap/core/parallel.h"
 #include "envmap/environment/flat_map.h"
@@ -334,7 +335,7 @@ std::shared_ptr<CubeMap> sh_irradiance_cube(const ShCoeffs& coeffs, int size, Sh
   sh_order_of_count(coeffs.size());
   if (size < 1) throw InvalidArgument(concat("size: expected a cube face size >= 1, got ", size));
   const std::size_t n = std::size_t(size);
-  std::vector<float> faces(6 * n * n * 3);
+  FloatBuffer faces(6 * n * n * 3);  // every texel written below
   parallel_for(6 * n, 16, threads, [&](std::size_t begin, std::size_t end) {
     for (std::size_t r = begin; r < end; ++r) {
       const int face = int(r / n);

@@ -1,10 +1,12 @@
 #include "envmap/image/finite.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 
 #include "envmap/core/error.h"
+#include "envmap/core/parallel.h"
 
 namespace envmap {
 
@@ -24,11 +26,23 @@ bool all_finite(const float* values, std::size_t count) {
   return bad == 0;
 }
 
+// all_finite over chunks on every core: a map's constructor checks tens of megabytes, and a
+// single thread made that a serial part of every conversion (1.5-2 ms of a 2048 x 1024 map's).
+bool all_finite_parallel(const float* values, std::size_t count) {
+  constexpr std::size_t kChunk = std::size_t(1) << 18;  // 1 MiB of floats
+  if (count <= kChunk) return all_finite(values, count);
+  std::atomic<bool> finite{true};
+  parallel_for(count, kChunk, 0, [&](std::size_t begin, std::size_t end) {
+    if (!all_finite(values + begin, end - begin)) finite.store(false, std::memory_order_relaxed);
+  });
+  return finite.load();
+}
+
 }  // namespace
 
 NonFinite find_non_finite(const float* values, std::size_t count) {
   NonFinite found;
-  if (all_finite(values, count)) return found;
+  if (all_finite_parallel(values, count)) return found;
   for (std::size_t i = 0; i < count; ++i) {
     const float v = values[i];
     if (std::isfinite(v)) continue;

@@ -7,7 +7,10 @@
 
 namespace envmap {
 
-Image::Image(int width, int height, int channels, float fill) {
+namespace {
+
+// width x height x channels after the checks of Image's constructor; throws if they fail.
+std::size_t checked_size(int width, int height, int channels) {
   if (width < 1 || height < 1 || channels < 1) {
     throw InvalidArgument(concat("image size must be at least 1x1x1, got width ", width, ", height ",
                                  height, ", channels ", channels));
@@ -19,10 +22,25 @@ Image::Image(int width, int height, int channels, float fill) {
   if (n > std::numeric_limits<std::size_t>::max() / sizeof(float) / std::size_t(channels)) {
     throw InvalidArgument(concat("image of ", width, "x", height, "x", channels, " floats is too large"));
   }
+  return n * std::size_t(channels);
+}
+
+}  // namespace
+
+Image::Image(int width, int height, int channels, float fill) {
+  m_pixels.assign(checked_size(width, height, channels), fill);
   m_width = width;
   m_height = height;
   m_channels = channels;
-  m_pixels.assign(n * std::size_t(channels), fill);
+}
+
+Image Image::for_overwrite(int width, int height, int channels) {
+  Image image;
+  image.m_pixels.resize(checked_size(width, height, channels));
+  image.m_width = width;
+  image.m_height = height;
+  image.m_channels = channels;
+  return image;
 }
 
 }  // namespace envmap

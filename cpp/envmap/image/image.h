@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "envmap/core/float_buffer.h"
 #include "envmap/core/types.h"
 #include "envmap/image/image_source.h"
 
@@ -20,6 +21,9 @@ class Image {
   /// Throws InvalidArgument unless width, height and channels are >= 1 and the buffer size
   /// does not overflow.
   Image(int width, int height, int channels, float fill = 0.0f);
+  /// An image of that size whose pixels are left unset, for a caller that writes every one
+  /// next (a mip level, a conversion's output): no serial zeroing pass (core/float_buffer.h).
+  static Image for_overwrite(int width, int height, int channels);
 
   int width() const { return m_width; }
   int height() const { return m_height; }
@@ -65,7 +69,7 @@ class Image {
   int m_width = 0;
   int m_height = 0;
   int m_channels = 0;
-  std::vector<float> m_pixels;
+  FloatBuffer m_pixels;
   std::optional<ImageSource> m_source;
 };
 

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "envmap/core/float_buffer.h"
 #include "envmap/core/memory_budget.h"
 #include "envmap/core/parallel.h"
 #include "envmap/core/rng.h"
@@ -33,7 +34,7 @@ std::shared_ptr<CubeMap> capture(const Scene& scene, const Vec3& at, int size, b
   const std::size_t n = std::size_t(size), rows = 6 * n;
   check_allocation(double(rows) * double(n) * 3.0 * sizeof(float),
                    concat("a capture of 6 x ", size, "x", size, "x3 floats"));
-  std::vector<float> faces(rows * n * 3);
+  FloatBuffer faces(rows * n * 3);  // every texel written below
   if (progress) progress->start(rows * n);
   const float inverse_spp = 1.0f / float(options.spp);
   parallel_for(rows, 1, options.threads, [&](std::size_t begin, std::size_t end) {

@@ -101,13 +101,13 @@ TEST(EnvBatchLookup, RotatedAndScaledViewsAreBitIdenticalToo) {
   const Mat3 r = Mat3(glm::rotate(Mat4(1.0f), 0.7f, glm::normalize(Vec3(1.0f, 2.0f, -0.5f))));
   expect_batch_equals_single(*map.with_transform(r, 2.5f), "rotated, scaled lat-long");
   const Image faces = random_image(16, 6 * 16, 3, 6);
-  const CubeMap cube(16, 3, std::vector<float>(faces.data(), faces.data() + faces.size()));
+  const CubeMap cube(16, 3, FloatBuffer(faces.data(), faces.data() + faces.size()));
   expect_batch_equals_single(*cube.with_transform(r, 0.5f), "rotated, scaled cube");
 }
 
 TEST(EnvBatchLookup, OtherMapsAnswerBatchesByTheirSingleLookups) {
   const Image faces = random_image(8, 6 * 8, 2, 8);
-  expect_batch_equals_single(CubeMap(8, 2, std::vector<float>(faces.data(), faces.data() + faces.size())), "cube");
+  expect_batch_equals_single(CubeMap(8, 2, FloatBuffer(faces.data(), faces.data() + faces.size())), "cube");
   expect_batch_equals_single(SphereMap(random_image(32, 32, 3, 9)), "sphere");
   expect_batch_equals_single(AngularMap(random_image(32, 32, 4, 10)), "angular");
 }
@@ -150,10 +150,13 @@ TEST(EnvBatchLookup, UvBatchIsBitIdenticalToOneAtATimeAndCloseToLibm) {
 }
 
 // read_latlong_batch (latlong_batch.h) on each instruction-set path against bilinear_flat and
-// trilinear()'s blend one read at a time: random coordinates, the wrap and clamp edges, every
-// level (the last ones 1 texel tall), blends, invalid reads, a chunk boundary (count > 256).
-TEST(EnvBatchLookup, LatLongReadBatchIsBitIdenticalToOneBilinearReadAtATime) {
-  const Image image = random_image(40, 20, 3, 12);  // not a power of two: max(1, W >> l) rounds
+// trilinear()'s blend one read at a time, for C channels: random coordinates, the wrap and clamp
+// edges, every level (the last ones 1 texel tall), blends, invalid reads, a chunk boundary
+// (count > 256), and runs of reads of one level (as a conversion makes them), some with an
+// invalid read or without blends.
+template <int C>
+void expect_reads_match_one_at_a_time() {
+  const Image image = random_image(40, 20, C, 12);  // not a power of two: max(1, W >> l) rounds
   const FlatPyramid pyramid(image);
   std::vector<FlatLevel> levels;
   for (int l = 0; l < pyramid.levels(); ++l) levels.push_back(pyramid.level(l));
@@ -172,29 +175,48 @@ TEST(EnvBatchLookup, LatLongReadBatchIsBitIdenticalToOneBilinearReadAtATime) {
       for (int l = 0; l <= last; ++l) add(uu, vv, l, l < last ? 0.25f : 0.0f);
   add(0.3f, 0.3f, -1, 0.5f);  // invalid: zeros
   add(NAN, NAN, -1, 0.0f);    // invalid with NaN coordinates (never converted)
+  for (int l = 0; l <= last; ++l) {
+    for (int k = 0; k < 37; ++k) add(unit(rng), unit(rng), l, l < last && k % 4 ? unit(rng) : 0.0f);
+    for (int k = 0; k < 16; ++k) add(unit(rng), unit(rng), l, 0.0f);  // a run without blends
+    for (int k = 0; k < 8; ++k) add(unit(rng), unit(rng), k == 5 ? -1 : l, l < last ? 0.5f : 0.0f);
+  }
   const std::size_t n = u.size();
   for (SimdPath path : kSimdPaths) {
-    std::vector<float> out(3 * n, -1.0f);
-    read_latlong_batch(levels.data(), int(levels.size()), 3, LatLongReads{u.data(), v.data(), level.data(), blend.data()},
+    std::vector<float> out(C * n, -1.0f);
+    read_latlong_batch(levels.data(), int(levels.size()), C, LatLongReads{u.data(), v.data(), level.data(), blend.data()},
                        n, out.data(), path);
     for (std::size_t k = 0; k < n; ++k) {
-      float expected[3] = {0.0f, 0.0f, 0.0f};
+      float expected[C] = {};
       if (level[k] >= 0) {
         const FlatLevel& a = levels[std::size_t(level[k])];
-        bilinear_flat<3, true>(a, u[k] * float(a.width), v[k] * float(a.height), expected);
+        bilinear_flat<C, true>(a, u[k] * float(a.width), v[k] * float(a.height), expected);
         if (blend[k] > 0.0f) {
           const FlatLevel& b = levels[std::size_t(level[k] + 1)];
-          float next[3];
-          bilinear_flat<3, true>(b, u[k] * float(b.width), v[k] * float(b.height), next);
-          for (int c = 0; c < 3; ++c) expected[c] += blend[k] * (next[c] - expected[c]);
+          float next[C];
+          bilinear_flat<C, true>(b, u[k] * float(b.width), v[k] * float(b.height), next);
+          for (int c = 0; c < C; ++c) expected[c] += blend[k] * (next[c] - expected[c]);
         }
       }
-      for (int c = 0; c < 3; ++c)
-        ASSERT_EQ(out[3 * k + std::size_t(c)], expected[c])
-            << "path " << int(path) << ", read " << k << " (u " << u[k] << ", v " << v[k] << ", level " << level[k]
-            << ", blend " << blend[k] << "), channel " << c;
+      for (int c = 0; c < C; ++c)
+        ASSERT_EQ(out[C * k + std::size_t(c)], expected[c])
+            << C << " channels, path " << int(path) << ", read " << k << " (u " << u[k] << ", v " << v[k]
+            << ", level " << level[k] << ", blend " << blend[k] << "), channel " << c;
     }
   }
+}
+
+TEST(EnvBatchLookup, LatLongReadBatchIsBitIdenticalToOneBilinearReadAtATime) {
+  expect_reads_match_one_at_a_time<1>();
+  expect_reads_match_one_at_a_time<2>();
+  expect_reads_match_one_at_a_time<3>();
+  expect_reads_match_one_at_a_time<4>();
+  const Image image = random_image(40, 20, 3, 12);
+  const FlatPyramid pyramid(image);
+  std::vector<FlatLevel> levels;
+  for (int l = 0; l < pyramid.levels(); ++l) levels.push_back(pyramid.level(l));
+  const std::size_t n = 3;
+  const std::vector<float> u(n, 0.5f), v(n, 0.5f), blend(n, 0.0f);
+  const std::vector<int> level(n, 0);
   // Levels not of the pyramid's sizes are refused (the kernel computes them).
   std::vector<FlatLevel> wrong = levels;
   wrong[1].width += 1;

@@ -24,7 +24,7 @@ Vec3 smooth(const DVec3& d_in) {
 
 // Each texel holds `smooth` at its centre direction.
 CubeMap smooth_cube(int n) {
-  std::vector<float> data;
+  FloatBuffer data;
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
@@ -127,7 +127,7 @@ TEST(EnvCubeMap, SampledSmoothFunctionHasNoJumpAtEdges) {
 
 TEST(EnvCubeMap, MipsArePerFaceBoxAveragesAndConstantStaysConstant) {
   const int n = 6;
-  std::vector<float> data(6 * n * n);
+  FloatBuffer data(6 * n * n);
   std::mt19937 rng(8);
   std::uniform_real_distribution<float> u;
   for (float& v : data) v = u(rng);
@@ -147,7 +147,7 @@ TEST(EnvCubeMap, MipsArePerFaceBoxAveragesAndConstantStaysConstant) {
     for (int k = 0; k < n * n; ++k) total += face[k];
     EXPECT_NEAR(cube.level(2).texel(f, 0, 0)[0], total / (n * n), 1e-5);  // 3 -> 1 averages all
   }
-  const CubeMap constant(5, 2, std::vector<float>(6 * 25 * 2, 0.25f));
+  const CubeMap constant(5, 2, FloatBuffer(6 * 25 * 2, 0.25f));
   std::normal_distribution<float> g;
   for (int k = 0; k < 300; ++k) {
     const Vec3 d(g(rng), g(rng), g(rng));
@@ -157,7 +157,7 @@ TEST(EnvCubeMap, MipsArePerFaceBoxAveragesAndConstantStaysConstant) {
 }
 
 TEST(EnvCubeMap, TexelAngleFollowsTheSolidAngleOfTexels) {
-  const CubeMap cube(64, 1, std::vector<float>(6 * 64 * 64, 1.0f));
+  const CubeMap cube(64, 1, FloatBuffer(6 * 64 * 64, 1.0f));
   EXPECT_FLOAT_EQ(cube.texel_angle(), 2.0f / 64.0f);
   EXPECT_NEAR(cube.texel_angle_at(Vec3(0, 0, 1)), 2.0f / 64.0f, 1e-7f);
   // Near a corner: (2/N) / 3^(3/4).
@@ -182,8 +182,8 @@ TEST(EnvCubeMap, RejectsMismatchedFaces) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("-Y is 5x5x3"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(CubeMap(4, 3, std::vector<float>(10)), InvalidArgument);
-  EXPECT_THROW(CubeMap(4, 5, std::vector<float>(6 * 16 * 5)), InvalidArgument);
+  EXPECT_THROW(CubeMap(4, 3, FloatBuffer(10, 0.0f)), InvalidArgument);
+  EXPECT_THROW(CubeMap(4, 5, FloatBuffer(6 * 16 * 5, 0.0f)), InvalidArgument);
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ fs::path temp_dir() {
 
 // Each texel holds its own centre direction (x, y, z) -- a map that says where it points.
 std::shared_ptr<CubeMap> direction_cube(int n) {
-  std::vector<float> data;
+  FloatBuffer data;
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i) {
@@ -46,7 +46,7 @@ std::shared_ptr<CubeMap> direction_cube(int n) {
 std::shared_ptr<CubeMap> random_cube(int n, int c) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<float> u(-2.0f, 5.0f);
-  std::vector<float> data(6 * std::size_t(n) * n * c);
+  FloatBuffer data(6 * std::size_t(n) * n * c);
   for (float& v : data) v = u(rng);
   return std::make_shared<CubeMap>(n, c, std::move(data));
 }

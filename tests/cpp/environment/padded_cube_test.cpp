@@ -34,7 +34,7 @@ template <int C>
 void check_cube(int n) {
   std::mt19937 rng(7 + n);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  std::vector<float> texels(6 * std::size_t(n) * std::size_t(n) * C);
+  FloatBuffer texels(6 * std::size_t(n) * std::size_t(n) * C);
   for (float& v : texels) v = unit(rng);
   const CubeMap cube(n, C, texels);
   cube.build_mip_levels();

@@ -28,7 +28,7 @@ const DVec3 kAxis = glm::normalize(DVec3(0.3, 0.5, 0.81));
 
 // A one-channel cube whose texels hold 2 + d.kAxis at their centre direction d.
 CubeMap linear_cube(int n) {
-  std::vector<float> data;
+  FloatBuffer data;
   for (int f = 0; f < 6; ++f)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)

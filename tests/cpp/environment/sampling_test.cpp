@@ -144,7 +144,7 @@ TEST(EnvSampling, ConcurrentFirstTrilinearReadsBuildMipsOnceAndAgree) {
   // Many threads hit fresh maps' lazy pyramids at once; every read must equal the one made
   // afterwards on a single thread (the build is once-only and complete before any read).
   const Image img = random_image(256, 128, 3, 9);
-  std::vector<float> faces(6 * 64 * 64 * 3);
+  FloatBuffer faces(6 * 64 * 64 * 3);
   std::copy(img.data(), img.data() + faces.size(), faces.data());
   const LatLongMap latlong{Image(img)};
   const CubeMap cube(64, 3, faces);

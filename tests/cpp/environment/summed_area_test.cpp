@@ -128,7 +128,7 @@ TEST(SummedArea, ConcurrentFirstAreaReadsBuildTablesOnceAndAgree) {
   Image img(256, 128, 3);
   std::copy(texels.begin(), texels.end(), img.data());
   const LatLongMap latlong{Image(img)};
-  const CubeMap cube(64, 3, std::vector<float>(texels.begin(), texels.begin() + 6 * 64 * 64 * 3));
+  const CubeMap cube(64, 3, FloatBuffer(texels.begin(), texels.begin() + 6 * 64 * 64 * 3));
   const std::size_t n = 20000;
   std::vector<Color> parallel(2 * n);
   auto dir = [](std::size_t k) {

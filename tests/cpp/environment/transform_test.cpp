@@ -85,7 +85,7 @@ TEST(MapTransform, ViewsShareTheTexels) {
   const LatLongMap plain(indexed_image());
   const auto turned = plain.with_transform(quarter_turn_y(90.0), 2.0f);
   EXPECT_EQ(static_cast<const LatLongMap&>(*turned).image().data(), plain.image().data());
-  const CubeMap cube(4, 1, std::vector<float>(6 * 16, 1.0f));
+  const CubeMap cube(4, 1, FloatBuffer(6 * 16, 1.0f));
   const auto cube_view = cube.with_transform(quarter_turn_y(30.0), 1.0f);
   EXPECT_EQ(static_cast<const CubeMap&>(*cube_view).data(), cube.data());
   const SphereMap sphere(Image(4, 4, 3));

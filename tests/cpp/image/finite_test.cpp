@@ -39,5 +39,21 @@ TEST(FindNonFinite, CountsAndLocatesEachKindAtEveryPosition) {
   }
 }
 
+// Buffers longer than a chunk (2^18 floats) are checked in parallel chunks: a single bad value in
+// any chunk, at a chunk's first or last float, must still be found.
+TEST(FindNonFinite, FindsOneValueInAnyChunkOfALongBuffer) {
+  constexpr std::size_t kChunk = std::size_t(1) << 18;
+  const std::size_t size = 5 * kChunk + 123;
+  std::vector<float> values(size, 2.0f);
+  EXPECT_EQ(find_non_finite(values.data(), size).count(), 0u);
+  for (const std::size_t at : {std::size_t(0), kChunk - 1, kChunk, 3 * kChunk + 17, 5 * kChunk, size - 1}) {
+    values[at] = std::numeric_limits<float>::quiet_NaN();
+    const NonFinite found = find_non_finite(values.data(), size);
+    EXPECT_EQ(found.nan, 1u) << at;
+    EXPECT_EQ(found.first, at);
+    values[at] = 2.0f;
+  }
+}
+
 }  // namespace
 }  // namespace envmap
