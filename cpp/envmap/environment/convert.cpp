@@ -97,16 +97,18 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
   // others wait on it instead of helping.
   src.build_mip_levels();
   const float coarsest = src.texel_angle();
+  // Reads go through the map's batched lookup (EnvironmentMap::sample_batch, the same bits as
+  // one read at a time), so a whole texel's sub-samples must fit in one batch.
+  static_assert(kLookupBatch >= 64, "a texel of 8 x 8 sub-samples must fit in one batch");
+  const LevelBy level_by = kLodIndependentOfDirection<Src> ? LevelBy::Lod : LevelBy::Cone;
   parallel_for(std::size_t(rows_per_image), grain, threads, [&](std::size_t begin, std::size_t end) {
     throw_if_cancelled(progress);
-    float sum[kMaxMapChannels], texel[kMaxMapChannels];
     // Per texel of a stretch of the row: sub-samples per axis and the cone each read stands for.
     int kxs[kLookupBatch], kys[kLookupBatch];
     float cones[kLookupBatch], lods[kLookupBatch];
-    // Texels read once (no supersampling) are gathered and read as one batch.
+    // The queued reads: directions, their levels (lod or cone), and the colours read.
     float bx[kLookupBatch], by[kLookupBatch], bz[kLookupBatch], batch_levels[kLookupBatch];
     float colours[kLookupBatch * kMaxMapChannels];
-    int at[kLookupBatch];
     for (std::size_t jr = begin; jr < end; ++jr) {
       const int j = int(jr);
       const float y = float(j);
@@ -123,40 +125,53 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
         for (int index = 0; index < images; ++index) {
           const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
           float* row = dst + r * std::size_t(width) * std::size_t(channels);
+          // Texels [queued_from, i) have their m reads queued; flush() reads them and writes each
+          // texel: its one read, or the mean of its kx x ky (summed in queue order, then scaled).
           std::size_t m = 0;
-          for (int i = i0; i < i1; ++i) {
-            const int kx = kxs[i - i0], ky = kys[i - i0];
-            const float cone = cones[i - i0];
-            if (kx == 1 && ky == 1) {
-              const Vec3 centre = out.centre(index, i, j);
-              bx[m] = centre.x, by[m] = centre.y, bz[m] = centre.z, at[m] = i;
-              batch_levels[m] = kLodIndependentOfDirection<Src> ? lods[i - i0] : cone;
-              ++m;
-              continue;
-            }
-            float* px = row + std::size_t(i) * std::size_t(channels);
-            const float x = float(i);
-            std::fill(sum, sum + channels, 0.0f);
-            const float step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
-            for (int b = 0; b < ky; ++b) {
-              for (int a = 0; a < kx; ++a) {
-                src.sample_cone_into(
-                    out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y),
-                    Filter::Trilinear, cone, texel);
-                for (int c = 0; c < channels; ++c) sum[c] += texel[c];
+          int queued_from = i0;
+          auto flush = [&](int upto) {
+            if (m == 0) return;
+            const bool dense = m == std::size_t(upto - queued_from);  // one read a texel: straight into the row
+            float* target = dense ? row + std::size_t(queued_from) * std::size_t(channels) : colours;
+            src.sample_batch(DirectionArrays{bx, by, bz}, m, Filter::Trilinear, level_by, batch_levels, target);
+            if (!dense) {
+              const float* read = colours;
+              for (int i = queued_from; i < upto; ++i) {
+                const int reads = kxs[i - i0] * kys[i - i0];
+                float* px = row + std::size_t(i) * std::size_t(channels);
+                if (reads == 1) {
+                  std::copy(read, read + channels, px);
+                } else {
+                  float sum[kMaxMapChannels] = {};
+                  for (int q = 0; q < reads; ++q)
+                    for (int c = 0; c < channels; ++c) sum[c] += read[std::size_t(q * channels + c)];
+                  const float area = (1.0f / float(kxs[i - i0])) * (1.0f / float(kys[i - i0]));
+                  for (int c = 0; c < channels; ++c) px[c] = sum[c] * area;
+                }
+                read += std::size_t(reads) * std::size_t(channels);
               }
             }
-            for (int c = 0; c < channels; ++c) px[c] = sum[c] * (step_x * step_y);
+            m = 0;
+            queued_from = upto;
+          };
+          for (int i = i0; i < i1; ++i) {
+            const int kx = kxs[i - i0], ky = kys[i - i0];
+            if (m + std::size_t(kx * ky) > kLookupBatch) flush(i);
+            const float level = kLodIndependentOfDirection<Src> ? lods[i - i0] : cones[i - i0];
+            auto queue = [&](const Vec3& d) {
+              bx[m] = d.x, by[m] = d.y, bz[m] = d.z, batch_levels[m] = level;
+              ++m;
+            };
+            if (kx == 1 && ky == 1) {
+              queue(out.centre(index, i, j));
+              continue;
+            }
+            const float x = float(i), step_x = 1.0f / float(kx), step_y = 1.0f / float(ky);
+            for (int b = 0; b < ky; ++b)
+              for (int a = 0; a < kx; ++a)
+                queue(out.dir(index, x + (float(a) + 0.5f) * step_x, y + (float(b) + 0.5f) * step_y));
           }
-          if (m == 0) continue;
-          const bool dense = m == std::size_t(i1 - i0);  // every texel: read straight into the row
-          float* target = dense ? row + std::size_t(i0) * std::size_t(channels) : colours;
-          src.sample_batch(DirectionArrays{bx, by, bz}, m, Filter::Trilinear,
-                           kLodIndependentOfDirection<Src> ? LevelBy::Lod : LevelBy::Cone, batch_levels, target);
-          if (!dense)
-            for (std::size_t q = 0; q < m; ++q)
-              std::copy(colours + q * std::size_t(channels), colours + (q + 1) * std::size_t(channels),
-                        row + std::size_t(at[q]) * std::size_t(channels));
+          flush(i1);
         }
       }
     }

@@ -16,9 +16,10 @@
 /// Sphere-map texels outside the unit disk hold the rim direction (-z in eye space), so that
 /// filtering at the rim reads sensible values.
 /// Work is split over output rows by parallel_for (deterministic for any thread count), a
-/// task taking the same row of every cube face; texels read once (no supersampling) are read
-/// in batches (EnvironmentMap::sample_batch); `progress` (may be null) is started with the number of output rows, advanced as rows
-/// finish, and checked for cancellation between chunks (throwing Cancelled).
+/// task taking the same row of every cube face. Every read, a sub-texel's included, goes through
+/// the map's batched lookup (EnvironmentMap::sample_batch, the same bits as one read at a time).
+/// `progress` (may be null) is started with the number of output rows, advanced as rows finish,
+/// and checked for cancellation between chunks (throwing Cancelled).
 
 #include <memory>
 

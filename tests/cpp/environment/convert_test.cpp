@@ -142,6 +142,57 @@ TEST(EnvConvert, ProgressReachesOneAndCancellationStops) {
   EXPECT_THROW(to_latlong(*src, 64, &cancelled), Cancelled);
 }
 
+// convert.h's rule written out for one output texel: k x k' sub-texels by supersampling_for(), each
+// read at its centre with trilinear filtering at the sub-texel's cone, averaged. `dir(x, y)` is the
+// layout's direction at continuous pixel coordinates, `extent` the texel's angular size.
+template <typename Dir>
+Vec3 texel_by_the_rule(const EnvironmentMap& src, int i, int j, Vec2 extent, const Dir& dir) {
+  const int kx = supersampling_for(extent.x / src.texel_angle()), ky = supersampling_for(extent.y / src.texel_angle());
+  const float cone = std::sqrt(extent.x * extent.y / float(kx * ky));
+  Vec3 sum(0.0f);
+  for (int b = 0; b < ky; ++b)
+    for (int a = 0; a < kx; ++a)
+      sum += src.sample(dir(float(i) + (float(a) + 0.5f) / float(kx), float(j) + (float(b) + 0.5f) / float(ky)),
+                             Filter::Trilinear, cone);
+  return sum / float(kx * ky);
+}
+
+// Every texel of downsizing conversions (1 to 64 sub-samples a texel, mixed within a row) is the
+// mean of its sub-samples' reads, on a random map where any misplaced read shows.
+TEST(EnvConvert, DownsizedTexelsAreTheMeanOfTheirSubSampleReads) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Image image(512, 256, 3);
+  for (std::size_t k = 0; k < image.size(); ++k) image.data()[k] = unit(rng);
+  const LatLongMap src(std::move(image));
+  for (const int n : {6, 24}) {  // 8 x 8 sub-samples at every texel; 2 x 2 to 4 x 4
+    const auto cube = to_cube(src, n);
+    for (int f = 0; f < 6; ++f)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const Vec2 extent(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f,
+                                             2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
+          const Vec3 expected = texel_by_the_rule(src, i, j, extent, [&](float x, float y) {
+            return cube_point(f, Vec2(x / float(n), y / float(n)));
+          });
+          const float* got = cube->level(0).texel(f, i, j);
+          for (int c = 0; c < 3; ++c)
+            ASSERT_NEAR(got[c], expected[c], 1e-5f) << "cube " << n << " face " << f << " (" << i << ", " << j << ")";
+        }
+  }
+  const int w = 32, h = 16;  // 1 x 8 sub-samples at the poles, 8 x 8 at the equator
+  const auto latlong = to_latlong(src, w);
+  for (int j = 0; j < h; ++j)
+    for (int i = 0; i < w; ++i) {
+      const float theta = kPi * (float(j) + 0.5f) / float(h);
+      const Vec2 extent(2.0f * kPi / float(w) * std::sin(theta), kPi / float(h));
+      const Vec3 expected = texel_by_the_rule(
+          src, i, j, extent, [&](float x, float y) { return latlong_dir(Vec2(x / float(w), y / float(h))); });
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], 1e-5f) << "lat-long (" << i << ", " << j << ")";
+    }
+}
+
 TEST(EnvConvert, SupersamplingGrowsWithTheDownsizingRatio) {
   EXPECT_EQ(supersampling_for(0.5f), 1);
   EXPECT_EQ(supersampling_for(2.0f), 1);
