@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <variant>
 
+#include "envmap/core/error.h"
 #include "envmap/environment/sh_irradiance.h"
 #include "envmap/material/dfg_table.h"
 #include "envmap/material/microfacet.h"
@@ -13,13 +14,20 @@
 namespace envmap {
 namespace {
 
-Lobe reflection_lobe(const Vec3& direction, float fresnel, const Color& tint, float spread) {
-  return {direction, fresnel, tint, spread, LobeKind::Reflection};
+// Sets `lobe` field by field: building a Lobe and copying it in made the copy's 16-byte loads
+// wait for the 8-byte stores that built it (no store forwarding), most of a mirror's time.
+void set_lobe(Lobe& lobe, const Vec3& direction, float fresnel, const Color& tint, float spread, LobeKind kind) {
+  lobe.direction = direction;
+  lobe.fresnel = fresnel;
+  lobe.tint = tint;
+  lobe.spread = spread;
+  lobe.kind = kind;
+  lobe.alpha = 0.0f;
 }
 
 void mirror(const Mirror& m, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
   out.direction = reflect(d, frame.normal);
-  out.lobes[0] = reflection_lobe(out.direction, 1.0f, m.tint, reflected_spread(cone, frame.curvature));
+  set_lobe(out.lobes[0], out.direction, 1.0f, m.tint, reflected_spread(cone, frame.curvature), LobeKind::Reflection);
   out.lobe_count = 1;
 }
 
@@ -35,12 +43,12 @@ void glass(const Glass& g, const ShadingFrame& frame, const Vec3& d, const RayCo
   const float f = refracted.tir ? 1.0f : fresnel(cos_i, n1, n2);
   out.tir = refracted.tir;
   out.transmission_tint = glass_tint == GlassTint::Entering && !frame.front_face ? Color(1.0f) : g.tint;
-  out.lobes[0] = reflection_lobe(reflected, f, Color(1.0f), reflected_spread(cone, frame.curvature));
+  set_lobe(out.lobes[0], reflected, f, Color(1.0f), reflected_spread(cone, frame.curvature), LobeKind::Reflection);
   out.lobe_count = 1;
   out.direction = reflected;
   if (refracted.tir) return;
-  out.lobes[1] = {refracted.direction, 1.0f - f, out.transmission_tint, refracted_spread(cone, eta, frame.curvature),
-                  LobeKind::Transmission};
+  set_lobe(out.lobes[1], refracted.direction, 1.0f - f, out.transmission_tint,
+           refracted_spread(cone, eta, frame.curvature), LobeKind::Transmission);
   out.lobe_count = 2;
   out.direction = refracted.direction;
 }
@@ -56,13 +64,14 @@ void rough_mirror(const RoughMirror& m, const ShadingFrame& frame, const Vec3& d
   out.lobes[0].alpha = m.alpha;
   out.lobes[0].spread = rough_spread(out.lobes[0].spread, m.alpha);
   out.rough = true;
-  out.bsdf.kind = BsdfKind::RoughConductor;
-  out.bsdf.normal = frame.normal;
-  out.bsdf.alpha = m.alpha;
-  out.bsdf.conductor_fresnel = m.conductor_fresnel;
-  out.bsdf.eta_c = m.eta;
-  out.bsdf.k_c = m.k;
-  out.bsdf.tint = m.tint;
+  RoughBsdf& bsdf = out.bsdf.emplace();
+  bsdf.kind = BsdfKind::RoughConductor;
+  bsdf.normal = frame.normal;
+  bsdf.alpha = m.alpha;
+  bsdf.conductor_fresnel = m.conductor_fresnel;
+  bsdf.eta_c = m.eta;
+  bsdf.k_c = m.k;
+  bsdf.tint = m.tint;
 }
 
 void rough_glass(const RoughGlass& g, const ShadingFrame& frame, const Vec3& d, const RayCone& cone,
@@ -74,26 +83,27 @@ void rough_glass(const RoughGlass& g, const ShadingFrame& frame, const Vec3& d, 
     out.lobes[k].spread = rough_spread(out.lobes[k].spread, g.alpha);
   }
   out.rough = true;
-  out.bsdf.kind = BsdfKind::RoughDielectric;
-  out.bsdf.normal = frame.normal;
-  out.bsdf.alpha = g.alpha;
-  out.bsdf.eta = frame.front_face ? g.ior : 1.0f / g.ior;
-  out.bsdf.transmission_tint = out.transmission_tint;
+  RoughBsdf& bsdf = out.bsdf.emplace();
+  bsdf.kind = BsdfKind::RoughDielectric;
+  bsdf.normal = frame.normal;
+  bsdf.alpha = g.alpha;
+  bsdf.eta = frame.front_face ? g.ior : 1.0f / g.ior;
+  bsdf.transmission_tint = out.transmission_tint;
 }
 
 // Diffuse / Phong: lit by the Light with `surface`, and by the environment through the Lambert
 // lobe of albedo `albedo` (the BSDF the ray tracer samples; the envmap modes' SH irradiance).
 void lit(const LitSurface& surface, const Color& albedo, const ShadingFrame& frame, Interaction& out) {
-  out.lit = true;
-  out.surface = surface;
-  out.bsdf.kind = BsdfKind::Lambert;
-  out.bsdf.normal = frame.normal;
-  out.bsdf.tint = albedo;
+  out.lit.emplace().surface = surface;
+  RoughBsdf& bsdf = out.bsdf.emplace();
+  bsdf.kind = BsdfKind::Lambert;
+  bsdf.normal = frame.normal;
+  bsdf.tint = albedo;
 }
 
 void phong(const Phong& p, const ShadingFrame& frame, const Vec3& d, const RayCone& cone, Interaction& out) {
   lit({p.color, p.specular, p.shininess}, p.color, frame, out);
-  TextureStage& stage = out.texture;
+  TextureStage& stage = out.lit->texture;
   stage.texenv = p.texenv;
   stage.blend_color = p.blend_color;
   if (p.texgen == TexGen::Reflection) {  // a texture lookup in the environment, not a ray: no lobe
@@ -142,14 +152,16 @@ SplitSum split_sum(const Interaction& in, int k, const Vec3& incident) {
     out.weight = lobe.weight();
     return out;
   }
-  const float n_dot_v = std::max(0.01f, std::abs(glm::dot(in.bsdf.normal, incident)));
+  if (!in.bsdf) throw Error("split_sum: the lobe is rough but the interaction has no BSDF");
+  const RoughBsdf& bsdf = *in.bsdf;
+  const float n_dot_v = std::max(0.01f, std::abs(glm::dot(bsdf.normal, incident)));
   const DfgValue dfg = dfg_lookup(n_dot_v, lobe.alpha);
   const float scale = float(dfg.scale), bias = float(dfg.bias);
-  if (in.bsdf.kind == BsdfKind::RoughConductor) {
-    const Color f0 = in.bsdf.conductor_fresnel ? fresnel_conductor(1.0f, in.bsdf.eta_c, in.bsdf.k_c) : Color(1.0f);
-    out.weight = in.bsdf.tint * (f0 * scale + Color(bias));
+  if (bsdf.kind == BsdfKind::RoughConductor) {
+    const Color f0 = bsdf.conductor_fresnel ? fresnel_conductor(1.0f, bsdf.eta_c, bsdf.k_c) : Color(1.0f);
+    out.weight = bsdf.tint * (f0 * scale + Color(bias));
   } else {
-    const float r = (in.bsdf.eta - 1.0f) / (in.bsdf.eta + 1.0f);
+    const float r = (bsdf.eta - 1.0f) / (bsdf.eta + 1.0f);
     const float f0 = in.tir ? 1.0f : r * r;
     out.weight = Color(f0 * scale + bias);
   }

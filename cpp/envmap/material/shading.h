@@ -24,6 +24,7 @@
 #include <cmath>
 #include <vector>
 
+#include "envmap/core/trivial_optional.h"
 #include "envmap/core/types.h"
 #include "envmap/image/image.h"
 #include "envmap/material/lighting.h"
@@ -108,7 +109,15 @@ struct TextureStage {
 /// follows both interfaces and tints once, when entering (tint = transmittance of a passage).
 enum class GlassTint { EveryInterface, Entering };
 
-/// Everything a renderer needs from a material at one point.
+/// What a lit material (Phong, Diffuse) adds to its interaction.
+struct LitShading {
+  LitSurface surface;    ///< the lighting equation's reflectances (lighting.h)
+  TextureStage texture;  ///< Phong: applied to the lit colour by texture_stage(); Diffuse: none
+};
+
+/// Everything a renderer needs from a material at one point. What only some materials have is a
+/// TrivialOptional, so that making one (at every hit) initialises the ~130 bytes every material
+/// uses, not ~300.
 struct Interaction {
   std::array<Lobe, 2> lobes;  ///< lobes[0, lobe_count): Mirror 1, Glass 2 (1 under TIR), else 0
   int lobe_count = 0;
@@ -118,12 +127,11 @@ struct Interaction {
   Color transmission_tint{1.0f};  ///< Glass: the transmitted tint, also under TIR (fixed-function
                                   ///< interpolates Fresnel weights across vertices that may disagree)
   Color emission{0.0f};      ///< Emissive: its colour
-  bool lit = false;          ///< Phong / Diffuse: lit by the scene's light with `surface`, and by
-                             ///< the environment through `bsdf` (Lambert, albedo = the colour)
-  LitSurface surface;        ///< the lighting equation's reflectances (lighting.h)
-  TextureStage texture;      ///< Phong: applied to the lit colour by texture_stage()
-  bool rough = false;        ///< RoughMirror / RoughGlass with alpha > 0: `bsdf` describes them
-  RoughBsdf bsdf;            ///< rough or lit: the BSDF the ray tracer samples (about frame.normal)
+  /// Phong / Diffuse: lit by the scene's light with lit->surface, and by the environment
+  /// through `bsdf` (Lambert, albedo = the colour). Empty for the other materials.
+  TrivialOptional<LitShading> lit;
+  bool rough = false;              ///< RoughMirror / RoughGlass with alpha > 0: `bsdf` describes them
+  TrivialOptional<RoughBsdf> bsdf;   ///< rough or lit: the BSDF the ray tracer samples (about frame.normal)
 };
 
 /// The interaction of a ray travelling along `incident` (unit) with `material` at `frame`,

@@ -105,8 +105,8 @@ void EnvmapRenderer::shade_hit(const Ray& ray, const Hit& hit, ShadedSample& out
   out.direction = in.direction;
   if (in.lit) {  // the light (and texture stage) make the colour: emission and lobes play no part
     const Light& light = m_scene.light();
-    const Color lit = fixed_function_lighting(in.surface, light, light.position, sp.position, sp.normal, -d);
-    const TextureStage& stage = in.texture;
+    const Color lit = fixed_function_lighting(in.lit->surface, light, light.position, sp.position, sp.normal, -d);
+    const TextureStage& stage = in.lit->texture;
     switch (stage.source) {
       case TextureStage::Source::None:
         out.color = lit;
@@ -121,7 +121,7 @@ void EnvmapRenderer::shade_hit(const Ray& ray, const Hit& hit, ShadedSample& out
     }
     // The environment's diffuse light, after the texture stage (untextured): SH9 irradiance of
     // the map (not of a probe), unoccluded, at the shading normal.
-    out.color += sh_diffuse(in.bsdf, *m_sh, sp.normal);
+    out.color += sh_diffuse(*in.bsdf, *m_sh, sp.normal);
     return;
   }
   // One interface, no occlusion: every lobe reads the map (or probe) from the hit point.

@@ -108,20 +108,20 @@ ShadedSample FixedFunctionRenderer::shade(const Ray& ray, const std::optional<Hi
   }
   Color lit[3];
   for (int k = 0; k < 3; ++k) {
-    lit[k] = clamp01(fixed_function_lighting(first.surface, m_scene.light(), m_light_eye, vertex[k].eye_position,
+    lit[k] = clamp01(fixed_function_lighting(first.lit->surface, m_scene.light(), m_light_eye, vertex[k].eye_position,
                                              vertex[k].eye_normal, Vec3(0.0f, 0.0f, 1.0f)));
   }
   // The environment's diffuse light per vertex (SH9 irradiance at the world normal), added
   // after the texture stage and unclamped (an irradiance vertex attribute, not GL lighting).
   Color env[3];
-  for (int k = 0; k < 3; ++k) env[k] = sh_diffuse(first.bsdf, *m_sh, glm::normalize(m_world_from_eye_rotation * vertex[k].eye_normal));
+  for (int k = 0; k < 3; ++k) env[k] = sh_diffuse(*first.bsdf, *m_sh, glm::normalize(m_world_from_eye_rotation * vertex[k].eye_normal));
   const Color env_color = interpolate(env, w);
   const Color lit_color = interpolate(lit, w);
-  const TextureStage& stage = first.texture;
+  const TextureStage& stage = first.lit->texture;
   out.color = lit_color;
   if (stage.source == TextureStage::Source::Environment) {
     Vec3 r[3];
-    for (int k = 0; k < 3; ++k) r[k] = m_world_from_eye_rotation * in[k].texture.direction;
+    for (int k = 0; k < 3; ++k) r[k] = m_world_from_eye_rotation * in[k].lit->texture.direction;
     out.direction = lookup_direction(interpolate(r, w), mirrored);
     out.color = texture_stage(stage, lit_color, Vec4(sample(out.direction), 1.0f));
   } else if (stage.source == TextureStage::Source::Image) {

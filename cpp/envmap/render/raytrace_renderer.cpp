@@ -393,7 +393,7 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
   // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
   // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
   auto sampled_step = [&](float scale) {
-    const RoughChild next = rough_hit(in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, path.key);
+    const RoughChild next = rough_hit(*in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, path.key);
     if (next.lit) add_map(path, weight * f.radiance_scale * next.light_weight, next.light_direction, f.spread, false, 1.0f);
     if (next.continues) {
       Frame child;
@@ -479,9 +479,10 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
       shadow.t_max = distance - offset;
       lit = m_options.environment_at_infinity || !m_accel->occluded(shadow);
     }
-    c = lit ? fixed_function_lighting(in.surface, light, light.position, sp.position, n, -d)
-            : in.surface.ambient_diffuse * light.ambient;
-    const TextureStage& stage = in.texture;
+    const LitSurface& surface = in.lit->surface;
+    c = lit ? fixed_function_lighting(surface, light, light.position, sp.position, n, -d)
+            : surface.ambient_diffuse * light.ambient;
+    const TextureStage& stage = in.lit->texture;
     if (stage.source == TextureStage::Source::Environment) {
       // A texture lookup (GL_REFLECTION_MAP), not a ray: the map, unoccluded.
       c = texture_stage(stage, c, Vec4(environment(stage.direction, stage.spread), 1.0f));

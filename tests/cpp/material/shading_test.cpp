@@ -142,9 +142,9 @@ TEST(ShadingSurfaces, EmissiveDiffuseAndPhong) {
   const Interaction diffuse = interact(Diffuse{Color(0.1f, 0.2f, 0.3f)}, kUp, d, RayCone{});
   EXPECT_EQ(diffuse.lobe_count, 0);
   EXPECT_TRUE(diffuse.lit);
-  expect_vec_near(diffuse.surface.ambient_diffuse, Color(0.1f, 0.2f, 0.3f), 0.0f, "diffuse Kd");
-  expect_vec_near(diffuse.surface.specular, Color(0.0f), 0.0f, "diffuse Ks");
-  EXPECT_EQ(diffuse.texture.source, TextureStage::Source::None);
+  expect_vec_near(diffuse.lit->surface.ambient_diffuse, Color(0.1f, 0.2f, 0.3f), 0.0f, "diffuse Kd");
+  expect_vec_near(diffuse.lit->surface.specular, Color(0.0f), 0.0f, "diffuse Ks");
+  EXPECT_EQ(diffuse.lit->texture.source, TextureStage::Source::None);
   expect_vec_near(diffuse.direction, Color(0.0f), 0.0f, "no AOV direction");
 
   Phong phong;
@@ -154,11 +154,11 @@ TEST(ShadingSurfaces, EmissiveDiffuseAndPhong) {
   const Interaction plain = interact(phong, kUp, d, RayCone{});
   EXPECT_TRUE(plain.lit);
   EXPECT_EQ(plain.lobe_count, 0);
-  EXPECT_FLOAT_EQ(plain.surface.shininess, 12.0f);
-  expect_vec_near(plain.surface.specular, Color(0.7f), 0.0f, "phong Ks");
-  EXPECT_EQ(plain.texture.source, TextureStage::Source::None);
+  EXPECT_FLOAT_EQ(plain.lit->surface.shininess, 12.0f);
+  expect_vec_near(plain.lit->surface.specular, Color(0.7f), 0.0f, "phong Ks");
+  EXPECT_EQ(plain.lit->texture.source, TextureStage::Source::None);
   const Color lit(0.5f, 0.25f, 1.0f);
-  expect_vec_near(texture_stage(plain.texture, lit, Vec4(0.0f)), lit, 0.0f, "untextured = lit");
+  expect_vec_near(texture_stage(plain.lit->texture, lit, Vec4(0.0f)), lit, 0.0f, "untextured = lit");
 
   phong.texgen = TexGen::Reflection;  // reads the environment along the reflection, not a lobe
   phong.texenv = TexEnv::Modulate;
@@ -166,25 +166,25 @@ TEST(ShadingSurfaces, EmissiveDiffuseAndPhong) {
   curved.curvature = 1.0f;
   const Interaction reflection = interact(phong, curved, d, RayCone{0.5f, 0.1f});
   EXPECT_EQ(reflection.lobe_count, 0);
-  EXPECT_EQ(reflection.texture.source, TextureStage::Source::Environment);
+  EXPECT_EQ(reflection.lit->texture.source, TextureStage::Source::Environment);
   const Vec3 mirrored(float(std::sin(0.4)), float(std::cos(0.4)), 0.0f);
-  expect_vec_near(reflection.texture.direction, mirrored, kTol, "texgen reflection direction");
+  expect_vec_near(reflection.lit->texture.direction, mirrored, kTol, "texgen reflection direction");
   expect_vec_near(reflection.direction, mirrored, kTol, "AOV direction");
-  EXPECT_FLOAT_EQ(reflection.texture.spread, 1.1f);
+  EXPECT_FLOAT_EQ(reflection.lit->texture.spread, 1.1f);
   const Vec4 env(2.0f, 0.5f, 0.25f, 1.0f);
-  expect_vec_near(texture_stage(reflection.texture, lit, env), Color(1.0f, 0.125f, 0.25f), 0.0f, "modulate");
+  expect_vec_near(texture_stage(reflection.lit->texture, lit, env), Color(1.0f, 0.125f, 0.25f), 0.0f, "modulate");
 
   phong.texgen = TexGen::Sphere;
   phong.texture = std::make_shared<const Image>(2, 2, 3);
   phong.texenv = TexEnv::Decal;
   const Interaction sphere = interact(phong, kUp, d, RayCone{});
-  EXPECT_EQ(sphere.texture.source, TextureStage::Source::Image);
-  EXPECT_TRUE(sphere.texture.sphere_map);
-  EXPECT_FALSE(sphere.texture.repeat);
-  EXPECT_EQ(sphere.texture.image, phong.texture.get());
+  EXPECT_EQ(sphere.lit->texture.source, TextureStage::Source::Image);
+  EXPECT_TRUE(sphere.lit->texture.sphere_map);
+  EXPECT_FALSE(sphere.lit->texture.repeat);
+  EXPECT_EQ(sphere.lit->texture.image, phong.texture.get());
   // Decal: Cf (1 - At) + Ct At.
   const Vec4 texel(1.0f, 0.0f, 0.5f, 0.25f);
-  expect_vec_near(texture_stage(sphere.texture, lit, texel),
+  expect_vec_near(texture_stage(sphere.lit->texture, lit, texel),
                   Color(0.5f * 0.75f + 0.25f, 0.25f * 0.75f, 1.0f * 0.75f + 0.125f), 1e-7f, "decal");
 
   phong.texgen = TexGen::None;
@@ -193,11 +193,11 @@ TEST(ShadingSurfaces, EmissiveDiffuseAndPhong) {
   phong.blend_color = Color(0.0f, 1.0f, 0.0f);
   EXPECT_TRUE(uses_surface_mapping(phong));
   const Interaction mapped = interact(phong, kUp, d, RayCone{});
-  EXPECT_FALSE(mapped.texture.sphere_map);
-  EXPECT_TRUE(mapped.texture.repeat);
-  EXPECT_EQ(mapped.texture.mapping, SurfaceMapping::Cubic);
+  EXPECT_FALSE(mapped.lit->texture.sphere_map);
+  EXPECT_TRUE(mapped.lit->texture.repeat);
+  EXPECT_EQ(mapped.lit->texture.mapping, SurfaceMapping::Cubic);
   // Blend: Cf (1 - Ct) + Cc Ct.
-  expect_vec_near(texture_stage(mapped.texture, lit, texel), Color(0.0f, 0.25f, 0.5f), 1e-7f, "blend");
+  expect_vec_near(texture_stage(mapped.lit->texture, lit, texel), Color(0.0f, 0.25f, 0.5f), 1e-7f, "blend");
   EXPECT_FALSE(uses_surface_mapping(Diffuse{}));
 }
 
