@@ -29,13 +29,12 @@ class FixedStack {
     std::memcpy(static_cast<void*>(&m_storage[m_size * sizeof(T)]), &value, sizeof(T));
     ++m_size;
   }
-  /// Removes and returns the top element (the stack must not be empty).
-  T pop() {
+  /// Removes the top element (the stack must not be empty), copied into `into`: once, straight
+  /// from the storage (returning it by value copied it twice, via a default-initialised local).
+  void pop(T& into) {
     assert(m_size > 0);
     --m_size;
-    T value;
-    std::memcpy(static_cast<void*>(&value), &m_storage[m_size * sizeof(T)], sizeof(T));
-    return value;
+    std::memcpy(static_cast<void*>(&into), &m_storage[m_size * sizeof(T)], sizeof(T));
   }
 
  private:

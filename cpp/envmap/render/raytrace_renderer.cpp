@@ -313,7 +313,7 @@ bool RaytraceRenderer::begin(Path& path) const {
 
 bool RaytraceRenderer::next_ray(Path& path) const {
   while (!path.stack.empty()) {
-    path.current = path.stack.pop();
+    path.stack.pop(path.current);
     const Frame& f = path.current;
     // A ray past the last interaction is intersected only to classify what it misses.
     if (f.depth == m_max_depth && !(path.classify && f.labelled)) {

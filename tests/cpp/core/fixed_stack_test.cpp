@@ -17,7 +17,8 @@ TEST(FixedStack, PopsInReverseOrderOfPushes) {
   for (int k = 0; k < 4; ++k) stack.push(Item{float(k) + 0.5f, 10 * k});
   EXPECT_EQ(stack.size(), 4u);
   for (int k = 3; k >= 0; --k) {
-    const Item item = stack.pop();
+    Item item;
+    stack.pop(item);
     EXPECT_EQ(item.a, float(k) + 0.5f);
     EXPECT_EQ(item.b, 10 * k);
   }
@@ -28,10 +29,14 @@ TEST(FixedStack, InterleavedPushAndPopReuseSlots) {
   FixedStack<Item, 2> stack;
   stack.push(Item{1.0f, 1});
   stack.push(Item{2.0f, 2});
-  EXPECT_EQ(stack.pop().b, 2);
+  Item item;
+  stack.pop(item);
+  EXPECT_EQ(item.b, 2);
   stack.push(Item{3.0f, 3});  // overwrites the popped slot
-  EXPECT_EQ(stack.pop().b, 3);
-  EXPECT_EQ(stack.pop().b, 1);
+  stack.pop(item);
+  EXPECT_EQ(item.b, 3);
+  stack.pop(item);
+  EXPECT_EQ(item.b, 1);
   EXPECT_TRUE(stack.empty());
 }
 
