@@ -79,9 +79,14 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
   for (int k = 0; k < passes; ++k) {
     const ProfileClock::time_point start = ProfileClock::now();
     std::size_t p = 0;
+    // Field by field: copying a whole returned Ray made its 16-byte loads wait on the smaller
+    // stores that built it (a third of generating a ray). t_min and t_max stay the defaults.
     for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x, ++p)
-        rays[p] = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
+      for (int x = tile.x0; x < tile.x1; ++x, ++p) {
+        const Ray ray = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
+        rays[p].origin = ray.origin;
+        rays[p].direction = ray.direction;
+      }
     const ProfileClock::time_point generated = ProfileClock::now();
     renderer.accel().intersect_many(rays.data(), hits.data(), std::size_t(n));
     const ProfileClock::time_point intersected = ProfileClock::now();
