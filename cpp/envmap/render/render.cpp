@@ -4,7 +4,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
 #include <mutex>
 #include <optional>
 
@@ -153,14 +152,13 @@ RenderResult render(const Scene& scene, const Camera& camera, const RenderOption
                           " floats per pixel with its AOVs)"));
   if (progress) progress->start(std::size_t(camera.width()) * std::size_t(camera.height()));
   RenderResult result;
-  result.image = Image(camera.width(), camera.height(), 3);
+  // Every pixel of the image and of each AOV is written by its tile (render_tile: the AOVs in
+  // one pass, a miss as ShadedSample's defaults), whose threads also fault the pages in.
+  result.image = Image::for_overwrite(camera.width(), camera.height(), 3);
   for (int a = 0; a < kAovCount; ++a) {
     const Aov aov = Aov(a);
-    if (!options.aovs.contains(aov)) continue;
-    float fill = 0.0f;
-    if (aov == Aov::Depth) fill = std::numeric_limits<float>::infinity();
-    if (aov == Aov::ObjectId) fill = -1.0f;
-    result.aovs[std::size_t(a)] = Image(camera.width(), camera.height(), aov_channels(aov), fill);
+    if (options.aovs.contains(aov))
+      result.aovs[std::size_t(a)] = Image::for_overwrite(camera.width(), camera.height(), aov_channels(aov));
   }
   switch (options.mode) {
     case Mode::EnvMap:
