@@ -1,5 +1,6 @@
 #include "envmap/image/image.h"
 
+#include <algorithm>
 #include <limits>
 
 #include "envmap/core/error.h"
@@ -27,11 +28,8 @@ std::size_t checked_size(int width, int height, int channels) {
 
 }  // namespace
 
-Image::Image(int width, int height, int channels, float fill) {
-  m_pixels.assign(checked_size(width, height, channels), fill);
-  m_width = width;
-  m_height = height;
-  m_channels = channels;
+Image::Image(int width, int height, int channels, float fill) : Image(for_overwrite(width, height, channels)) {
+  std::fill(m_pixels.begin(), m_pixels.end(), fill);
 }
 
 Image Image::for_overwrite(int width, int height, int channels) {

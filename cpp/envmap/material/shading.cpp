@@ -63,7 +63,6 @@ void rough_mirror(const RoughMirror& m, const ShadingFrame& frame, const Vec3& d
   if (m.alpha == 0.0f) return;
   out.lobes[0].alpha = m.alpha;
   out.lobes[0].spread = rough_spread(out.lobes[0].spread, m.alpha);
-  out.rough = true;
   RoughBsdf& bsdf = out.bsdf.emplace();
   bsdf.kind = BsdfKind::RoughConductor;
   bsdf.normal = frame.normal;
@@ -82,7 +81,6 @@ void rough_glass(const RoughGlass& g, const ShadingFrame& frame, const Vec3& d, 
     out.lobes[k].alpha = g.alpha;
     out.lobes[k].spread = rough_spread(out.lobes[k].spread, g.alpha);
   }
-  out.rough = true;
   RoughBsdf& bsdf = out.bsdf.emplace();
   bsdf.kind = BsdfKind::RoughDielectric;
   bsdf.normal = frame.normal;

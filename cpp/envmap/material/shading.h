@@ -130,8 +130,10 @@ struct Interaction {
   /// Phong / Diffuse: lit by the scene's light with lit->surface, and by the environment
   /// through `bsdf` (Lambert, albedo = the colour). Empty for the other materials.
   TrivialOptional<LitShading> lit;
-  bool rough = false;              ///< RoughMirror / RoughGlass with alpha > 0: `bsdf` describes them
-  TrivialOptional<RoughBsdf> bsdf;   ///< rough or lit: the BSDF the ray tracer samples (about frame.normal)
+  TrivialOptional<RoughBsdf> bsdf;  ///< rough or lit: the BSDF the ray tracer samples (about frame.normal)
+
+  /// RoughMirror / RoughGlass with alpha > 0: `bsdf` describes them (a BSDF without the lit part).
+  bool rough() const { return bsdf && !lit; }
 };
 
 /// The interaction of a ray travelling along `incident` (unit) with `material` at `frame`,

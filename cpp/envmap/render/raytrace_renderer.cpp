@@ -416,7 +416,7 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
       push(path, child);
     }
   };
-  if (in.rough) {  // sampled: next-event estimation of the map and one BSDF-sampled child
+  if (in.rough()) {  // sampled: next-event estimation of the map and one BSDF-sampled child
     sampled_step(transmission_scale(object.material, frame));
     return;
   }
