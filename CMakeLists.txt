@@ -31,6 +31,10 @@ endif()
 file(GLOB_RECURSE ENVMAP_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cpp/envmap/*.cpp)
 add_library(envmap_core STATIC ${ENVMAP_CORE_SOURCES})
 target_include_directories(envmap_core PUBLIC ${PROJECT_SOURCE_DIR}/cpp)
+# Linked statically into each consumer, so nothing of it needs exporting. Hidden symbols also
+# cannot be interposed, so calls within the core bind directly (no PLT) and may be inlined;
+# with default visibility, -fPIC code must call every non-inline function through the PLT.
+set_target_properties(envmap_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # Vectorised SoA loops: GCC if-converts selects (?:) only with -fno-trapping-math and inlines
 # sqrt only with -fno-math-errno. Neither changes a value (no FP trap is ever enabled, errno is
 # never read), so results stay bit-identical to the scalar code elsewhere.
