@@ -216,8 +216,12 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
     const std::size_t n = std::min(kWavefrontPaths, count - base);
     std::size_t w = 0;
     for (std::size_t k = 0; k < n; ++k) {
-      Path& path = paths[k];
       const std::size_t p = base + k;
+      if (!hits[p]) {  // most pixels of many images: no path to start (begin()'s miss, then finish())
+        escape_primary(rays[p], deferred, std::uint32_t(p), out[p]);
+        continue;
+      }
+      Path& path = paths[k];
       path.start(rays[p], hits[p], m_spread, &out[p], keys[p], false, &deferred, std::uint32_t(p));
       if (begin(path)) waiting[w++] = std::uint32_t(k);
     }
@@ -248,6 +252,7 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
       w = still;
     }
     for (std::size_t k = 0; k < n; ++k) {
+      if (!hits[base + k]) continue;  // escape_primary() labelled it
       const TracedPath path = finish(paths[k]);
       out[base + k].label = std::uint8_t(path.label.label);
       out[base + k].flags = path.label.flags;
@@ -296,6 +301,15 @@ void RaytraceRenderer::push(Path& path, const Frame& child) const {
   } else {
     path.stack.push(child);
   }
+}
+
+void RaytraceRenderer::escape_primary(const Ray& ray, DeferredRadiance& deferred, std::uint32_t slot,
+                                      ShadedSample& out) const {
+  // begin()'s miss through escape() (weight 1, no MIS), then finish()'s label: BACKGROUND, no flags.
+  deferred.add_lookup(slot, Color(1.0f), ray.direction, m_spread, false, 1.0f);
+  out.direction = ray.direction;
+  out.label = std::uint8_t(Label::Background);
+  out.flags = 0;
 }
 
 bool RaytraceRenderer::begin(Path& path) const {

@@ -164,6 +164,9 @@ class RaytraceRenderer {
   // that needs its hit into path.current (false: the path has ended); finish() gives the colour
   // (if not deferred) and the label.
   bool begin(Path& path) const;
+  // shade_many()'s primary miss without a Path: what begin() and finish() make of one, the same
+  // bits (the map along the ray, label BACKGROUND).
+  void escape_primary(const Ray& ray, DeferredRadiance& deferred, std::uint32_t slot, ShadedSample& out) const;
   bool next_ray(Path& path) const;
   void step(Path& path, const std::optional<Hit>& hit) const;
   TracedPath finish(Path& path) const;
