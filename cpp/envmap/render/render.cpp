@@ -58,17 +58,23 @@ void shade_all(const EnvmapRenderer& renderer, const Ray* rays, const std::optio
   renderer.shade_many(rays, hits, keys, count, out, &profile);
 }
 
-// One tile: for each sample index, the tile's rays are generated, intersected together
-// (Embree's stream path) and shaded. The buffers live on this task's stack, so no ray
-// allocates; every pixel's samples are summed in the same order whatever the thread count.
-template <typename Renderer>
-void render_tile(const Renderer& renderer, const Camera& camera, const RenderOptions& options, const Tile& tile,
-                 RenderResult& result, RenderProfile& profile) {
+// A tile's rays, hits and samples (42 KB): made once per task, on its stack, and reused by each
+// of its tiles, which overwrite what they use (constructing them per tile cost 3 % of a render).
+struct TileBuffers {
   std::array<Ray, kTilePixels> rays;
   std::array<std::optional<Hit>, kTilePixels> hits;
   std::array<SampleKey, kTilePixels> keys;
   std::array<ShadedSample, kTilePixels> samples;
   std::array<Color, kTilePixels> sum;
+};
+
+// One tile: for each sample index, the tile's rays are generated, intersected together
+// (Embree's stream path) and shaded. The buffers live on this task's stack, so no ray
+// allocates; every pixel's samples are summed in the same order whatever the thread count.
+template <typename Renderer>
+void render_tile(const Renderer& renderer, const Camera& camera, const RenderOptions& options, const Tile& tile,
+                 TileBuffers& buffers, RenderResult& result, RenderProfile& profile) {
+  auto& [rays, hits, keys, samples, sum] = buffers;
   sum.fill(Color(0.0f));
   const int n = tile.pixels();
   const bool want_aovs = !options.aovs.empty();
@@ -80,9 +86,12 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
     std::size_t p = 0;
     // Field by field: copying a whole returned Ray made its 16-byte loads wait on the smaller
     // stores that built it (a third of generating a ray). t_min and t_max stay the defaults.
+    // Camera::ray()'s position in the pixel, the same for every pixel of the pass (the AOV
+    // pass k == spp: the centre, sample 0 of 1).
+    const Vec2 offset = k < options.spp ? Camera::sample_offset(k, options.spp) : Camera::sample_offset(0, 1);
     for (int y = tile.y0; y < tile.y1; ++y)
       for (int x = tile.x0; x < tile.x1; ++x, ++p) {
-        const Ray ray = k < options.spp ? camera.ray(x, y, k, options.spp) : camera.ray(x, y, 0, 1);
+        const Ray ray = camera.ray_at(float(x) + offset.x, float(y) + offset.y);
         rays[p].origin = ray.origin;
         rays[p].direction = ray.direction;
       }
@@ -125,12 +134,13 @@ void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOp
   parallel_for(std::size_t(tiles_x) * std::size_t(tiles_y), 1, options.threads,
                [&](std::size_t begin, std::size_t end) {
                  RenderProfile profile;
+                 TileBuffers buffers;
                  for (std::size_t index = begin; index < end; ++index) {
                    throw_if_cancelled(progress);
                    const int tx = int(index % std::size_t(tiles_x)), ty = int(index / std::size_t(tiles_x));
                    const Tile tile{tx * kTileSize, ty * kTileSize, std::min((tx + 1) * kTileSize, camera.width()),
                                    std::min((ty + 1) * kTileSize, camera.height())};
-                   render_tile(renderer, camera, options, tile, result, profile);
+                   render_tile(renderer, camera, options, tile, buffers, result, profile);
                    advance(progress, std::size_t(tile.pixels()));
                  }
                  const std::lock_guard<std::mutex> lock(profile_mutex);
