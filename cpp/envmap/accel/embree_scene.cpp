@@ -8,6 +8,7 @@
 
 #include "envmap/accel/embree_compat.h"
 #include "envmap/accel/embree_device.h"
+#include "envmap/accel/sphere_batch.h"
 #include "envmap/accel/sphere_intersect.h"
 #include "envmap/core/error.h"
 
@@ -37,13 +38,6 @@ struct GeometryData {
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 }  // namespace
-
-// A sphere EmbreeScene intersects itself (sphere_intersect.h).
-struct DirectSphere {
-  Vec3 center;
-  float radius;
-  std::uint32_t id;
-};
 
 struct EmbreeScene::Impl {
   EmbreeDevice device;  // declared first: outlives the scene
@@ -129,17 +123,16 @@ struct EmbreeScene::Impl {
     Hit hit;
     hit.t = t;
     hit.geometry_id = geom_id;
-    Vec3 n;
     if (g.is_sphere) {
       hit.primitive_id = 0;
-      n = ray.origin + t * ray.direction - g.center;
-    } else {
-      hit.primitive_id = prim_id;
-      hit.barycentric = Vec2(u, v);
-      const IVec3 tri = g.triangles[prim_id];
-      const Vec3 p0 = g.positions[tri.x];
-      n = glm::cross(g.positions[tri.y] - p0, g.positions[tri.z] - p0);
+      hit.geometric_normal = sphere_normal(g.center, ray.origin, ray.direction, t);
+      return hit;
     }
+    hit.primitive_id = prim_id;
+    hit.barycentric = Vec2(u, v);
+    const IVec3 tri = g.triangles[prim_id];
+    const Vec3 p0 = g.positions[tri.x];
+    const Vec3 n = glm::cross(g.positions[tri.y] - p0, g.positions[tri.z] - p0);
     const float len = glm::length(n);
     // Embree does not report zero-area triangles; the fallback only guards against underflow.
     hit.geometric_normal = len > 0.0f ? n / len : glm::normalize(embree_ng);
@@ -246,40 +239,64 @@ bool EmbreeScene::occluded(const Ray& ray) const {
   return rh.ray.tfar == -std::numeric_limits<float>::infinity();
 }
 
-void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count) const {
+void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count,
+                                 RayCoherence coherence) const {
   const Impl& impl = *m_impl;
   impl.require_committed();
-  if (impl.embree_empty) {  // direct spheres only: intersect()'s loop, ray by ray
-    for (std::size_t k = 0; k < count; ++k) hits[k] = intersect(rays[k]);
-    return;
-  }
-  for (std::size_t base = 0; base < count; base += 16) {
-    const std::size_t n = std::min<std::size_t>(16, count - base);
+  const DirectSphere* spheres = impl.direct.data();
+  const std::size_t sphere_count = impl.direct.size();
+  // Lanes of a batch: Embree's packet width (its ray arrays are the sphere test's inputs).
+  constexpr std::size_t kLanes = 16;
+  for (std::size_t base = 0; base < count; base += kLanes) {
+    const std::size_t n = std::min(kLanes, count - base);
     RTCRayHit16 rh;
-    alignas(64) int valid[16];  // Embree requires the mask, like the packet, 64-byte aligned
-    float sphere_t[16];
-    std::uint32_t sphere_id[16] = {};
-    bool sphere[16];
-    for (std::size_t k = 0; k < 16; ++k) {
+    alignas(64) int valid[kLanes];  // Embree requires the mask, like the packet, 64-byte aligned
+    float nx[kLanes], ny[kLanes], nz[kLanes];
+    std::uint32_t sphere_id[kLanes], sphere[kLanes];
+    for (std::size_t k = 0; k < kLanes; ++k) {
       const Ray& r = rays[base + std::min(k, n - 1)];  // inactive lanes copy a real ray: no garbage
-      sphere_t[k] = r.t_max;
-      sphere[k] = k < n && impl.nearest_direct(r, sphere_t[k], sphere_id[k]);
-      valid[k] = k < n ? -1 : 0;
       rh.ray.org_x[k] = r.origin.x, rh.ray.org_y[k] = r.origin.y, rh.ray.org_z[k] = r.origin.z;
       rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
-      rh.ray.tnear[k] = r.t_min, rh.ray.tfar[k] = sphere_t[k], rh.ray.time[k] = 0.0f;
-      rh.ray.mask[k] = std::numeric_limits<unsigned>::max(), rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
-      rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      rh.ray.tnear[k] = r.t_min, rh.ray.tfar[k] = r.t_max;
     }
-    embree::intersect16(valid, impl.scene.get(), rh);
+    if (!impl.embree_empty) {  // the rest of Embree's packet
+      for (std::size_t k = 0; k < kLanes; ++k) {
+        valid[k] = k < n ? -1 : 0;
+        rh.ray.time[k] = 0.0f;
+        rh.ray.mask[k] = std::numeric_limits<unsigned>::max(), rh.ray.id[k] = 0, rh.ray.flags[k] = 0;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID, rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+      }
+    }
+    // The direct spheres narrow tfar: Embree then looks only nearer than the nearest of them.
+    const RayArrays lanes{rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z,
+                          rh.ray.tnear};
+    nearest_spheres(spheres, sphere_count, lanes, kLanes, SphereHits{rh.ray.tfar, sphere_id, sphere, nx, ny, nz});
+    if (!impl.embree_empty) {
+      if (coherence == RayCoherence::Coherent) {
+        embree::intersect16(valid, impl.scene.get(), rh);
+      } else {  // intersect()'s Embree call, ray by ray
+        for (std::size_t k = 0; k < n; ++k) {
+          RTCRayHit one = Impl::make_rayhit(rays[base + k]);
+          one.ray.tfar = rh.ray.tfar[k];
+          embree::intersect1(impl.scene.get(), one);
+          rh.ray.tfar[k] = one.ray.tfar, rh.hit.geomID[k] = one.hit.geomID, rh.hit.primID[k] = one.hit.primID;
+          rh.hit.u[k] = one.hit.u, rh.hit.v[k] = one.hit.v;
+          rh.hit.Ng_x[k] = one.hit.Ng_x, rh.hit.Ng_y[k] = one.hit.Ng_y, rh.hit.Ng_z[k] = one.hit.Ng_z;
+        }
+      }
+    }
     for (std::size_t k = 0; k < n; ++k) {
-      if (rh.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID) {
-        hits[base + k] =
-            sphere[k] ? std::optional<Hit>(impl.sphere_hit(rays[base + k], sphere_t[k], sphere_id[k])) : std::nullopt;
+      std::optional<Hit>& out = hits[base + k];
+      if (!impl.embree_empty && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID) {
+        out = impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],
+                            rh.hit.v[k], Vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+      } else if (sphere[k]) {  // make_hit()'s sphere hit, its normal from the batch
+        Hit& hit = out.emplace();
+        hit.t = rh.ray.tfar[k];
+        hit.geometry_id = sphere_id[k];
+        hit.geometric_normal = Vec3(nx[k], ny[k], nz[k]);
       } else {
-        hits[base + k] =
-            impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],
-                          rh.hit.v[k], Vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+        out.reset();
       }
     }
   }

@@ -7,8 +7,8 @@
 /// (sphere_intersect.h), and Embree only its meshes: Embree's traversal costs more than a few
 /// sphere tests (render profile, 512^2, one or two spheres: 39-42 -> 11-12 ns a primary ray in
 /// packets, 52-62 -> 17-18 ns a secondary one). The same per-ray test runs in intersect(),
-/// occluded() and intersect_many(), so they agree bit for bit on sphere hits. With more
-/// spheres, all go to Embree.
+/// occluded() and, vectorised over 16 rays (sphere_batch.h), in intersect_many(), so they agree
+/// bit for bit on sphere hits. With more spheres, all go to Embree.
 
 #include <cstddef>
 #include <cstdint>
@@ -23,6 +23,12 @@ namespace envmap {
 
 /// Scenes with at most this many spheres intersect them without Embree.
 constexpr std::size_t kDirectSpheres = 8;
+
+/// How a batch of rays for intersect_many() is laid out in space (it picks how Embree takes them).
+enum class RayCoherence {
+  Coherent,   ///< neighbours travel alike (a tile's primary rays, their first bounces)
+  Scattered,  ///< directions unrelated (deep bounces, rough lobes)
+};
 
 class EmbreeScene {
  public:
@@ -44,13 +50,16 @@ class EmbreeScene {
   std::optional<Hit> intersect(const Ray& ray) const;
   /// Any hit in (t_min, t_max). Thread-safe after commit.
   bool occluded(const Ray& ray) const;
-  /// Closest hits of `count` rays at once (Embree's stream/packet path where it pays);
-  /// hits[k] is nullopt for a miss. Thread-safe after commit; no heap allocation.
-  /// Implementation: packets of 16 consecutive rays (measured 2.7x the throughput of calling
-  /// intersect() per ray on coherent primary rays, 1.9x on reflected rays). Ids equal
-  /// intersect()'s; t and normals may differ from it by rounding (~1e-6 relative on spheres).
-  /// The same rays in the same order always give bit-identical results.
-  void intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count) const;
+  /// Closest hits of `count` rays at once; hits[k] is nullopt for a miss. Thread-safe after
+  /// commit; no heap allocation. The direct spheres are tested for 16 consecutive rays at a time,
+  /// vectorised (sphere_batch.h: intersect()'s bits). Meshes: Coherent rays (neighbouring pixels'
+  /// primary or first reflected rays) go to Embree in packets of 16 (measured 2.7x the throughput
+  /// of calling intersect() per ray on coherent primary rays, 1.9x on reflected rays); Scattered
+  /// ones one by one, as intersect() does, for Embree traverses a scattered packet slower than its
+  /// rays alone. Embree's packets give its meshes intersect()'s bits (tests). The same rays in the
+  /// same order always give bit-identical results.
+  void intersect_many(const Ray* rays, std::optional<Hit>* hits, std::size_t count,
+                      RayCoherence coherence = RayCoherence::Coherent) const;
 
   std::uint32_t geometry_count() const;
 

@@ -233,11 +233,8 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
       if (round > 0) {
         const ProfileClock::time_point start = profile ? ProfileClock::now() : ProfileClock::time_point{};
         for (std::size_t i = 0; i < w; ++i) batch[i] = paths[waiting[i]].current.ray;
-        if (round <= kCoherentRounds) {
-          m_accel->intersect_many(batch.data(), found.data(), w);
-        } else {
-          for (std::size_t i = 0; i < w; ++i) found[i] = intersect(batch[i]);
-        }
+        m_accel->intersect_many(batch.data(), found.data(), w,
+                                round <= kCoherentRounds ? RayCoherence::Coherent : RayCoherence::Scattered);
         if (profile) {
           profile->secondary_intersect_ns += nanoseconds(start, ProfileClock::now());
           profile->secondary_rays += double(w);

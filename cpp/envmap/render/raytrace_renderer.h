@@ -70,8 +70,9 @@
 /// The tracer is iterative over a fixed-size stack per path (max_depth <= kMaxRaytraceDepth),
 /// no heap allocation per ray. Thread-safe and deterministic. render() shades a tile's primary
 /// rays through shade_many(), a wavefront: the tile's paths advance in rounds of one ray each,
-/// every round's rays are intersected together (the first kCoherentRounds in Embree's 16-wide
-/// packets, the later, scattered ones one by one) and the map reads of escaping rays are batched
+/// every round's rays are intersected together (EmbreeScene::intersect_many: the direct spheres
+/// vectorised in every round; meshes in Embree's 16-wide packets for the first kCoherentRounds,
+/// the later, scattered rays one by one) and the map reads of escaping rays are batched
 /// over the tile (render/deferred_radiance.h). Each path still pops its own stack depth first,
 /// so its terms come in the order a lone path makes them; shade() is the wavefront of one ray
 /// and gives bit for bit shade_many()'s results.
