@@ -42,6 +42,7 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/cpp/envmap/accel/sphere_batch.
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/fast_latlong.cpp
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/latlong_batch.cpp
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/sampling.cpp
+                            ${PROJECT_SOURCE_DIR}/cpp/envmap/scene/camera.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 target_compile_definitions(envmap_core PUBLIC ENVMAP_VERSION="${PROJECT_VERSION}")
 # GLM is the one vector type in public headers; every other dependency stays private to its module.

@@ -4,7 +4,7 @@
 /// spheres, intersected for a batch of rays as intersect() intersects one. Every lane runs
 /// intersect_sphere() and sphere_normal() operation for operation, and the spheres are taken in
 /// the same order, each narrowing the ray's range, so each ray gets the bits of intersect()
-/// (tests/cpp/accel/embree_scene_test.cpp).
+/// (tests/cpp/accel/sphere_batch_test.cpp).
 
 #include <cstddef>
 #include <cstdint>

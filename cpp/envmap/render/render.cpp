@@ -84,17 +84,21 @@ void render_tile(const Renderer& renderer, const Camera& camera, const RenderOpt
   for (int k = 0; k < passes; ++k) {
     const ProfileClock::time_point start = ProfileClock::now();
     std::size_t p = 0;
-    // Field by field: copying a whole returned Ray made its 16-byte loads wait on the smaller
-    // stores that built it (a third of generating a ray). t_min and t_max stay the defaults.
     // Camera::ray()'s position in the pixel, the same for every pixel of the pass (the AOV
     // pass k == spp: the centre, sample 0 of 1).
     const Vec2 offset = k < options.spp ? Camera::sample_offset(k, options.spp) : Camera::sample_offset(0, 1);
-    for (int y = tile.y0; y < tile.y1; ++y)
-      for (int x = tile.x0; x < tile.x1; ++x, ++p) {
-        const Ray ray = camera.ray_at(float(x) + offset.x, float(y) + offset.y);
-        rays[p].origin = ray.origin;
-        rays[p].direction = ray.direction;
+    // A row's directions at once (vectorised), written into the rays field by field: copying
+    // whole rays made their 16-byte loads wait on the smaller stores that built them. t_min and
+    // t_max stay the defaults.
+    const std::size_t width = std::size_t(tile.width());
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      float dx[kTileSize], dy[kTileSize], dz[kTileSize];
+      camera.row_directions(tile.x0, offset.x, float(y) + offset.y, width, dx, dy, dz);
+      for (std::size_t i = 0; i < width; ++i, ++p) {
+        rays[p].origin = camera.eye();
+        rays[p].direction = Vec3(dx[i], dy[i], dz[i]);
       }
+    }
     const ProfileClock::time_point generated = ProfileClock::now();
     renderer.accel().intersect_many(rays.data(), hits.data(), std::size_t(n));
     const ProfileClock::time_point intersected = ProfileClock::now();

@@ -1,6 +1,7 @@
 #include "envmap/scene/camera.h"
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 
 #include "envmap/core/error.h"
@@ -20,7 +21,40 @@ float radical_inverse_base2(std::uint32_t k) {
   return float(double(k) * (1.0 / 4294967296.0));
 }
 
+// row_directions' loop: pixel_direction() inlined, over the run's samples. GCC vectorises it
+// (-fopt-info-vec), 4 wide for the baseline and 8 wide for AVX2; the frame comes in as values,
+// so no store to the outputs can change it.
+__attribute__((always_inline)) inline void row_loop(int x0, float offset_x, float py, std::size_t count, int width,
+                                                    int height, float tan_half_fov, Vec3 right, Vec3 true_up,
+                                                    Vec3 back, float* __restrict dx, float* __restrict dy,
+                                                    float* __restrict dz) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const float px = float(x0 + int(k)) + offset_x;
+    const Vec3 d = pixel_direction(px, py, width, height, tan_half_fov, right, true_up, back);
+    dx[k] = d.x;
+    dy[k] = d.y;
+    dz[k] = d.z;
+  }
+}
+
+void row_baseline(int x0, float offset_x, float py, std::size_t count, int width, int height, float tan_half_fov,
+                  Vec3 right, Vec3 true_up, Vec3 back, float* dx, float* dy, float* dz) {
+  row_loop(x0, offset_x, py, count, width, height, tan_half_fov, right, true_up, back, dx, dy, dz);
+}
+
+ENVMAP_TARGET_AVX2 void row_avx2(int x0, float offset_x, float py, std::size_t count, int width, int height,
+                                 float tan_half_fov, Vec3 right, Vec3 true_up, Vec3 back, float* dx, float* dy,
+                                 float* dz) {
+  row_loop(x0, offset_x, py, count, width, height, tan_half_fov, right, true_up, back, dx, dy, dz);
+}
+
 }  // namespace
+
+void Camera::row_directions(int x0, float offset_x, float py, std::size_t count, float* dx, float* dy, float* dz,
+                            SimdPath path) const {
+  (runs_avx2(path) ? row_avx2 : row_baseline)(x0, offset_x, py, count, m_width, m_height, m_tan_half_fov, m_right,
+                                               m_true_up, m_back, dx, dy, dz);
+}
 
 Camera Camera::look_at(const Vec3& eye, const Vec3& target, const Vec3& up, float fov_y_degrees, int width,
                        int height) {

@@ -9,10 +9,23 @@
 ///   x = (2 px / W - 1) * tan(fov_y / 2) * W / H,   y = (1 - 2 py / H) * tan(fov_y / 2),
 /// and originates at the eye. At spp = 1 the sample is the pixel centre.
 
+#include <cstddef>
+
+#include "envmap/core/simd_path.h"
 #include "envmap/core/types.h"
 #include "envmap/geometry/ray.h"
 
 namespace envmap {
+
+/// The unit direction of the sample at (px, py) (see the top) of a W x H camera with frame
+/// (right, true_up, back): Camera::ray_at's, and row_directions' lane by lane.
+inline Vec3 pixel_direction(float px, float py, int width, int height, float tan_half_fov, const Vec3& right,
+                            const Vec3& true_up, const Vec3& back) {
+  const float aspect = float(width) / float(height);
+  const float x = (2.0f * px / float(width) - 1.0f) * tan_half_fov * aspect;
+  const float y = (1.0f - 2.0f * py / float(height)) * tan_half_fov;
+  return glm::normalize(x * right + y * true_up - back);
+}
 
 class Camera {
  public:
@@ -37,14 +50,15 @@ class Camera {
   /// The primary ray through continuous image position (px, py) in pixels; t_min = 0.
   /// (Inline: render loops call it once per pixel.)
   Ray ray_at(float px, float py) const {
-    const float aspect = float(m_width) / float(m_height);
-    const float x = (2.0f * px / float(m_width) - 1.0f) * m_tan_half_fov * aspect;
-    const float y = (1.0f - 2.0f * py / float(m_height)) * m_tan_half_fov;
     Ray ray;
     ray.origin = m_eye;
-    ray.direction = glm::normalize(x * m_right + y * m_true_up - m_back);
+    ray.direction = pixel_direction(px, py, m_width, m_height, m_tan_half_fov, m_right, m_true_up, m_back);
     return ray;
   }
+  /// The directions of ray_at(float(x0 + k) + offset_x, py), k < count, into (dx, dy, dz)[k]: a
+  /// run of a row's samples, the same bits, vectorised (`path` as core/simd_path.h).
+  void row_directions(int x0, float offset_x, float py, std::size_t count, float* dx, float* dy, float* dz,
+                      SimdPath path = best_simd_path()) const;
   /// The ray of sample `k` of `spp` in pixel (i, j): at (i, j) + sample_offset(k, spp).
   Ray ray(int i, int j, int k, int spp) const {
     if (spp == 1) return ray_at(float(i) + 0.5f, float(j) + 0.5f);

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstddef>
 #include <string>
 
 #include "envmap/core/error.h"
+#include "envmap/core/simd_path.h"
 #include "envmap/core/transform.h"
 #include "envmap/scene/camera.h"
 
@@ -64,6 +66,28 @@ TEST(RenderCamera, SamplePatternIsStratifiedAndCentredAtOneSample) {
     int same_row = 0;
     for (int m = 0; m < spp; ++m) same_row += int(Camera::sample_offset(m, spp).y * spp) == int(o.y * spp);
     EXPECT_EQ(same_row, 1) << k;
+  }
+}
+
+// The vectorised row of directions is ray_at's bits, lane by lane, on both paths and for runs
+// that leave partial vectors (the tile loop's ray generation).
+TEST(RenderCamera, RowDirectionsAreRayAtBitForBit) {
+  const Camera camera = Camera::look_at({0.3f, 1.7f, 4.9f}, {-0.2f, 0.4f, 0.1f}, {0.1f, 1.0f, 0.0f}, 37.0f, 641, 379);
+  for (const SimdPath path : {SimdPath::Baseline, SimdPath::Avx2}) {
+    for (const float offset : {0.5f, 0.125f, 0.96875f}) {
+      for (const int x0 : {0, 13, 624}) {
+        const std::size_t count = x0 == 624 ? 17 : 16;  // to the last column; a partial vector
+        for (const int y : {0, 190, 378}) {
+          float dx[17], dy[17], dz[17];
+          const float py = float(y) + 0.3f;
+          camera.row_directions(x0, offset, py, count, dx, dy, dz, path);
+          for (std::size_t k = 0; k < count; ++k) {
+            const Ray ray = camera.ray_at(float(x0 + int(k)) + offset, py);
+            EXPECT_EQ(Vec3(dx[k], dy[k], dz[k]), ray.direction) << "x " << x0 + int(k) << " y " << y;
+          }
+        }
+      }
+    }
   }
 }
 
