@@ -82,6 +82,7 @@ ENVMAP_SPHERE_KERNELS(avx2, ENVMAP_TARGET_AVX2)
 void nearest_spheres(const DirectSphere* spheres, std::size_t sphere_count, const RayArrays& rays, std::size_t count,
                      const SphereHits& out, SimdPath path) {
   std::fill(out.found, out.found + count, 0u);
+  if (sphere_count == 0) return;  // a scene of meshes only: nothing to find, no normals to make
   std::fill(out.id, out.id + count, 0u);
   for (float* centre : {out.nx, out.ny, out.nz}) std::fill(centre, centre + count, 0.0f);
   const bool avx2 = runs_avx2(path);

@@ -162,11 +162,15 @@ TEST(SphereBatch, OneRayTestTakesTheNearerRootInRangeElseTheFarther) {
 }
 
 // intersect_many, both ways of taking the rays, gives intersect()'s hits bit for bit: on direct
-// spheres alone (Embree not called) and beside a mesh (the spheres narrow Embree's range).
+// spheres alone (Embree not called), beside a mesh (the spheres narrow Embree's range) and on
+// the mesh alone (no sphere to test).
 TEST(SphereBatch, IntersectManyEqualsIntersectWithAndWithoutAMesh) {
-  for (const bool with_mesh : {false, true}) {
+  enum class Content { Spheres, SpheresAndMesh, Mesh };
+  for (const Content content : {Content::Spheres, Content::SpheresAndMesh, Content::Mesh}) {
+    const bool with_mesh = content != Content::Spheres;
     EmbreeScene scene;
-    for (const DirectSphere& s : test_spheres()) scene.add_sphere(s.center, s.radius);
+    if (content != Content::Mesh)
+      for (const DirectSphere& s : test_spheres()) scene.add_sphere(s.center, s.radius);
     if (with_mesh) scene.add_mesh(make_torus(1.2f, 0.25f, 48, 24));
     scene.commit();
     const std::vector<Ray> rays = test_rays(1003, 5);
@@ -185,7 +189,7 @@ TEST(SphereBatch, IntersectManyEqualsIntersectWithAndWithoutAMesh) {
         EXPECT_EQ(many[k]->barycentric, one->barycentric) << "ray " << k;
         EXPECT_EQ(many[k]->geometric_normal, one->geometric_normal) << "ray " << k;
       }
-      EXPECT_GT(hits, 600) << "with_mesh " << with_mesh;
+      EXPECT_GT(hits, content == Content::Mesh ? 100 : 600) << "content " << int(content);
     }
   }
 }
