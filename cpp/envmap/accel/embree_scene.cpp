@@ -117,17 +117,23 @@ struct EmbreeScene::Impl {
     return rh;
   }
 
+  // A sphere's hit: its unit outward normal at t; primitive 0, no barycentrics.
+  static Hit sphere_hit_with_normal(float t, std::uint32_t id, const Vec3& normal) {
+    Hit hit;
+    hit.t = t;
+    hit.geometry_id = id;
+    hit.primitive_id = 0;
+    hit.geometric_normal = normal;
+    return hit;
+  }
+
   Hit make_hit(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
                const Vec3& embree_ng) const {
     const GeometryData& g = geometries[geom_id];
+    if (g.is_sphere) return sphere_hit_with_normal(t, geom_id, sphere_normal(g.center, ray.origin, ray.direction, t));
     Hit hit;
     hit.t = t;
     hit.geometry_id = geom_id;
-    if (g.is_sphere) {
-      hit.primitive_id = 0;
-      hit.geometric_normal = sphere_normal(g.center, ray.origin, ray.direction, t);
-      return hit;
-    }
     hit.primitive_id = prim_id;
     hit.barycentric = Vec2(u, v);
     const IVec3 tri = g.triangles[prim_id];
@@ -259,7 +265,7 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
       rh.ray.dir_x[k] = r.direction.x, rh.ray.dir_y[k] = r.direction.y, rh.ray.dir_z[k] = r.direction.z;
       rh.ray.tnear[k] = r.t_min, rh.ray.tfar[k] = r.t_max;
     }
-    if (!impl.embree_empty) {  // the rest of Embree's packet
+    if (!impl.embree_empty && coherence == RayCoherence::Coherent) {  // the rest of Embree's packet
       for (std::size_t k = 0; k < kLanes; ++k) {
         valid[k] = k < n ? -1 : 0;
         rh.ray.time[k] = 0.0f;
@@ -291,10 +297,7 @@ void EmbreeScene::intersect_many(const Ray* rays, std::optional<Hit>* hits, std:
         out = impl.make_hit(rays[base + k], rh.ray.tfar[k], rh.hit.geomID[k], rh.hit.primID[k], rh.hit.u[k],
                             rh.hit.v[k], Vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
       } else if (sphere[k]) {  // make_hit()'s sphere hit, its normal from the batch
-        Hit& hit = out.emplace();
-        hit.t = rh.ray.tfar[k];
-        hit.geometry_id = sphere_id[k];
-        hit.geometric_normal = Vec3(nx[k], ny[k], nz[k]);
+        out = Impl::sphere_hit_with_normal(rh.ray.tfar[k], sphere_id[k], Vec3(nx[k], ny[k], nz[k]));
       } else {
         out.reset();
       }

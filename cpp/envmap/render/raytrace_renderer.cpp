@@ -197,7 +197,7 @@ ShadedSample RaytraceRenderer::shade(const Ray& ray, const std::optional<Hit>& h
 }
 
 TracedPath RaytraceRenderer::trace(const Ray& ray, float spread_angle, const SampleKey& key) const {
-  return trace_from(ray, intersect(ray), spread_angle, nullptr, key, false);
+  return trace_from(ray, intersect(ray), spread_angle, key, false);
 }
 
 void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hits, const SampleKey* keys,
@@ -259,10 +259,9 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
 }
 
 TracedPath RaytraceRenderer::trace_from(const Ray& primary_ray, const std::optional<Hit>& primary_hit,
-                                        float spread, ShadedSample* primary, const SampleKey& key,
-                                        bool skeleton) const {
+                                        float spread, const SampleKey& key, bool skeleton) const {
   Path path;
-  path.start(primary_ray, primary_hit, spread, primary, key, skeleton, nullptr, 0);
+  path.start(primary_ray, primary_hit, spread, nullptr, key, skeleton, nullptr, 0);
   if (begin(path)) step(path, primary_hit);
   while (next_ray(path)) step(path, intersect(path.current.ray));
   return finish(path);
@@ -315,10 +314,9 @@ bool RaytraceRenderer::begin(Path& path) const {
   first.ray = *path.primary_ray;
   first.spread = path.spread;
   if (*path.primary_hit) return true;  // max_depth >= 1: the primary hit is always shaded
-  // A primary ray that hits nothing reads the map (label BACKGROUND, no flags) without a step:
-  // most pixels of many images are such misses.
+  // A primary ray that hits nothing reads the map (label BACKGROUND, no flags) without a step.
+  // Only trace_from()'s paths get here: shade_many() takes its misses to escape_primary().
   escape(path, first, first.radiance_scale);
-  if (path.primary) path.primary->direction = path.primary_ray->direction;
   return false;
 }
 
@@ -519,7 +517,7 @@ TracedPath RaytraceRenderer::finish(Path& path) const {
   const bool labelled_sample = path.key.sample == (m_options.spp > 1 ? std::uint32_t(m_options.spp) : 0u);
   if (path.rough_primary && !path.skeleton && m_label_rough && labelled_sample) {
     // LOBE (path_label.h): the skeleton's label, AGREE becoming LOBE, and LOBE's bit.
-    out.label = trace_from(*path.primary_ray, *path.primary_hit, path.spread, nullptr, path.key, true).label;
+    out.label = trace_from(*path.primary_ray, *path.primary_hit, path.spread, path.key, true).label;
     if (out.label.label == Label::Agree) out.label.label = Label::Lobe;
     out.label.flags |= label_bit(Label::Lobe);
   }

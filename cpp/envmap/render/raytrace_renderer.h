@@ -155,10 +155,10 @@ class RaytraceRenderer {
   struct Frame;
   struct Path;
   // One path from its primary ray to its end, intersecting one ray at a time (trace(), and the
-  // label of a rough primary hit). `skeleton`: trace the specular skeleton of path_label.h
-  // (rough materials as alpha 0), for that label only.
-  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, ShadedSample* primary,
-                        const SampleKey& key, bool skeleton) const;
+  // label of a rough primary hit), with no AOVs. `skeleton`: trace the specular skeleton of
+  // path_label.h (rough materials as alpha 0), for that label only.
+  TracedPath trace_from(const Ray& ray, const std::optional<Hit>& hit, float spread, const SampleKey& key,
+                        bool skeleton) const;
   // A path's steps, which trace_from() and shade_many() drive: begin() starts it, the primary ray
   // in path.current (false: it missed, and the path has ended reading the map); step() shades
   // path.current with its hit, adding terms and pushing children; next_ray() pops the next ray

@@ -48,7 +48,7 @@ class Camera {
   const Vec3& back() const { return m_back; }
 
   /// The primary ray through continuous image position (px, py) in pixels; t_min = 0.
-  /// (Inline: render loops call it once per pixel.)
+  /// (Inline: per-pixel callers; the render's tiles take a row at a time, row_directions().)
   Ray ray_at(float px, float py) const {
     Ray ray;
     ray.origin = m_eye;
