@@ -1,6 +1,7 @@
 #include "envmap/environment/convert.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
@@ -12,6 +13,7 @@
 #include "envmap/core/parallel.h"
 #include "envmap/environment/mapping.h"
 #include "envmap/environment/sampling.h"
+#include "envmap/image/finite.h"
 
 namespace envmap {
 namespace {
@@ -19,7 +21,9 @@ namespace {
 // Output layouts: the direction at continuous pixel coordinates (x, y) of image `index`
 // (a cube face; 0 otherwise), and extent(i, j): the angular size of texel (i, j) along its
 // rows and its columns.
-// centre(index, i, j) is dir(index, i + 0.5, j + 0.5), from tables where that saves trigonometry.
+// centre(index, i, j) is dir(index, i + 0.5, j + 0.5), from tables where that saves trigonometry;
+// centres(index, j, i0, count, x, y, z) writes centre(index, i0 + k, j), k < count, the same bits,
+// in loops the compiler vectorises where the layout allows (lat-long, cube).
 struct LatLongOut {
   int w, h;
   std::vector<float> sin_phi, cos_phi, sin_theta, cos_theta;  // at texel centres
@@ -40,15 +44,50 @@ struct LatLongOut {
     const std::size_t a = std::size_t(i), b = std::size_t(j);
     return {sin_phi[a] * sin_theta[b], cos_theta[b], -cos_phi[a] * sin_theta[b]};
   }
+  void centres(int, int j, int i0, int count, float* x, float* y, float* z) const {
+    const float st = sin_theta[std::size_t(j)], ct = cos_theta[std::size_t(j)];
+    const float* sp = sin_phi.data() + i0;
+    const float* cp = cos_phi.data() + i0;
+    for (int k = 0; k < count; ++k) x[k] = sp[k] * st, y[k] = ct, z[k] = -cp[k] * st;
+  }
   Vec2 extent(int, int j) const {
     return {2.0f * kPi / float(w) * sin_theta[std::size_t(j)], kPi / float(h)};
   }
 };
 
+// centre() lane by lane for layouts without a faster form.
+template <typename Out>
+void centres_one_by_one(const Out& out, int index, int j, int i0, int count, float* x, float* y, float* z) {
+  for (int k = 0; k < count; ++k) {
+    const Vec3 d = out.centre(index, i0 + k, j);
+    x[k] = d.x, y[k] = d.y, z[k] = d.z;
+  }
+}
+
 struct CubeOut {
   int n;
   Vec3 dir(int face, float x, float y) const { return cube_point(face, Vec2(x / float(n), y / float(n))); }
   Vec3 centre(int face, int i, int j) const { return dir(face, float(i) + 0.5f, float(j) + 0.5f); }
+  // cube_point()'s arithmetic with its switch on the face taken once for the stretch
+  // (count <= kLookupBatch, a stretch).
+  void centres(int face, int j, int i0, int count, float* x, float* y, float* z) const {
+    const float fn = float(n);
+    const float tc = 2.0f * ((float(j) + 0.5f) / fn) - 1.0f;
+    float sc[kLookupBatch];
+    for (int k = 0; k < count; ++k) sc[k] = 2.0f * ((float(i0 + k) + 0.5f) / fn) - 1.0f;
+    auto fill = [count](float* out, const float* from, float sign) {
+      for (int k = 0; k < count; ++k) out[k] = sign * from[k];
+    };
+    auto constant = [count](float* out, float value) { std::fill(out, out + count, value); };
+    switch (face) {
+      case kPosX: constant(x, 1.0f), constant(y, -tc), fill(z, sc, -1.0f); break;
+      case kNegX: constant(x, -1.0f), constant(y, -tc), fill(z, sc, 1.0f); break;
+      case kPosY: fill(x, sc, 1.0f), constant(y, 1.0f), constant(z, tc); break;
+      case kNegY: fill(x, sc, 1.0f), constant(y, -1.0f), constant(z, -tc); break;
+      case kPosZ: fill(x, sc, 1.0f), constant(y, -tc), constant(z, 1.0f); break;
+      default: fill(x, sc, -1.0f), constant(y, -tc), constant(z, -1.0f); break;
+    }
+  }
   Vec2 extent(int i, int j) const {
     return Vec2(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f,
                                  2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
@@ -62,6 +101,9 @@ struct SphereOut {
     return world_from_eye * spheremap_dir(Vec2(x / float(n), 1.0f - y / float(n)));
   }
   Vec3 centre(int index, int i, int j) const { return dir(index, float(i) + 0.5f, float(j) + 0.5f); }
+  void centres(int index, int j, int i0, int count, float* x, float* y, float* z) const {
+    centres_one_by_one(*this, index, j, i0, count, x, y, z);
+  }
   Vec2 extent(int, int) const { return Vec2(4.0f / float(n)); }
 };
 
@@ -71,6 +113,9 @@ struct FlatOut {
   FlatProjection projection;
   Vec3 dir(int, float x, float y) const { return projection.dir(Vec2(x / float(w), y / float(n))); }
   Vec3 centre(int index, int i, int j) const { return dir(index, float(i) + 0.5f, float(j) + 0.5f); }
+  void centres(int index, int j, int i0, int count, float* x, float* y, float* z) const {
+    centres_one_by_one(*this, index, j, i0, count, x, y, z);
+  }
   Vec2 extent(int, int) const { return Vec2(projection.texel_angle(n)); }
 };
 
@@ -80,10 +125,11 @@ struct FlatOut {
 template <typename Src>
 constexpr bool kLodIndependentOfDirection = std::is_same<Src, LatLongMap>::value;
 
-// Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst.
+// Fills `rows` rows of `width` texels (image `index` = row / rows_per_image) into dst, and
+// returns whether every value written is finite (each row checked as it is finished, in cache).
 // Src is a concrete (final) map type, so its calls are direct, not virtual.
 template <typename Src, typename Out>
-void convert(const Src& src, const Out& out, int width, int rows_per_image, int images, float* dst,
+bool convert(const Src& src, const Out& out, int width, int rows_per_image, int images, float* dst,
              Progress* progress, int threads) {
   const int channels = src.channels();
   const std::size_t rows = std::size_t(rows_per_image) * std::size_t(images);
@@ -101,6 +147,7 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
   // one read at a time), so a whole texel's sub-samples must fit in one batch.
   static_assert(kLookupBatch >= 64, "a texel of 8 x 8 sub-samples must fit in one batch");
   const LevelBy level_by = kLodIndependentOfDirection<Src> ? LevelBy::Lod : LevelBy::Cone;
+  std::atomic<bool> finite{true};
   parallel_for(std::size_t(rows_per_image), grain, threads, [&](std::size_t begin, std::size_t end) {
     throw_if_cancelled(progress);
     // Per texel of a stretch of the row: sub-samples per axis and the cone each read stands for.
@@ -114,10 +161,12 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
       const float y = float(j);
       for (int i0 = 0; i0 < width; i0 += int(kLookupBatch)) {
         const int i1 = std::min(width, i0 + int(kLookupBatch));
+        bool one_read_each = true;  // every texel of the stretch one read at its centre
         for (int i = i0; i < i1; ++i) {
           const Vec2 extent = out.extent(i, j);
           const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
           kxs[i - i0] = kx, kys[i - i0] = ky;
+          one_read_each &= kx == 1 && ky == 1;
           cones[i - i0] = std::sqrt(extent.x * extent.y / float(kx * ky));
           if (kLodIndependentOfDirection<Src>)
             lods[i - i0] = lod_from_cone(cones[i - i0], src.texel_angle(), src.mip_levels());
@@ -125,6 +174,13 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
         for (int index = 0; index < images; ++index) {
           const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
           float* row = dst + r * std::size_t(width) * std::size_t(channels);
+          if (one_read_each) {  // the queue below, all of it at once: the centres straight into the row
+            out.centres(index, j, i0, i1 - i0, bx, by, bz);
+            src.sample_batch(DirectionArrays{bx, by, bz}, std::size_t(i1 - i0), Filter::Trilinear, level_by,
+                             kLodIndependentOfDirection<Src> ? lods : cones,
+                             row + std::size_t(i0) * std::size_t(channels));
+            continue;
+          }
           // Texels [queued_from, i) have their m reads queued; flush() reads them and writes each
           // texel: its one read, or the mean of its kx x ky (summed in queue order, then scaled).
           std::size_t m = 0;
@@ -174,23 +230,33 @@ void convert(const Src& src, const Out& out, int width, int rows_per_image, int 
           flush(i1);
         }
       }
+      for (int index = 0; index < images; ++index) {
+        const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
+        const std::size_t row_floats = std::size_t(width) * std::size_t(channels);
+        if (!all_finite(dst + r * row_floats, row_floats)) finite.store(false, std::memory_order_relaxed);
+      }
     }
     advance(progress, (end - begin) * std::size_t(images));
   });
+  return finite.load();
 }
 
+// convert() for the concrete type of src; returns how the output map is to check its values.
 template <typename Out>
-void convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_per_image, int images,
-                 float* dst, Progress* progress, int threads) {
+FiniteCheck convert_any(const EnvironmentMap& src, const Out& out, int width, int rows_per_image, int images,
+                        float* dst, Progress* progress, int threads) {
+  bool finite = false;
   if (const auto* p = dynamic_cast<const LatLongMap*>(&src)) {
-    convert(*p, out, width, rows_per_image, images, dst, progress, threads);
+    finite = convert(*p, out, width, rows_per_image, images, dst, progress, threads);
   } else if (const auto* q = dynamic_cast<const CubeMap*>(&src)) {
-    convert(*q, out, width, rows_per_image, images, dst, progress, threads);
+    finite = convert(*q, out, width, rows_per_image, images, dst, progress, threads);
   } else if (const auto* s = dynamic_cast<const FlatMap*>(&src)) {
-    convert(*s, out, width, rows_per_image, images, dst, progress, threads);
+    finite = convert(*s, out, width, rows_per_image, images, dst, progress, threads);
   } else {
-    convert(src, out, width, rows_per_image, images, dst, progress, threads);
+    finite = convert(src, out, width, rows_per_image, images, dst, progress, threads);
   }
+  // Not finite (filtering overflowed): the map's own check then names the first bad value.
+  return finite ? FiniteCheck::AlreadyChecked : FiniteCheck::Check;
 }
 
 void check_size(const char* what, int size, int minimum) {
@@ -213,8 +279,9 @@ std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, 
   if (width % 2 != 0)
     throw InvalidArgument(concat("lat-long width must be even (height = width / 2), got ", width));
   Image image = Image::for_overwrite(width, width / 2, source.channels());  // every texel is converted
-  convert_any(source, LatLongOut{width, width / 2}, width, width / 2, 1, image.data(), progress, threads);
-  return std::make_shared<LatLongMap>(std::move(image));
+  const FiniteCheck check =
+      convert_any(source, LatLongOut{width, width / 2}, width, width / 2, 1, image.data(), progress, threads);
+  return std::make_shared<LatLongMap>(std::move(image), check);
 }
 
 std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progress* progress, int threads) {
@@ -223,8 +290,8 @@ std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progres
                    concat("a cube map of 6 x ", size, "x", size, "x", source.channels(), " floats"));
   // Every texel is written by the conversion, whose threads also fault the pages in.
   FloatBuffer faces(6 * std::size_t(size) * std::size_t(size) * std::size_t(source.channels()));
-  convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
-  return std::make_shared<CubeMap>(size, source.channels(), std::move(faces));
+  const FiniteCheck check = convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
+  return std::make_shared<CubeMap>(size, source.channels(), std::move(faces), check);
 }
 
 std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, const Mat3& eye_from_world,
@@ -232,6 +299,7 @@ std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, con
   check_size("sphere map size", size, 1);
   check_rotation(eye_from_world, "sphere map view");
   Image image = Image::for_overwrite(size, size, source.channels());  // every texel is converted
+  // Flat maps check their values themselves (their constructors take no FiniteCheck).
   convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress,
               threads);
   return std::make_shared<SphereMap>(std::move(image), eye_from_world);
@@ -245,7 +313,7 @@ std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const F
   Image image = Image::for_overwrite(width, size, source.channels());  // every texel is converted
   // Validates the projection before the work; the converted image replaces this one's.
   make_flat_map(Image(width, size, 1), projection);
-  convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);
+  convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);  // checked again
   return make_flat_map(std::move(image), projection);
 }
 

@@ -13,7 +13,7 @@
 
 namespace envmap {
 
-CubeMap::CubeMap(int size, int channels, FloatBuffer faces)
+CubeMap::CubeMap(int size, int channels, FloatBuffer faces, FiniteCheck check)
     : m_size(size), m_channels(channels), m_texels(std::make_shared<Texels>()) {
   FloatBuffer& faces_in = m_texels->data;
   faces_in = std::move(faces);
@@ -26,7 +26,8 @@ CubeMap::CubeMap(int size, int channels, FloatBuffer faces)
     throw InvalidArgument(concat("cube map: expected 6 x ", size, " x ", size, " x ", channels, " = ",
                                  expected, " floats, got ", faces_in.size()));
   }
-  if (const NonFinite found = find_non_finite(faces_in.data(), faces_in.size()); found.count() > 0) {
+  if (const NonFinite found = check == FiniteCheck::Check ? find_non_finite(faces_in.data(), faces_in.size()) : NonFinite{};
+      found.count() > 0) {
     const std::size_t c = std::size_t(channels), n = std::size_t(size), texel = found.first / c;
     throw InvalidArgument(concat("cube map: ", describe(found, faces_in.size()), "; the first is face ",
                                  kCubeFaceNames[texel / (n * n)], " pixel (x ", texel % n, ", y ",

@@ -14,14 +14,16 @@
 #include "envmap/environment/area_filter.h"
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/sampling.h"
+#include "envmap/image/finite.h"
 
 namespace envmap {
 
 class CubeMap final : public EnvironmentMap {
  public:
   /// `faces` holds 6 * size * size * channels floats as described above; size >= 1,
-  /// channels 1..4. Throws InvalidArgument otherwise.
-  CubeMap(int size, int channels, FloatBuffer faces);
+  /// channels 1..4. Throws InvalidArgument otherwise, and for NaN or infinite values unless
+  /// `check` says they were just checked (finite.h).
+  CubeMap(int size, int channels, FloatBuffer faces, FiniteCheck check = FiniteCheck::Check);
   /// Six square images of equal size and channel count, in face order. Throws
   /// InvalidArgument naming the first face that differs.
   explicit CubeMap(const std::array<Image, 6>& faces);

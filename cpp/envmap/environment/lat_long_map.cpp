@@ -13,7 +13,7 @@
 
 namespace envmap {
 
-LatLongMap::LatLongMap(Image image) {
+LatLongMap::LatLongMap(Image image, FiniteCheck check) {
   if (image.empty() || image.channels() > kMaxMapChannels) {
     throw InvalidArgument(concat("lat-long map: expected a W x H image with 1 to ", kMaxMapChannels,
                                  " channels, got ", image.width(), "x", image.height(), "x",
@@ -23,7 +23,7 @@ LatLongMap::LatLongMap(Image image) {
     throw InvalidArgument(concat("lat-long map: at most 2^32 - 1 texels, got ", image.width(), "x",
                                  image.height()));
   }
-  require_finite(image, "lat-long map");
+  if (check == FiniteCheck::Check) require_finite(image, "lat-long map");
   m_texels = std::make_shared<const FlatTexels>(std::move(image));
 }
 

@@ -12,14 +12,16 @@
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/fast_latlong.h"
 #include "envmap/environment/sampling.h"
+#include "envmap/image/finite.h"
 
 namespace envmap {
 
 class LatLongMap final : public EnvironmentMap {
  public:
   /// Any W x H >= 1 x 1 with 1..4 channels (W = 2H is the usual shape; others are stretched
-  /// over the same (u, v) square). Throws InvalidArgument otherwise.
-  explicit LatLongMap(Image image);
+  /// over the same (u, v) square). Throws InvalidArgument otherwise, and for NaN or infinite
+  /// values unless `check` says they were just checked (finite.h).
+  explicit LatLongMap(Image image, FiniteCheck check = FiniteCheck::Check);
 
   Layout layout() const override { return Layout::LatLong; }
   int mip_levels() const override { return m_texels->pyramid.levels(); }

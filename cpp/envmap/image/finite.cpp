@@ -12,20 +12,6 @@ namespace envmap {
 
 namespace {
 
-// True if no value has all exponent bits set (infinite or NaN): integer operations on the
-// bits, which the compiler vectorises (std::isfinite's float compares in a branchy loop ran at
-// ~1 ns a value, as long as a whole conversion's output took to check).
-bool all_finite(const float* values, std::size_t count) {
-  constexpr std::uint32_t kExponent = 0x7f800000u;
-  std::uint32_t bad = 0;
-  for (std::size_t i = 0; i < count; ++i) {
-    std::uint32_t bits;
-    std::memcpy(&bits, values + i, sizeof bits);
-    bad |= (bits & kExponent) == kExponent ? 1u : 0u;
-  }
-  return bad == 0;
-}
-
 // all_finite over chunks on every core: a map's constructor checks tens of megabytes, and a
 // single thread made that a serial part of every conversion (1.5-2 ms of a 2048 x 1024 map's).
 bool all_finite_parallel(const float* values, std::size_t count) {
@@ -39,6 +25,20 @@ bool all_finite_parallel(const float* values, std::size_t count) {
 }
 
 }  // namespace
+
+// No value has all exponent bits set (infinite or NaN): integer operations on the bits, which the
+// compiler vectorises (std::isfinite's float compares in a branchy loop ran at ~1 ns a value, as
+// long as a whole conversion's output took to check).
+bool all_finite(const float* values, std::size_t count) {
+  constexpr std::uint32_t kExponent = 0x7f800000u;
+  std::uint32_t bad = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::uint32_t bits;
+    std::memcpy(&bits, values + i, sizeof bits);
+    bad |= (bits & kExponent) == kExponent ? 1u : 0u;
+  }
+  return bad == 0;
+}
 
 NonFinite find_non_finite(const float* values, std::size_t count) {
   NonFinite found;

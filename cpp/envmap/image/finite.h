@@ -22,6 +22,15 @@ struct NonFinite {
 
 NonFinite find_non_finite(const float* values, std::size_t count);
 
+/// True if no value is NaN or infinite (one thread, vectorised).
+bool all_finite(const float* values, std::size_t count);
+
+/// Whether a map's constructor checks its values: always, unless the code that made them has just
+/// run all_finite() over every value. A conversion does so stretch by stretch as it writes its
+/// output, while the stretch is in cache; a second pass over a 2048 x 1024 map's 512^2 faces
+/// (19 MB) cost 9 % of the conversion.
+enum class FiniteCheck { Check, AlreadyChecked };
+
 /// Throws InvalidArgument "<what>: 3 of 1200 values are not finite (2 NaN, 1 infinite); the
 /// first is pixel (x 4, y 3) channel 1 = nan" unless every value of `image` is finite.
 void require_finite(const Image& image, const std::string& what);

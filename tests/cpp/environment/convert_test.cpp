@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <memory>
 #include <random>
+#include <string>
 #include <utility>
 
 #include "envmap/core/error.h"
@@ -191,6 +192,62 @@ TEST(EnvConvert, DownsizedTexelsAreTheMeanOfTheirSubSampleReads) {
       for (int c = 0; c < 3; ++c)
         ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], 1e-5f) << "lat-long (" << i << ", " << j << ")";
     }
+}
+
+// Upsizing: every texel is one read at its centre (a stretch's directions made at once,
+// CubeOut / LatLongOut::centres), on a random map where a direction off by one texel shows.
+TEST(EnvConvert, UpsizedTexelsAreOneReadAtTheirCentre) {
+  std::mt19937 rng(6);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  Image image(64, 32, 3);
+  for (std::size_t k = 0; k < image.size(); ++k) image.data()[k] = unit(rng);
+  const LatLongMap src(std::move(image));
+  const int n = 300;  // two stretches a row, the second one short
+  const auto cube = to_cube(src, n);
+  for (int f = 0; f < 6; ++f)
+    for (int j = 0; j < n; j += 7)
+      for (int i = 0; i < n; ++i) {
+        const Vec2 extent(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f,
+                                           2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
+        const Vec3 expected = texel_by_the_rule(src, i, j, extent, [&](float x, float y) {
+          return cube_point(f, Vec2(x / float(n), y / float(n)));
+        });
+        const float* got = cube->level(0).texel(f, i, j);
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(got[c], expected[c]) << "cube face " << f << " (" << i << ", " << j << ")";
+      }
+  const int w = 600, h = 300;
+  const auto latlong = to_latlong(src, w);
+  for (int j = 0; j < h; j += 7)
+    for (int i = 0; i < w; ++i) {
+      const float theta = kPi * (float(j) + 0.5f) / float(h);
+      const Vec2 extent(2.0f * kPi / float(w) * std::sin(theta), kPi / float(h));
+      const Vec3 expected = texel_by_the_rule(
+          src, i, j, extent, [&](float x, float y) { return latlong_dir(Vec2(x / float(w), y / float(h))); });
+      for (int c = 0; c < 3; ++c)  // the centres' sines and cosines come from double-precision tables
+        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], 1e-5f) << "lat-long (" << i << ", " << j << ")";
+    }
+}
+
+// Filtering finite values can overflow (+-3e38 side by side); the converted map then refuses its
+// values, as any map does, though the conversion checks its output itself as it writes it.
+TEST(EnvConvert, OverflowingOutputIsRefused) {
+  Image image(64, 32, 1);
+  for (int j = 0; j < 32; ++j)
+    for (int i = 0; i < 64; ++i) image.data()[j * 64 + i] = (i + j) % 2 ? 3e38f : -3e38f;
+  const LatLongMap src(std::move(image));
+  auto message = [](auto convert) -> std::string {
+    try {
+      convert();
+    } catch (const InvalidArgument& e) {
+      return e.what();
+    }
+    return "no exception";
+  };
+  const std::string cube = message([&] { to_cube(src, 8); }), latlong = message([&] { to_latlong(src, 16); });
+  EXPECT_EQ(cube.rfind("cube map: ", 0), 0u) << cube;
+  EXPECT_NE(cube.find(" values are not finite"), std::string::npos) << cube;
+  EXPECT_EQ(latlong.rfind("lat-long map: ", 0), 0u) << latlong;
 }
 
 TEST(EnvConvert, SupersamplingGrowsWithTheDownsizingRatio) {
