@@ -39,6 +39,7 @@ set_target_properties(envmap_core PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBI
 # sqrt only with -fno-math-errno. Neither changes a value (no FP trap is ever enabled, errno is
 # never read), so results stay bit-identical to the scalar code elsewhere.
 set_source_files_properties(${PROJECT_SOURCE_DIR}/cpp/envmap/accel/sphere_batch.cpp
+                            ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/convert.cpp
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/fast_latlong.cpp
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/latlong_batch.cpp
                             ${PROJECT_SOURCE_DIR}/cpp/envmap/environment/sampling.cpp

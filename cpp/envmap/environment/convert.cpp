@@ -142,7 +142,8 @@ bool convert(const Src& src, const Out& out, int width, int rows_per_image, int 
   // Build the pyramid first: built inside the loop, one thread would build it while the
   // others wait on it instead of helping.
   src.build_mip_levels();
-  const float coarsest = src.texel_angle();
+  const float coarsest = src.texel_angle();  // read once, not per texel through the map's texels
+  const int source_levels = src.mip_levels();
   // Reads go through the map's batched lookup (EnvironmentMap::sample_batch, the same bits as
   // one read at a time), so a whole texel's sub-samples must fit in one batch.
   static_assert(kLookupBatch >= 64, "a texel of 8 x 8 sub-samples must fit in one batch");
@@ -161,16 +162,24 @@ bool convert(const Src& src, const Out& out, int width, int rows_per_image, int 
       const float y = float(j);
       for (int i0 = 0; i0 < width; i0 += int(kLookupBatch)) {
         const int i1 = std::min(width, i0 + int(kLookupBatch));
-        bool one_read_each = true;  // every texel of the stretch one read at its centre
-        for (int i = i0; i < i1; ++i) {
-          const Vec2 extent = out.extent(i, j);
-          const int kx = supersampling_for(extent.x / coarsest), ky = supersampling_for(extent.y / coarsest);
-          kxs[i - i0] = kx, kys[i - i0] = ky;
-          one_read_each &= kx == 1 && ky == 1;
-          cones[i - i0] = std::sqrt(extent.x * extent.y / float(kx * ky));
-          if (kLodIndependentOfDirection<Src>)
-            lods[i - i0] = lod_from_cone(cones[i - i0], src.texel_angle(), src.mip_levels());
+        const int count = i1 - i0;
+        // In loops the compiler vectorises (all but the lods' log2): each texel's extent, then its
+        // sub-samples (supersampling_for(), written with selects for this) and cone.
+        float ex[kLookupBatch], ey[kLookupBatch];
+        for (int k = 0; k < count; ++k) {
+          const Vec2 extent = out.extent(i0 + k, j);
+          ex[k] = extent.x, ey[k] = extent.y;
         }
+        int several = 0;  // any texel of more than one read
+        for (int k = 0; k < count; ++k) {
+          const int kx = supersampling_for(ex[k] / coarsest), ky = supersampling_for(ey[k] / coarsest);
+          kxs[k] = kx, kys[k] = ky;
+          several |= int(kx * ky != 1);
+          cones[k] = std::sqrt(ex[k] * ey[k] / float(kx * ky));
+        }
+        const bool one_read_each = several == 0;  // every texel of the stretch one read at its centre
+        if (kLodIndependentOfDirection<Src>)
+          for (int k = 0; k < count; ++k) lods[k] = lod_from_cone(cones[k], coarsest, source_levels);
         for (int index = 0; index < images; ++index) {
           const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
           float* row = dst + r * std::size_t(width) * std::size_t(channels);
@@ -268,9 +277,14 @@ void check_size(const char* what, int size, int minimum) {
 
 }  // namespace
 
+// Selects rather than branches, and the ceil as a truncation plus one where that fell short
+// (SSE2 has no vector ceil), so that convert()'s loop over a stretch vectorises. Every ratio
+// takes the ceil, clamped to 16 first (NaN to 16) to keep the conversion to int in range.
 int supersampling_for(float ratio) {
-  if (!(ratio > 2.0f)) return 1;
-  return ratio >= 16.0f ? 8 : int(std::ceil(ratio * 0.5f));
+  const float half = std::min(16.0f, ratio) * 0.5f;
+  const int whole = int(half);
+  const int halves = whole + int(float(whole) < half);
+  return ratio > 2.0f ? (ratio >= 16.0f ? 8 : halves) : 1;
 }
 
 std::shared_ptr<LatLongMap> to_latlong(const EnvironmentMap& source, int width, Progress* progress,

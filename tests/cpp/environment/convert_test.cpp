@@ -256,6 +256,14 @@ TEST(EnvConvert, SupersamplingGrowsWithTheDownsizingRatio) {
   EXPECT_EQ(supersampling_for(2.1f), 2);
   EXPECT_EQ(supersampling_for(7.0f), 4);
   EXPECT_EQ(supersampling_for(100.0f), 8);
+  EXPECT_EQ(supersampling_for(NAN), 1);
+  // ceil(ratio / 2) up to 16, exactly at the integers too.
+  for (float ratio = 2.0f; ratio < 16.0f; ratio = std::nextafter(ratio, 17.0f) + 0.001f)
+    ASSERT_EQ(supersampling_for(ratio), ratio > 2.0f ? int(std::ceil(ratio * 0.5f)) : 1) << ratio;
+  for (int twice = 4; twice <= 32; ++twice)
+    EXPECT_EQ(supersampling_for(float(twice) * 0.5f), std::min(8, (twice + 3) / 4)) << float(twice) * 0.5f;
+  EXPECT_EQ(supersampling_for(16.0f), 8);
+  EXPECT_EQ(supersampling_for(15.99f), 8);
 }
 
 TEST(EnvConvert, RejectsAbsurdSizes) {
