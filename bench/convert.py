@@ -28,8 +28,10 @@ float32 lat-long map:
    writes (the source map and the six faces, each copied into a fresh array), timed in the same
    run. The conversion's time over it says how far it is from the bandwidth limit (goal <= 2).
 
-Times are the best of a few runs; envmap runs on every core (nproc below), py360convert on one
-(scipy's map_coordinates; OpenCV, if installed, is reported). Run: python bench/convert.py
+Times are the best of a few runs (5 of a conversion and of the copy, 3 of py360convert's): on a
+shared machine one run in three can be slowed by others. envmap runs on every core (nproc below),
+py360convert on one (scipy's map_coordinates; OpenCV, if installed, is reported).
+Run: python bench/convert.py
 """
 
 from __future__ import annotations
@@ -140,9 +142,9 @@ def main() -> None:
     print(f"source: {WIDTH} x {HEIGHT} x 3 float32 lat-long map\n")
 
     # 1. conversion
-    t_ours, cube = best_of(3, lambda: envmap.LatLongMap(image), lambda m: m.to_cube(FACE))
+    t_ours, cube = best_of(5, lambda: envmap.LatLongMap(image), lambda m: m.to_cube(FACE))
     t_theirs, faces = best_of(
-        2,
+        3,
         clear_py360_caches,
         lambda _: py360convert.e2c(image, face_w=FACE, mode="bilinear", cube_format="list"),
     )
