@@ -11,8 +11,9 @@ A mirror Utah teapot tessellated to >= 100k triangles, 1024 x 1024 pixels, 1 spp
   chunks, timing the intersection alone (``envmap._core.intersect(..., timing=True)``): the
   ceiling Embree allows our render here.
 
-Goals (issue 3): render >= 2x embreex's bare intersection, within 25% of (b), and >= 1.8x
-from 1 to 2 threads. Mrays/s counts primary rays (one per pixel).
+Goals (issue 11, raising issue 3's 2x, 25% and 1.8x): render >= 3x embreex's bare intersection,
+>= 0.8 of (b)'s rate, and >= 1.9x from 1 to 2 threads. Mrays/s counts primary rays (one per
+pixel).
 
 Profile: the render's own per-stage timers (``RenderResult.profile``, render_profile.h's RenderProfile:
 ns per primary ray of CPU time summed over threads) for generating, intersecting and shading
@@ -120,9 +121,9 @@ def main() -> None:
     print()
     print(f"{'ratio':58}{'value':>8}{'goal':>8}")
     rows = [
-        (f"render ({threads} threads) vs embreex bare intersection", times["(a) embreex intersect"] / render_n, ">= 2"),
+        (f"render ({threads} threads) vs embreex bare intersection", times["(a) embreex intersect"] / render_n, ">= 3"),
         (f"render vs core intersect-only, {threads} threads", core_n / render_n, ">= 0.8"),
-        ("render scaling, 1 -> 2 threads", times["render, 1 thread"] / render_n, ">= 1.8"),
+        ("render scaling, 1 -> 2 threads", times["render, 1 thread"] / render_n, ">= 1.9"),
         ("core intersect scaling, 1 -> 2 threads", times["(b) core intersect, 1 thread"] / core_n, ""),
     ]  # fmt: skip
     for name, value, goal in rows:
