@@ -158,54 +158,20 @@ Vec3 texel_by_the_rule(const EnvironmentMap& src, int i, int j, Vec2 extent, con
   return sum / float(kx * ky);
 }
 
-// Every texel of downsizing conversions (1 to 64 sub-samples a texel, mixed within a row) is the
-// mean of its sub-samples' reads, on a random map where any misplaced read shows.
-TEST(EnvConvert, DownsizedTexelsAreTheMeanOfTheirSubSampleReads) {
-  std::mt19937 rng(5);
+// A w x h RGB lat-long map of uniform random values: any misplaced read shows.
+LatLongMap random_latlong(int w, int h, unsigned seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  Image image(512, 256, 3);
+  Image image(w, h, 3);
   for (std::size_t k = 0; k < image.size(); ++k) image.data()[k] = unit(rng);
-  const LatLongMap src(std::move(image));
-  for (const int n : {6, 24}) {  // 8 x 8 sub-samples at every texel; 2 x 2 to 4 x 4
-    const auto cube = to_cube(src, n);
-    for (int f = 0; f < 6; ++f)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) {
-          const Vec2 extent(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f,
-                                             2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
-          const Vec3 expected = texel_by_the_rule(src, i, j, extent, [&](float x, float y) {
-            return cube_point(f, Vec2(x / float(n), y / float(n)));
-          });
-          const float* got = cube->level(0).texel(f, i, j);
-          for (int c = 0; c < 3; ++c)
-            ASSERT_NEAR(got[c], expected[c], 1e-5f) << "cube " << n << " face " << f << " (" << i << ", " << j << ")";
-        }
-  }
-  const int w = 32, h = 16;  // 1 x 8 sub-samples at the poles, 8 x 8 at the equator
-  const auto latlong = to_latlong(src, w);
-  for (int j = 0; j < h; ++j)
-    for (int i = 0; i < w; ++i) {
-      const float theta = kPi * (float(j) + 0.5f) / float(h);
-      const Vec2 extent(2.0f * kPi / float(w) * std::sin(theta), kPi / float(h));
-      const Vec3 expected = texel_by_the_rule(
-          src, i, j, extent, [&](float x, float y) { return latlong_dir(Vec2(x / float(w), y / float(h))); });
-      for (int c = 0; c < 3; ++c)
-        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], 1e-5f) << "lat-long (" << i << ", " << j << ")";
-    }
+  return LatLongMap(std::move(image));
 }
 
-// Upsizing: every texel is one read at its centre (a stretch's directions made at once,
-// CubeOut / LatLongOut::centres), on a random map where a direction off by one texel shows.
-TEST(EnvConvert, UpsizedTexelsAreOneReadAtTheirCentre) {
-  std::mt19937 rng(6);
-  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-  Image image(64, 32, 3);
-  for (std::size_t k = 0; k < image.size(); ++k) image.data()[k] = unit(rng);
-  const LatLongMap src(std::move(image));
-  const int n = 300;  // two stretches a row, the second one short
+// Every `row_step`-th row of a conversion of src against texel_by_the_rule, to `tolerance`.
+void expect_cube_by_the_rule(const LatLongMap& src, int n, int row_step, float tolerance) {
   const auto cube = to_cube(src, n);
   for (int f = 0; f < 6; ++f)
-    for (int j = 0; j < n; j += 7)
+    for (int j = 0; j < n; j += row_step)
       for (int i = 0; i < n; ++i) {
         const Vec2 extent(cube_texel_angle(n, 2.0f * (float(i) + 0.5f) / float(n) - 1.0f,
                                            2.0f * (float(j) + 0.5f) / float(n) - 1.0f));
@@ -214,19 +180,40 @@ TEST(EnvConvert, UpsizedTexelsAreOneReadAtTheirCentre) {
         });
         const float* got = cube->level(0).texel(f, i, j);
         for (int c = 0; c < 3; ++c)
-          ASSERT_EQ(got[c], expected[c]) << "cube face " << f << " (" << i << ", " << j << ")";
+          ASSERT_NEAR(got[c], expected[c], tolerance) << "cube " << n << " face " << f << " (" << i << ", " << j << ")";
       }
-  const int w = 600, h = 300;
+}
+
+void expect_latlong_by_the_rule(const LatLongMap& src, int w, int row_step, float tolerance) {
+  const int h = w / 2;
   const auto latlong = to_latlong(src, w);
-  for (int j = 0; j < h; j += 7)
+  for (int j = 0; j < h; j += row_step)
     for (int i = 0; i < w; ++i) {
       const float theta = kPi * (float(j) + 0.5f) / float(h);
       const Vec2 extent(2.0f * kPi / float(w) * std::sin(theta), kPi / float(h));
       const Vec3 expected = texel_by_the_rule(
           src, i, j, extent, [&](float x, float y) { return latlong_dir(Vec2(x / float(w), y / float(h))); });
-      for (int c = 0; c < 3; ++c)  // the centres' sines and cosines come from double-precision tables
-        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], 1e-5f) << "lat-long (" << i << ", " << j << ")";
+      for (int c = 0; c < 3; ++c)
+        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], tolerance) << "lat-long " << w << " (" << i << ", " << j << ")";
     }
+}
+
+// Every texel of downsizing conversions (1 to 64 sub-samples a texel, mixed within a row) is the
+// mean of its sub-samples' reads.
+TEST(EnvConvert, DownsizedTexelsAreTheMeanOfTheirSubSampleReads) {
+  const LatLongMap src = random_latlong(512, 256, 5);
+  expect_cube_by_the_rule(src, 6, 1, 1e-5f);   // 8 x 8 sub-samples at every texel
+  expect_cube_by_the_rule(src, 24, 1, 1e-5f);  // 2 x 2 to 4 x 4
+  expect_latlong_by_the_rule(src, 32, 1, 1e-5f);  // 1 x 8 sub-samples at the poles, 8 x 8 at the equator
+}
+
+// Upsizing: every texel is one read at its centre (a stretch's directions made at once,
+// CubeOut / LatLongOut::centres), on a map where a direction off by one texel shows.
+TEST(EnvConvert, UpsizedTexelsAreOneReadAtTheirCentre) {
+  const LatLongMap src = random_latlong(64, 32, 6);
+  expect_cube_by_the_rule(src, 300, 7, 0.0f);  // two stretches a row, the second one short; exact
+  // The lat-long centres' sines and cosines come from double-precision tables.
+  expect_latlong_by_the_rule(src, 600, 7, 1e-5f);
 }
 
 // Filtering finite values can overflow (+-3e38 side by side); the converted map then refuses its
