@@ -304,7 +304,8 @@ std::shared_ptr<CubeMap> to_cube(const EnvironmentMap& source, int size, Progres
                    concat("a cube map of 6 x ", size, "x", size, "x", source.channels(), " floats"));
   // Every texel is written by the conversion, whose threads also fault the pages in.
   FloatBuffer faces(6 * std::size_t(size) * std::size_t(size) * std::size_t(source.channels()));
-  const FiniteCheck check = convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
+  const FiniteCheck check =
+      convert_any(source, CubeOut{size}, size, size, 6, faces.data(), progress, threads);
   return std::make_shared<CubeMap>(size, source.channels(), std::move(faces), check);
 }
 
@@ -327,7 +328,8 @@ std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const F
   Image image = Image::for_overwrite(width, size, source.channels());  // every texel is converted
   // Validates the projection before the work; the converted image replaces this one's.
   make_flat_map(Image(width, size, 1), projection);
-  convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);  // checked again
+  // The flat map checks its values again (flat maps take no FiniteCheck).
+  convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);
   return make_flat_map(std::move(image), projection);
 }
 

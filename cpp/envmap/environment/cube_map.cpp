@@ -26,8 +26,9 @@ CubeMap::CubeMap(int size, int channels, FloatBuffer faces, FiniteCheck check)
     throw InvalidArgument(concat("cube map: expected 6 x ", size, " x ", size, " x ", channels, " = ",
                                  expected, " floats, got ", faces_in.size()));
   }
-  if (const NonFinite found = check == FiniteCheck::Check ? find_non_finite(faces_in.data(), faces_in.size()) : NonFinite{};
-      found.count() > 0) {
+  const NonFinite found =
+      check == FiniteCheck::Check ? find_non_finite(faces_in.data(), faces_in.size()) : NonFinite{};
+  if (found.count() > 0) {
     const std::size_t c = std::size_t(channels), n = std::size_t(size), texel = found.first / c;
     throw InvalidArgument(concat("cube map: ", describe(found, faces_in.size()), "; the first is face ",
                                  kCubeFaceNames[texel / (n * n)], " pixel (x ", texel % n, ", y ",

@@ -180,7 +180,8 @@ void expect_cube_by_the_rule(const LatLongMap& src, int n, int row_step, float t
         });
         const float* got = cube->level(0).texel(f, i, j);
         for (int c = 0; c < 3; ++c)
-          ASSERT_NEAR(got[c], expected[c], tolerance) << "cube " << n << " face " << f << " (" << i << ", " << j << ")";
+          ASSERT_NEAR(got[c], expected[c], tolerance)
+              << "cube " << n << " face " << f << " (" << i << ", " << j << ")";
       }
 }
 
@@ -194,7 +195,8 @@ void expect_latlong_by_the_rule(const LatLongMap& src, int w, int row_step, floa
       const Vec3 expected = texel_by_the_rule(
           src, i, j, extent, [&](float x, float y) { return latlong_dir(Vec2(x / float(w), y / float(h))); });
       for (int c = 0; c < 3; ++c)
-        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], tolerance) << "lat-long " << w << " (" << i << ", " << j << ")";
+        ASSERT_NEAR(latlong->image().at(i, j, c), expected[c], tolerance)
+            << "lat-long " << w << " (" << i << ", " << j << ")";
     }
 }
 
