@@ -149,6 +149,11 @@ bool convert(const Src& src, const Out& out, int width, int rows_per_image, int 
   static_assert(kLookupBatch >= 64, "a texel of 8 x 8 sub-samples must fit in one batch");
   const LevelBy level_by = kLodIndependentOfDirection<Src> ? LevelBy::Lod : LevelBy::Cone;
   std::atomic<bool> finite{true};
+  // Row jr of image `index` in dst.
+  const std::size_t row_floats = std::size_t(width) * std::size_t(channels);
+  auto row_of = [&](int index, std::size_t jr) {
+    return dst + (std::size_t(index) * std::size_t(rows_per_image) + jr) * row_floats;
+  };
   parallel_for(std::size_t(rows_per_image), grain, threads, [&](std::size_t begin, std::size_t end) {
     throw_if_cancelled(progress);
     // Per texel of a stretch of the row: sub-samples per axis and the cone each read stands for.
@@ -181,8 +186,7 @@ bool convert(const Src& src, const Out& out, int width, int rows_per_image, int 
         if (kLodIndependentOfDirection<Src>)
           for (int k = 0; k < count; ++k) lods[k] = lod_from_cone(cones[k], coarsest, source_levels);
         for (int index = 0; index < images; ++index) {
-          const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
-          float* row = dst + r * std::size_t(width) * std::size_t(channels);
+          float* row = row_of(index, jr);
           if (one_read_each) {  // the queue below, all of it at once: the centres straight into the row
             out.centres(index, j, i0, i1 - i0, bx, by, bz);
             src.sample_batch(DirectionArrays{bx, by, bz}, std::size_t(i1 - i0), Filter::Trilinear, level_by,
@@ -239,11 +243,8 @@ bool convert(const Src& src, const Out& out, int width, int rows_per_image, int 
           flush(i1);
         }
       }
-      for (int index = 0; index < images; ++index) {
-        const std::size_t r = std::size_t(index) * std::size_t(rows_per_image) + jr;
-        const std::size_t row_floats = std::size_t(width) * std::size_t(channels);
-        if (!all_finite(dst + r * row_floats, row_floats)) finite.store(false, std::memory_order_relaxed);
-      }
+      for (int index = 0; index < images; ++index)
+        if (!all_finite(row_of(index, jr), row_floats)) finite.store(false, std::memory_order_relaxed);
     }
     advance(progress, (end - begin) * std::size_t(images));
   });
@@ -314,10 +315,9 @@ std::shared_ptr<SphereMap> to_sphere(const EnvironmentMap& source, int size, con
   check_size("sphere map size", size, 1);
   check_rotation(eye_from_world, "sphere map view");
   Image image = Image::for_overwrite(size, size, source.channels());  // every texel is converted
-  // Flat maps check their values themselves (their constructors take no FiniteCheck).
-  convert_any(source, SphereOut{size, glm::transpose(eye_from_world)}, size, size, 1, image.data(), progress,
-              threads);
-  return std::make_shared<SphereMap>(std::move(image), eye_from_world);
+  const SphereOut out{size, glm::transpose(eye_from_world)};
+  const FiniteCheck check = convert_any(source, out, size, size, 1, image.data(), progress, threads);
+  return std::make_shared<SphereMap>(std::move(image), eye_from_world, check);
 }
 
 std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const FlatProjection& projection,
@@ -328,9 +328,9 @@ std::shared_ptr<FlatMap> to_flat(const EnvironmentMap& source, int size, const F
   Image image = Image::for_overwrite(width, size, source.channels());  // every texel is converted
   // Validates the projection before the work; the converted image replaces this one's.
   make_flat_map(Image(width, size, 1), projection);
-  // The flat map checks its values again (flat maps take no FiniteCheck).
-  convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);
-  return make_flat_map(std::move(image), projection);
+  const FiniteCheck check =
+      convert_any(source, FlatOut{width, size, projection}, width, size, 1, image.data(), progress, threads);
+  return make_flat_map(std::move(image), projection, check);
 }
 
 }  // namespace envmap

@@ -19,8 +19,8 @@
 /// task taking the same row of every cube face. Every read, a sub-texel's included, goes through
 /// the map's batched lookup (EnvironmentMap::sample_batch, the same bits as one read at a time).
 /// Each output row is checked for NaN and infinity as it is finished, while it is in cache
-/// (filtering finite values can overflow); a lat-long or cube output then skips its constructor's
-/// own pass over the values, unless the check found one (the constructor then names it).
+/// (filtering finite values can overflow); the output map then skips its constructor's own pass
+/// over the values, unless the check found one (the constructor then names it).
 /// `progress` (may be null) is started with the number of output rows, advanced as rows finish,
 /// and checked for cancellation between chunks (throwing Cancelled).
 

@@ -80,7 +80,8 @@ float FlatProjection::texel_angle(int height) const {
   }
 }
 
-FlatMap::FlatMap(Image image, const FlatProjection& projection) : m_projection(projection) {
+FlatMap::FlatMap(Image image, const FlatProjection& projection, FiniteCheck check)
+    : m_projection(projection) {
   const char* what = layout_name(projection.kind);
   const bool dual = projection.kind == Layout::DualFisheye;
   if (image.empty() || image.width() != m_projection.width_for(image.height()) ||
@@ -96,7 +97,7 @@ FlatMap::FlatMap(Image image, const FlatProjection& projection) : m_projection(p
     }
   }
   if (projection.kind == Layout::Sphere) check_rotation(projection.eye_from_world, "sphere map view");
-  require_finite(image, concat(what, " map"));
+  if (check == FiniteCheck::Check) require_finite(image, concat(what, " map"));
   m_texels = std::make_shared<const FlatTexels>(std::move(image));
 }
 
@@ -134,27 +135,28 @@ void FlatMap::map_cone_into(const Vec3& dir, Filter filter, float cone_angle, fl
   map_lod_into(dir, filter, lod, out);
 }
 
-SphereMap::SphereMap(Image image, const Mat3& eye_from_world)
-    : FlatMap(std::move(image), FlatProjection{Layout::Sphere, kPi, eye_from_world}) {}
+SphereMap::SphereMap(Image image, const Mat3& eye_from_world, FiniteCheck check)
+    : FlatMap(std::move(image), FlatProjection{Layout::Sphere, kPi, eye_from_world}, check) {}
 
-AngularMap::AngularMap(Image image) : FlatMap(std::move(image), FlatProjection{Layout::Angular, kPi, Mat3(1.0f)}) {}
+AngularMap::AngularMap(Image image, FiniteCheck check)
+    : FlatMap(std::move(image), FlatProjection{Layout::Angular, kPi, Mat3(1.0f)}, check) {}
 
-FisheyeMap::FisheyeMap(Image image, float fov)
-    : FlatMap(std::move(image), FlatProjection{Layout::Fisheye, fov, Mat3(1.0f)}) {}
+FisheyeMap::FisheyeMap(Image image, float fov, FiniteCheck check)
+    : FlatMap(std::move(image), FlatProjection{Layout::Fisheye, fov, Mat3(1.0f)}, check) {}
 
-DualFisheyeMap::DualFisheyeMap(Image image, float fov)
-    : FlatMap(std::move(image), FlatProjection{Layout::DualFisheye, fov, Mat3(1.0f)}) {}
+DualFisheyeMap::DualFisheyeMap(Image image, float fov, FiniteCheck check)
+    : FlatMap(std::move(image), FlatProjection{Layout::DualFisheye, fov, Mat3(1.0f)}, check) {}
 
-std::shared_ptr<FlatMap> make_flat_map(Image image, const FlatProjection& projection) {
+std::shared_ptr<FlatMap> make_flat_map(Image image, const FlatProjection& projection, FiniteCheck check) {
   switch (projection.kind) {
     case Layout::Angular:
-      return std::make_shared<AngularMap>(std::move(image));
+      return std::make_shared<AngularMap>(std::move(image), check);
     case Layout::Fisheye:
-      return std::make_shared<FisheyeMap>(std::move(image), projection.fov);
+      return std::make_shared<FisheyeMap>(std::move(image), projection.fov, check);
     case Layout::DualFisheye:
-      return std::make_shared<DualFisheyeMap>(std::move(image), projection.fov);
+      return std::make_shared<DualFisheyeMap>(std::move(image), projection.fov, check);
     case Layout::Sphere:
-      return std::make_shared<SphereMap>(std::move(image), projection.eye_from_world);
+      return std::make_shared<SphereMap>(std::move(image), projection.eye_from_world, check);
     default:
       throw InvalidArgument(concat("make_flat_map: ", layout_name(projection.kind), " is not a flat projection"));
   }

@@ -16,6 +16,7 @@
 
 #include "envmap/environment/environment_map.h"
 #include "envmap/environment/sampling.h"
+#include "envmap/image/finite.h"
 
 namespace envmap {
 
@@ -40,8 +41,9 @@ struct FlatProjection {
 class FlatMap : public EnvironmentMap {
  public:
   /// An image of the projection's shape (square, or 2N x N for the dual fisheye) with 1..4
-  /// finite channels; a fisheye fov in (0, 2 pi], a sphere view a rotation. Throws InvalidArgument.
-  FlatMap(Image image, const FlatProjection& projection);
+  /// finite channels; a fisheye fov in (0, 2 pi], a sphere view a rotation. Throws InvalidArgument
+  /// (for NaN or infinite values unless `check` says they were just checked: finite.h).
+  FlatMap(Image image, const FlatProjection& projection, FiniteCheck check = FiniteCheck::Check);
 
   Layout layout() const override { return m_projection.kind; }
   int mip_levels() const override { return m_texels->pyramid.levels(); }
@@ -73,7 +75,8 @@ class FlatMap : public EnvironmentMap {
 class SphereMap final : public FlatMap {
  public:
   /// A square image and the rotation eye_from_world (identity = looking down world -z, y up).
-  explicit SphereMap(Image image, const Mat3& eye_from_world = Mat3(1.0f));
+  explicit SphereMap(Image image, const Mat3& eye_from_world = Mat3(1.0f),
+                     FiniteCheck check = FiniteCheck::Check);
   const Mat3& eye_from_world() const { return projection().eye_from_world; }
 
  protected:
@@ -82,7 +85,7 @@ class SphereMap final : public FlatMap {
 
 class AngularMap final : public FlatMap {
  public:
-  explicit AngularMap(Image image);
+  explicit AngularMap(Image image, FiniteCheck check = FiniteCheck::Check);
 
  protected:
   std::shared_ptr<EnvironmentMap> clone() const override { return std::make_shared<AngularMap>(*this); }
@@ -91,7 +94,7 @@ class AngularMap final : public FlatMap {
 class FisheyeMap final : public FlatMap {
  public:
   /// A square image of an equidistant lens of full field of view `fov` radians.
-  FisheyeMap(Image image, float fov);
+  FisheyeMap(Image image, float fov, FiniteCheck check = FiniteCheck::Check);
   float fov() const { return projection().fov; }
 
  protected:
@@ -101,7 +104,7 @@ class FisheyeMap final : public FlatMap {
 class DualFisheyeMap final : public FlatMap {
  public:
   /// A 2N x N image of two lenses of full field of view `fov` radians each.
-  DualFisheyeMap(Image image, float fov);
+  DualFisheyeMap(Image image, float fov, FiniteCheck check = FiniteCheck::Check);
   float fov() const { return projection().fov; }
 
  protected:
@@ -109,7 +112,8 @@ class DualFisheyeMap final : public FlatMap {
 };
 
 /// The flat map of `projection` holding `image` (the concrete class of its kind).
-std::shared_ptr<FlatMap> make_flat_map(Image image, const FlatProjection& projection);
+std::shared_ptr<FlatMap> make_flat_map(Image image, const FlatProjection& projection,
+                                       FiniteCheck check = FiniteCheck::Check);
 
 /// Throws InvalidArgument naming `what` unless m is a rotation to 1e-4.
 void check_rotation(const Mat3& m, const char* what);

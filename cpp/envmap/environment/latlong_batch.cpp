@@ -88,10 +88,9 @@ void read_chunk(const FlatLevel* levels, const LevelSizes& sizes, int level_coun
                 std::size_t n, float* out, SimdPath path) {
   Addresses first, second;
   address(path, sizes, level_count - 1, r.u, r.v, r.level, 0, n, first);
-  bool blends = false;
   int any_blend = 0;  // int masks without a short circuit: no branch per read
   for (std::size_t k = 0; k < n; ++k) any_blend |= int(r.level[k] >= 0) & int(r.blend[k] > 0.0f);
-  blends = any_blend != 0;
+  const bool blends = any_blend != 0;
   if (blends) address(path, sizes, level_count - 1, r.u, r.v, r.level, 1, n, second);
   auto prefetch = [&](std::size_t k) {
     const int l = r.level[k];

@@ -237,6 +237,8 @@ TEST(EnvConvert, OverflowingOutputIsRefused) {
   EXPECT_EQ(cube.rfind("cube map: ", 0), 0u) << cube;
   EXPECT_NE(cube.find(" values are not finite"), std::string::npos) << cube;
   EXPECT_EQ(latlong.rfind("lat-long map: ", 0), 0u) << latlong;
+  const std::string sphere = message([&] { to_sphere(src, 8); });
+  EXPECT_EQ(sphere.rfind("sphere map: ", 0), 0u) << sphere;
 }
 
 TEST(EnvConvert, SupersamplingGrowsWithTheDownsizingRatio) {
