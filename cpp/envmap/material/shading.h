@@ -76,11 +76,13 @@ enum class LobeKind { Reflection, Transmission };
 /// results): `fresnel` (F, 1 - F, or 1) and `tint` (a colour, 1 where untinted).
 struct Lobe {
   Vec3 direction{0.0f};  ///< unit, leaving the surface
-  float fresnel = 1.0f;
   Color tint{1.0f};
   float spread = 0.0f;   ///< the cone spread of the lookup / child ray along `direction`
   LobeKind kind = LobeKind::Reflection;
   float alpha = 0.0f;    ///< GGX roughness of the lobe; 0 = a perfectly specular (delta) lobe
+  // Apart from `tint`: beside it, weight() read the two as one 8-byte word, which straddles the
+  // two stores that wrote them and so waited for both to retire (no store forwarding).
+  float fresnel = 1.0f;
 
   /// fresnel * tint: what the radiance along `direction` is multiplied by.
   Color weight() const { return fresnel * tint; }
