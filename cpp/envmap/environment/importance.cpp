@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "envmap/core/guided_search.h"
+#include "envmap/core/prefetch.h"
 #include "envmap/core/object_cache.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
@@ -123,6 +124,30 @@ EnvironmentSampler::Sample EnvironmentSampler::sample(float u1, float u2) const 
   const double omega = (double(m_cos_edge[j]) - double(m_cos_edge[j + 1])) * 2.0 * double(kPi) / m_width;
   out.pdf = float(double(m_row_probability[j]) * double(column_width) / omega);
   return out;
+}
+
+void EnvironmentSampler::sample_many(const float* u1, const float* u2, std::size_t count, Sample* out) const {
+  constexpr std::size_t kChunk = 256;
+  constexpr std::size_t kGuide = kGuideBuckets + 1;
+  std::uint32_t row[kChunk];
+  for (std::size_t begin = 0; begin < count; begin += kChunk) {
+    const std::size_t n = std::min(kChunk, count - begin);
+    // The rows (their CDF is small and stays cached), and a request for the column guide entry
+    // each sample's search starts from; then, with the entries in, for the column CDF's line.
+    for (std::size_t k = 0; k < n; ++k) {
+      const float u = u2[begin + k];
+      row[k] = std::uint32_t(find_interval(m_row_cdf.data(), m_height, m_row_guide.data(), u1[begin + k]));
+      if (u >= 0.0f && u < 1.0f)
+        prefetch_address(&m_column_guide[row[k] * kGuide + std::size_t(u * kGuideBuckets)]);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      const float u = u2[begin + k];
+      if (!(u >= 0.0f && u < 1.0f)) continue;
+      const std::uint32_t first = m_column_guide[row[k] * kGuide + std::size_t(u * kGuideBuckets)];
+      prefetch_address(&m_column_cdf[std::size_t(row[k]) * (std::size_t(m_width) + 1) + 1 + first]);
+    }
+    for (std::size_t k = 0; k < n; ++k) out[begin + k] = sample(u1[begin + k], u2[begin + k]);
+  }
 }
 
 float EnvironmentSampler::pdf(const Vec3& direction) const {

@@ -16,6 +16,7 @@
 /// binary search, the two numbers' remainders placing the point in the cell.
 /// The map's rotation (to_world) is applied: sample() returns and pdf() takes world directions.
 
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -36,6 +37,11 @@ class EnvironmentSampler {
   };
   /// A direction from two uniform numbers in [0, 1).
   Sample sample(float u1, float u2) const;
+  /// out[k] = sample(u1[k], u2[k]) for k < count, bit for bit. Each sample's row CDF search
+  /// finds its column CDF in a different place of a table of megabytes, two cache misses in a
+  /// row (15 % of a rough mirror's render was spent in them); here the lines are requested
+  /// for all of them first, so that the misses overlap.
+  void sample_many(const float* u1, const float* u2, std::size_t count, Sample* out) const;
   /// The density of sample() at world direction `direction` (unit), per unit solid angle.
   float pdf(const Vec3& direction) const;
 

@@ -33,6 +33,7 @@
 #include <utility>
 #include <vector>
 
+#include "envmap/core/prefetch.h"
 #include "envmap/environment/fast_latlong.h"
 #include "envmap/image/image.h"
 
@@ -140,18 +141,6 @@ inline void blend_taps(const BilinearTaps& t, float* out) {
 template <int C, bool WrapX>
 inline void bilinear_flat(const FlatLevel& img, float x, float y, float* out) {
   blend_taps<C>(bilinear_taps<C, WrapX>(img, x, y), out);
-}
-
-/// Asks the caches for the line holding *p (no value changes; nothing without GCC or Clang).
-inline void prefetch_address(const float* p) {
-#if defined(__GNUC__)
-  // The empty asm keeps GCC 12 from deleting the prefetch together with its address arithmetic
-  // (it does so when the address comes from a float-to-int conversion).
-  asm volatile("" : : "r"(p));
-  __builtin_prefetch(p);
-#else
-  (void)p;
-#endif
 }
 
 /// Asks the caches for the four texels of taps (their first and last floats: a texel may

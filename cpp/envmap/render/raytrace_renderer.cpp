@@ -122,7 +122,7 @@ struct RaytraceRenderer::Path {
     slot = term_slot;
     stack.clear();
     classifier = Classifier{};
-    classify = irradiance = rough_primary = false;
+    classify = irradiance = rough_primary = light_drawn = false;
     out = TracedPath{};
   }
 
@@ -138,6 +138,8 @@ struct RaytraceRenderer::Path {
   // At most one pending sibling per depth (binary splits; the ray being shaded is `current`).
   FixedStack<Frame, kMaxRaytraceDepth + 2> stack;  // uninitialised storage: see fixed_stack.h
   Frame current;  // popped by next_ray(), waiting for its hit
+  EnvironmentSampler::Sample light;  // rough_hit()'s environment sample at current, if light_drawn
+  bool light_drawn = false;          // shade_many() drew it with its round's
   Classifier classifier;
   bool classify = false;
   bool irradiance = false;     // the primary hit is labelled IRRADIANCE (path_label.h)
@@ -185,6 +187,15 @@ RaytraceRenderer::~RaytraceRenderer() = default;
 
 std::optional<Hit> RaytraceRenderer::intersect(const Ray& ray) const { return m_accel->intersect(ray); }
 
+std::uint32_t RaytraceRenderer::object_index(const Hit& hit) const {
+  return m_object_of_geometry.empty() ? hit.geometry_id : m_object_of_geometry[hit.geometry_id];
+}
+
+bool RaytraceRenderer::draws_light(const SceneObject& object) const {
+  // step()'s sampled steps: rough materials and the Lambert lobe of lit ones, with a map.
+  return m_env_sampler && (is_rough(object.material) || is_lit(object.material));
+}
+
 Color RaytraceRenderer::environment(const Vec3& direction, float cone_angle) const {
   return m_scene.environment()->sample(direction, m_options.filter, cone_angle);
 }
@@ -212,6 +223,9 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
   std::array<std::uint32_t, kWavefrontPaths> waiting;  // paths whose current ray waits for its hit
   std::array<Ray, kWavefrontPaths> batch;
   std::array<std::optional<Hit>, kWavefrontPaths> found;
+  std::array<float, kWavefrontPaths> light_u1, light_u2;  // a round's environment samples
+  std::array<std::uint32_t, kWavefrontPaths> drawing;
+  std::array<EnvironmentSampler::Sample, kWavefrontPaths> lights;
   for (std::size_t base = 0; base < count; base += kWavefrontPaths) {
     const std::size_t n = std::min(kWavefrontPaths, count - base);
     std::size_t w = 0;
@@ -238,6 +252,24 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
         if (profile) {
           profile->secondary_intersect_ns += nanoseconds(start, ProfileClock::now());
           profile->secondary_rays += double(w);
+        }
+      }
+      // The environment samples rough_hit() will draw, drawn for the round at once.
+      if (m_env_sampler) {
+        std::size_t m = 0;
+        for (std::size_t i = 0; i < w; ++i) {
+          Path& path = paths[waiting[i]];
+          const std::optional<Hit>& hit = round == 0 ? *path.primary_hit : found[i];
+          path.light_drawn = false;
+          if (!hit || path.current.depth == m_max_depth) continue;
+          if (!draws_light(m_scene.objects()[object_index(*hit)])) continue;
+          light_numbers(path.key, std::uint32_t(path.current.depth), light_u1[m], light_u2[m]);
+          drawing[m++] = waiting[i];
+        }
+        m_env_sampler->sample_many(light_u1.data(), light_u2.data(), m, lights.data());
+        for (std::size_t t = 0; t < m; ++t) {
+          paths[drawing[t]].light = lights[t];
+          paths[drawing[t]].light_drawn = true;
         }
       }
       std::size_t still = 0;
@@ -343,7 +375,7 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
     escape(path, f, f.radiance_scale);
     return;
   }
-  const std::uint32_t id = m_object_of_geometry.empty() ? hit->geometry_id : m_object_of_geometry[hit->geometry_id];
+  const std::uint32_t id = object_index(*hit);
   const SceneObject& object = objects[id];
   Color weight = f.weight;  // Beer-Lambert along a segment inside glass
   if (const auto* medium = f.inside != kOutside ? std::get_if<Glass>(&objects[f.inside].material) : nullptr) {
@@ -402,7 +434,8 @@ void RaytraceRenderer::step(Path& path, const std::optional<Hit>& hit) const {
   // A sampled step (rough surfaces; Diffuse / Phong's Lambert lobe): the next-event estimate
   // is added, the BSDF-sampled child pushed. `scale`: the radiance factor of a transmission.
   auto sampled_step = [&](float scale) {
-    const RoughChild next = rough_hit(*in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, path.key);
+    const RoughChild next = rough_hit(*in.bsdf, -d, sp.position, facing_ng, offset, scale, f.depth, path.key,
+                                      path.light_drawn ? &path.light : nullptr);
     if (next.lit) add_map(path, weight * f.radiance_scale * next.light_weight, next.light_direction, f.spread, false, 1.0f);
     if (next.continues) {
       Frame child;

@@ -72,8 +72,9 @@
 /// rays through shade_many(), a wavefront: the tile's paths advance in rounds of one ray each,
 /// every round's rays are intersected together (EmbreeScene::intersect_many: the direct spheres
 /// vectorised in every round; meshes in Embree's 16-wide packets for the first kCoherentRounds,
-/// the later, scattered rays one by one) and the map reads of escaping rays are batched
-/// over the tile (render/deferred_radiance.h). Each path still pops its own stack depth first,
+/// the later, scattered rays one by one), the environment samples of the round's rough and lit
+/// hits are drawn together (EnvironmentSampler::sample_many: their cache misses overlap) and the
+/// map reads of escaping rays are batched over the tile (render/deferred_radiance.h). Each path still pops its own stack depth first,
 /// so its terms come in the order a lone path makes them; shade() is the wavefront of one ray
 /// and gives bit for bit shade_many()'s results.
 
@@ -197,10 +198,16 @@ class RaytraceRenderer {
     bool transmitted = false;
   };
   /// The step at a rough surface; `transmission_scale` the radiance factor of a transmission
-  /// there (transmission_scale() in the .cpp: (n1/n2)^2 for RoughGlass).
+  /// there (transmission_scale() in the .cpp: (n1/n2)^2 for RoughGlass); `light` the
+  /// environment sample of rough_step() if drawn already (shade_many() draws a round's at once).
   RoughChild rough_hit(const RoughBsdf& bsdf, const Vec3& wo, const Vec3& position, const Vec3& facing_ng,
-                       float offset, float transmission_scale, int depth, const SampleKey& key) const;
+                       float offset, float transmission_scale, int depth, const SampleKey& key,
+                       const EnvironmentSampler::Sample* light) const;
+  // Whether shading a hit on `object` draws an environment sample (rough_hit()).
+  bool draws_light(const SceneObject& object) const;
   std::optional<Hit> intersect(const Ray& ray) const;
+  // The index in the scene's objects of the object a hit in accel() is on.
+  std::uint32_t object_index(const Hit& hit) const;
   Color environment(const Vec3& direction, float cone_angle) const;
 
   const Scene& m_scene;

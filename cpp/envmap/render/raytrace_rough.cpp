@@ -10,7 +10,8 @@ namespace envmap {
 
 RaytraceRenderer::RoughChild RaytraceRenderer::rough_hit(const RoughBsdf& bsdf, const Vec3& wo, const Vec3& position,
                                                          const Vec3& facing_ng, float offset, float transmission_scale,
-                                                         int depth, const SampleKey& key) const {
+                                                         int depth, const SampleKey& key,
+                                                         const EnvironmentSampler::Sample* light) const {
   // The origin moved off the surface to the side a direction leaves into.
   auto origin = [&](const Vec3& w) { return position + (glm::dot(w, facing_ng) >= 0.0f ? offset : -offset) * facing_ng; };
   // The child is the last ray (depth + 1 = max_depth): it reads the map unoccluded, so the
@@ -23,7 +24,9 @@ RaytraceRenderer::RoughChild RaytraceRenderer::rough_hit(const RoughBsdf& bsdf, 
     shadow.direction = w;
     return !m_accel->occluded(shadow);
   };
-  const RoughStep step = rough_step(bsdf, wo, m_env_sampler.get(), key, std::uint32_t(depth), visible);
+  const RoughStep step =
+      rough_step(bsdf, wo, m_env_sampler.get(), key, std::uint32_t(depth), visible, LightStrategy::Mis,
+                 light);
   RoughChild out;
   out.lit = step.lit;
   out.light_direction = step.light_direction;

@@ -54,17 +54,29 @@ inline float escape_weight(const EnvironmentSampler* env, float bsdf_pdf, const 
   return power_heuristic(bsdf_pdf, env->pdf(d));
 }
 
+/// The environment sample rough_step() draws at `bounce` (light_numbers() its two numbers).
+inline void light_numbers(const SampleKey& key, std::uint32_t bounce, float& v1, float& v2) {
+  sobol_pair(key, bounce, 1, v1, v2);
+}
+
 /// The step at a rough surface seen from `wo` (unit, away from the surface). `visible(w)`:
 /// whether the environment is unoccluded along w (a shadow ray). `env` may be null (no
-/// next-event estimation: BSDF sampling alone).
+/// next-event estimation: BSDF sampling alone). `drawn`: env's sample at light_numbers(),
+/// if the caller has drawn it already (the ray tracer draws a round's samples together).
 template <typename Visible>
 RoughStep rough_step(const RoughBsdf& bsdf, const Vec3& wo, const EnvironmentSampler* env, const SampleKey& key,
-                     std::uint32_t bounce, Visible&& visible, LightStrategy strategy = LightStrategy::Mis) {
+                     std::uint32_t bounce, Visible&& visible, LightStrategy strategy = LightStrategy::Mis,
+                     const EnvironmentSampler::Sample* drawn = nullptr) {
   RoughStep out;
   if (env && strategy != LightStrategy::Bsdf) {
-    float v1 = 0.0f, v2 = 0.0f;
-    sobol_pair(key, bounce, 1, v1, v2);
-    const EnvironmentSampler::Sample light = env->sample(v1, v2);
+    EnvironmentSampler::Sample light;
+    if (drawn) {
+      light = *drawn;
+    } else {
+      float v1 = 0.0f, v2 = 0.0f;
+      light_numbers(key, bounce, v1, v2);
+      light = env->sample(v1, v2);
+    }
     const BsdfValue f = evaluate(bsdf, wo, light.direction);
     if ((f.value.r > 0.0f || f.value.g > 0.0f || f.value.b > 0.0f) && visible(light.direction)) {
       const float w = strategy == LightStrategy::Mis ? power_heuristic(light.pdf, f.pdf) : 1.0f;

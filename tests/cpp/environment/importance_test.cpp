@@ -1,6 +1,7 @@
 // Environment importance sampling: cell probabilities recomputed here from the texels
 // (luminance of the 3 x 3 neighbourhood times the exact solid angle), the density integrating
-// to 1, and chi-square goodness of fit of the sampler against its density, rotated or not.
+// to 1, chi-square goodness of fit of the sampler against its density, rotated or not, and its
+// batched form.
 #include "envmap/environment/importance.h"
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -88,6 +90,39 @@ TEST(EnvironmentSampler, SamplesFitTheDensityByChiSquare) {
   expect_fits(map);
   const Mat3 rotation = Mat3(glm::rotate(Mat4(1.0f), 0.7f, glm::normalize(Vec3(1.0f, 2.0f, 0.5f))));
   expect_fits(*map.with_transform(rotation, 2.0f));
+}
+
+// sample_many() only requests cache lines before calling sample(): the same bits for random
+// numbers, bucket edges of the guided search and their neighbours, 0, the largest float below
+// 1, 1 and NaN (outside the guided range), in a batch longer than its chunk.
+TEST(EnvironmentSampler, SampleManyIsSampleBitForBit) {
+  const LatLongMap map(test_map(300, 150));
+  const Mat3 rotation = Mat3(glm::rotate(Mat4(1.0f), 0.4f, Vec3(0.0f, 1.0f, 0.0f)));
+  const EnvironmentSampler sampler(*map.with_transform(rotation, 1.0f));
+  std::vector<float> u1, u2;
+  for (int k = 0; k < 600; ++k) {
+    const SampleKey key{9, std::uint32_t(k), 0};
+    u1.push_back(uniform_float(key, 0, 0));
+    u2.push_back(uniform_float(key, 0, 1));
+  }
+  const float below_one = std::nextafter(1.0f, 0.0f);
+  for (int g = 0; g <= 64; ++g) {
+    const float edge = float(g) / 64.0f;
+    for (float u : {edge, std::nextafter(edge, 0.0f), std::nextafter(edge, 1.0f)}) {
+      u1.push_back(std::min(u, below_one));
+      u2.push_back(u);
+    }
+  }
+  for (float u : {0.0f, below_one, 1.0f, std::nanf("")}) {
+    u1.push_back(0.3f), u2.push_back(u);
+    u1.push_back(u), u2.push_back(0.3f);
+  }
+  std::vector<EnvironmentSampler::Sample> many(u1.size());
+  sampler.sample_many(u1.data(), u2.data(), u1.size(), many.data());
+  for (std::size_t k = 0; k < u1.size(); ++k) {
+    const EnvironmentSampler::Sample one = sampler.sample(u1[k], u2[k]);
+    EXPECT_EQ(std::memcmp(&one, &many[k], sizeof(one)), 0) << k << ": u = " << u1[k] << ", " << u2[k];
+  }
 }
 
 TEST(EnvironmentSampler, BlackMapIsUniformAndTheCacheSharesPerMap) {

@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "envmap/core/rng.h"
 #include "envmap/environment/builtin_environments.h"
@@ -269,6 +272,49 @@ TEST(RoughMaterials, BitIdenticalForOneAndTwoThreads) {
     for (int x = 0; x < 32; ++x) diff += std::abs(a.image.at(x, y, 0) - d.image.at(x, y, 0));
   }
   EXPECT_GT(diff, 0.0);
+}
+
+// shade_many() draws each round's environment samples together (EnvironmentSampler::sample_many),
+// trace() draws them one at a time: the same colours, bit for bit, on rough and lit surfaces.
+// It fails if a path used a sample drawn for another path or another bounce.
+TEST(RoughMaterials, ShadeManyIsTraceBitForBit) {
+  const auto map = std::make_shared<const LatLongMap>(builtin_environment("sky", 128));
+  Scene scene(map);
+  RoughMirror m;
+  m.alpha = 0.3f;
+  scene.add_sphere({-1.1f, 0, 0}, 1.0f, m);
+  RoughGlass g;
+  g.alpha = 0.2f;
+  scene.add_sphere({1.1f, 0, 0}, 1.0f, g);
+  Diffuse d;
+  d.color = Color(0.6f, 0.5f, 0.4f);
+  scene.add_sphere({0.0f, -1.6f, -0.5f}, 0.8f, d);
+  const RenderOptions o = options();
+  const float spread = 1e-3f;
+  const RaytraceRenderer tracer(scene, o, spread, false);
+  constexpr int kSide = 24;
+  std::vector<Ray> rays;
+  std::vector<std::optional<Hit>> hits;
+  std::vector<SampleKey> keys;
+  for (int j = 0; j < kSide; ++j) {
+    for (int i = 0; i < kSide; ++i) {
+      Ray ray;
+      ray.origin = {0.0f, 0.5f, 6.0f};
+      ray.direction = glm::normalize(Vec3(-0.5f + float(i) / kSide, 0.3f - float(j) / kSide, -1.0f));
+      rays.push_back(ray);
+      hits.push_back(tracer.accel().intersect(ray));
+      keys.push_back(SampleKey{7, std::uint32_t(j * kSide + i), std::uint32_t(i % 3)});
+    }
+  }
+  std::vector<ShadedSample> out(rays.size());
+  tracer.shade_many(rays.data(), hits.data(), keys.data(), rays.size(), out.data());
+  int hit_count = 0;
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    hit_count += hits[k] ? 1 : 0;
+    const Color one = tracer.trace(rays[k], spread, keys[k]).color;
+    for (int c = 0; c < 3; ++c) ASSERT_EQ(out[k].color[c], one[c]) << "ray " << k << " channel " << c;
+  }
+  EXPECT_GT(hit_count, int(rays.size()) / 5);  // the objects fill a good part of the view
 }
 
 }  // namespace
