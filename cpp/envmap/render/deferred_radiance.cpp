@@ -6,25 +6,6 @@ DeferredRadiance::DeferredRadiance(const EnvironmentMap& map, Filter filter, Sha
                                    RenderProfile* profile)
     : m_map(map), m_filter(filter), m_samples(samples), m_profile(profile) {}
 
-void DeferredRadiance::add(std::uint32_t slot, const Color& value) {
-  if (m_terms == kCapacity) flush();
-  m_term[m_terms++] = Term{value, slot, 1.0f, false, false};
-}
-
-void DeferredRadiance::add_lookup(std::uint32_t slot, const Color& factor, const Vec3& direction, float cone,
-                                  bool weighted, float mis) {
-  if (m_terms == kCapacity) flush();
-  // Field by field: a Term built on the stack and copied whole stalls on store forwarding (perf).
-  Term& t = m_term[m_terms++];
-  t.value = factor;
-  t.slot = slot;
-  t.mis = mis;
-  t.lookup = true;
-  t.weighted = weighted;
-  m_x[m_lookups] = direction.x, m_y[m_lookups] = direction.y, m_z[m_lookups] = direction.z;
-  m_cone[m_lookups++] = cone;
-}
-
 void DeferredRadiance::flush() {
   const ProfileClock::time_point start = m_profile ? ProfileClock::now() : ProfileClock::time_point{};
   if (m_lookups > 0)

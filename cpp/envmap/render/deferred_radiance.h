@@ -34,11 +34,26 @@ class DeferredRadiance {
   DeferredRadiance& operator=(const DeferredRadiance&) = delete;
 
   /// samples[slot].color += value, in turn.
-  void add(std::uint32_t slot, const Color& value);
+  void add(std::uint32_t slot, const Color& value) {
+    if (m_terms == kCapacity) flush();
+    m_term[m_terms++] = Term{value, slot, 1.0f, false, false};
+  }
   /// samples[slot].color += factor * map(direction, cone) (then * mis if weighted), in turn: the same
-  /// arithmetic as `factor * map.sample(direction, filter, cone)` [* mis].
+  /// arithmetic as `factor * map.sample(direction, filter, cone)` [* mis]. Inline: a call per
+  /// escaping ray cost a tenth of a render whose rays mostly miss.
   void add_lookup(std::uint32_t slot, const Color& factor, const Vec3& direction, float cone, bool weighted,
-                  float mis);
+                  float mis) {
+    if (m_terms == kCapacity) flush();
+    // Field by field: a Term built on the stack and copied whole stalls on store forwarding (perf).
+    Term& t = m_term[m_terms++];
+    t.value = factor;
+    t.slot = slot;
+    t.mis = mis;
+    t.lookup = true;
+    t.weighted = weighted;
+    m_x[m_lookups] = direction.x, m_y[m_lookups] = direction.y, m_z[m_lookups] = direction.z;
+    m_cone[m_lookups++] = cone;
+  }
   /// Does the pending lookups and adds every pending term to its slot.
   void flush();
 

@@ -147,6 +147,17 @@ struct RaytraceRenderer::Path {
   TracedPath out;              // out.color: the radiance when not deferred
 };
 
+// The state of shade_many()'s wavefront: its paths and the arrays of a round.
+struct RaytraceRenderer::Wavefront {
+  std::array<Path, kWavefrontPaths> paths;
+  std::array<std::uint32_t, kWavefrontPaths> waiting;  // paths whose current ray waits for its hit
+  std::array<Ray, kWavefrontPaths> batch;               // their rays
+  std::array<std::optional<Hit>, kWavefrontPaths> found;  // and hits
+  std::array<float, kWavefrontPaths> light_u1, light_u2;  // the round's environment samples
+  std::array<std::uint32_t, kWavefrontPaths> drawing;     // (the paths they are drawn for)
+  std::array<EnvironmentSampler::Sample, kWavefrontPaths> lights;
+};
+
 RaytraceRenderer::RaytraceRenderer(const Scene& scene, const Camera& camera, const RenderOptions& options)
     : RaytraceRenderer(scene, options, camera.pixel_spread_angle(), false) {
   m_eye_from_world = camera.eye_from_world();
@@ -217,15 +228,11 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
   // deferred terms sum into, flushes included).
   for (std::size_t p = 0; p < count; ++p) out[p] = ShadedSample{};
   DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out, profile);
-  // The paths in flight, one array per thread reused by every call (a path holds its stack of
-  // pending rays, 5 KB): nothing in here runs other tasks, so no call nests in another's.
-  thread_local std::unique_ptr<Path[]> paths = std::make_unique<Path[]>(kWavefrontPaths);
-  std::array<std::uint32_t, kWavefrontPaths> waiting;  // paths whose current ray waits for its hit
-  std::array<Ray, kWavefrontPaths> batch;
-  std::array<std::optional<Hit>, kWavefrontPaths> found;
-  std::array<float, kWavefrontPaths> light_u1, light_u2;  // a round's environment samples
-  std::array<std::uint32_t, kWavefrontPaths> drawing;
-  std::array<EnvironmentSampler::Sample, kWavefrontPaths> lights;
+  // The paths in flight and the rounds' arrays, made once per thread and reused by every call
+  // (1.4 MB; made per call, their member initialisers alone cost 2 % of a render): nothing in
+  // here runs other tasks, so no call nests in another's.
+  thread_local std::unique_ptr<Wavefront> wavefront = std::make_unique<Wavefront>();
+  auto& [paths, waiting, batch, found, light_u1, light_u2, drawing, lights] = *wavefront;
   for (std::size_t base = 0; base < count; base += kWavefrontPaths) {
     const std::size_t n = std::min(kWavefrontPaths, count - base);
     std::size_t w = 0;

@@ -155,6 +155,7 @@ class RaytraceRenderer {
  private:
   struct Frame;
   struct Path;
+  struct Wavefront;
   // One path from its primary ray to its end, intersecting one ray at a time (trace(), and the
   // label of a rough primary hit), with no AOVs. `skeleton`: trace the specular skeleton of
   // path_label.h (rough materials as alpha 0), for that label only.

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 
@@ -58,8 +59,9 @@ void shade_all(const EnvmapRenderer& renderer, const Ray* rays, const std::optio
   renderer.shade_many(rays, hits, keys, count, out, &profile);
 }
 
-// A tile's rays, hits and samples (42 KB): made once per task, on its stack, and reused by each
-// of its tiles, which overwrite what they use (constructing them per tile cost 3 % of a render).
+// A tile's rays, hits and samples (42 KB): made once per thread and reused by each tile it
+// renders, which overwrites what it uses. parallel_for() calls its body once per tile, so
+// buffers made per call were made per tile: their member initialisers cost 3 % of a render.
 struct TileBuffers {
   std::array<Ray, kTilePixels> rays;
   std::array<std::optional<Hit>, kTilePixels> hits;
@@ -67,6 +69,13 @@ struct TileBuffers {
   std::array<ShadedSample, kTilePixels> samples;
   std::array<Color, kTilePixels> sum;
 };
+
+// This thread's TileBuffers. A tile's work runs no other tasks (it never waits on TBB), so no
+// two tiles on one thread use them at once.
+TileBuffers& thread_tile_buffers() {
+  thread_local std::unique_ptr<TileBuffers> buffers = std::make_unique<TileBuffers>();
+  return *buffers;
+}
 
 // One tile: for each sample index, the tile's rays are generated, intersected together
 // (Embree's stream path) and shaded. The buffers live on this task's stack, so no ray
@@ -138,7 +147,7 @@ void render_tiles(const Renderer& renderer, const Camera& camera, const RenderOp
   parallel_for(std::size_t(tiles_x) * std::size_t(tiles_y), 1, options.threads,
                [&](std::size_t begin, std::size_t end) {
                  RenderProfile profile;
-                 TileBuffers buffers;
+                 TileBuffers& buffers = thread_tile_buffers();
                  for (std::size_t index = begin; index < end; ++index) {
                    throw_if_cancelled(progress);
                    const int tx = int(index % std::size_t(tiles_x)), ty = int(index / std::size_t(tiles_x));
