@@ -244,15 +244,21 @@ TEST(RoughMaterials, SmallAlphaApproachesMirrorWithinNoise) {
   EXPECT_NEAR(b.mean, a.mean, 2e-3 * a.mean + 4.0 * b.standard_error);
 }
 
-TEST(RoughMaterials, BitIdenticalForOneAndTwoThreads) {
-  const auto map = std::make_shared<const LatLongMap>(builtin_environment("sky", 64));
-  Scene scene(map);
+// A rough mirror (alpha 0.3) left of the origin and a rough glass (alpha 0.2) right of it, in
+// the built-in sky `sky_width` texels wide.
+Scene rough_pair(int sky_width) {
+  Scene scene(std::make_shared<const LatLongMap>(builtin_environment("sky", sky_width)));
   RoughMirror m;
   m.alpha = 0.3f;
   scene.add_sphere({-1.1f, 0, 0}, 1.0f, m);
   RoughGlass g;
   g.alpha = 0.2f;
   scene.add_sphere({1.1f, 0, 0}, 1.0f, g);
+  return scene;
+}
+
+TEST(RoughMaterials, BitIdenticalForOneAndTwoThreads) {
+  const Scene scene = rough_pair(64);
   const Camera camera = Camera::look_at({0.0f, 1.0f, 6.0f}, {0, 0, 0}, {0, 1, 0}, 40.0f, 32, 24);
   RenderOptions o = options();
   o.spp = 4;
@@ -278,14 +284,7 @@ TEST(RoughMaterials, BitIdenticalForOneAndTwoThreads) {
 // trace() draws them one at a time: the same colours, bit for bit, on rough and lit surfaces.
 // It fails if a path used a sample drawn for another path or another bounce.
 TEST(RoughMaterials, ShadeManyIsTraceBitForBit) {
-  const auto map = std::make_shared<const LatLongMap>(builtin_environment("sky", 128));
-  Scene scene(map);
-  RoughMirror m;
-  m.alpha = 0.3f;
-  scene.add_sphere({-1.1f, 0, 0}, 1.0f, m);
-  RoughGlass g;
-  g.alpha = 0.2f;
-  scene.add_sphere({1.1f, 0, 0}, 1.0f, g);
+  Scene scene = rough_pair(128);
   Diffuse d;
   d.color = Color(0.6f, 0.5f, 0.4f);
   scene.add_sphere({0.0f, -1.6f, -0.5f}, 0.8f, d);
