@@ -229,8 +229,8 @@ void RaytraceRenderer::shade_many(const Ray* rays, const std::optional<Hit>* hit
   for (std::size_t p = 0; p < count; ++p) out[p] = ShadedSample{};
   DeferredRadiance deferred(*m_scene.environment(), m_options.filter, out, profile);
   // The paths in flight and the rounds' arrays, made once per thread and reused by every call
-  // (1.4 MB; made per call, their member initialisers alone cost 2 % of a render): nothing in
-  // here runs other tasks, so no call nests in another's.
+  // (1.4 MB; made per call, the round arrays' member initialisers cost 4 % of a mirror render):
+  // nothing in here runs other tasks, so no call nests in another's.
   thread_local std::unique_ptr<Wavefront> wavefront = std::make_unique<Wavefront>();
   auto& [paths, waiting, batch, found, light_u1, light_u2, drawing, lights] = *wavefront;
   for (std::size_t base = 0; base < count; base += kWavefrontPaths) {
