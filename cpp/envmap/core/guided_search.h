@@ -37,12 +37,18 @@ inline std::size_t branchless_upper_bound(const float* first, std::size_t count,
   return std::size_t(base - first) + (*base <= key ? 1 : 0);
 }
 
+/// The guide bucket of `key`: g with g / kGuideBuckets <= key < (g + 1) / kGuideBuckets, or -1
+/// for a key outside [0, 1) (NaN too), which the guide does not cover.
+inline int guide_bucket(float key) {
+  return key >= 0.0f && key < 1.0f ? int(key * float(kGuideBuckets)) : -1;
+}
+
 /// std::upper_bound(values, values + count, key) - values, through `guide` (build_guide's).
 inline std::size_t guided_upper_bound(const float* values, std::size_t count, const std::uint32_t* guide,
                                       float key) {
-  if (!(key >= 0.0f && key < 1.0f))  // outside the guided range (NaN too): the full search
+  const int g = guide_bucket(key);
+  if (g < 0)  // outside the guided range: the full search
     return std::size_t(std::upper_bound(values, values + count, key) - values);
-  const int g = int(key * float(kGuideBuckets));
   return guide[g] + branchless_upper_bound(values + guide[g], guide[g + 1] - guide[g], key);
 }
 

@@ -7,8 +7,8 @@
 #include <utility>
 
 #include "envmap/core/guided_search.h"
-#include "envmap/core/prefetch.h"
 #include "envmap/core/object_cache.h"
+#include "envmap/core/prefetch.h"
 #include "envmap/environment/lat_long_map.h"
 #include "envmap/environment/mapping.h"
 
@@ -79,7 +79,7 @@ EnvironmentSampler::EnvironmentSampler(const EnvironmentMap& map)
       }
       cell[i] = double(m) * omega;
     }
-    row_weight[j] = build_cdf(cell.data(), w, &m_column_cdf[std::size_t(j) * (w + 1)]);
+    row_weight[j] = build_cdf(cell.data(), w, column_cdf(j));
   }
   double total = 0.0;
   for (double r : row_weight) total += r;
@@ -87,7 +87,7 @@ EnvironmentSampler::EnvironmentSampler(const EnvironmentMap& map)
   if (m_black) {  // black: uniform over the sphere (every cell weighted by its solid angle)
     for (int j = 0; j < h; ++j) {
       row_weight[j] = double(m_cos_edge[j]) - double(m_cos_edge[j + 1]);
-      for (int i = 0; i <= w; ++i) m_column_cdf[std::size_t(j) * (w + 1) + i] = float(i) / float(w);
+      for (int i = 0; i <= w; ++i) column_cdf(j)[i] = float(i) / float(w);
     }
   }
   m_row_cdf.resize(std::size_t(h) + 1);
@@ -99,18 +99,18 @@ EnvironmentSampler::EnvironmentSampler(const EnvironmentMap& map)
   build_guide(m_row_cdf.data() + 1, std::size_t(h), m_row_guide.data());
   m_column_guide.resize(std::size_t(h) * kGuide);
   for (int j = 0; j < h; ++j)
-    build_guide(&m_column_cdf[std::size_t(j) * (w + 1) + 1], std::size_t(w), &m_column_guide[std::size_t(j) * kGuide]);
+    build_guide(column_cdf(j) + 1, std::size_t(w), column_guide(j));
 }
 
 float EnvironmentSampler::cell_probability(int i, int j) const {
-  const float* cdf = &m_column_cdf[std::size_t(j) * (m_width + 1)];
+  const float* cdf = column_cdf(j);
   return m_row_probability[j] * (cdf[i + 1] - cdf[i]);
 }
 
 EnvironmentSampler::Sample EnvironmentSampler::sample(float u1, float u2) const {
   const int j = find_interval(m_row_cdf.data(), m_height, m_row_guide.data(), u1);
-  const float* cdf = &m_column_cdf[std::size_t(j) * (m_width + 1)];
-  const int i = find_interval(cdf, m_width, &m_column_guide[std::size_t(j) * (kGuideBuckets + 1)], u2);
+  const float* cdf = column_cdf(j);
+  const int i = find_interval(cdf, m_width, column_guide(j), u2);
   // The remainders of u1, u2 within their intervals place the point in the cell.
   const float row_width = m_row_cdf[j + 1] - m_row_cdf[j], column_width = cdf[i + 1] - cdf[i];
   const float s = row_width > 0.0f ? std::clamp((u1 - m_row_cdf[j]) / row_width, 0.0f, 1.0f) : 0.5f;
@@ -128,23 +128,19 @@ EnvironmentSampler::Sample EnvironmentSampler::sample(float u1, float u2) const 
 
 void EnvironmentSampler::sample_many(const float* u1, const float* u2, std::size_t count, Sample* out) const {
   constexpr std::size_t kChunk = 256;
-  constexpr std::size_t kGuide = kGuideBuckets + 1;
-  std::uint32_t row[kChunk];
+  int row[kChunk];
   for (std::size_t begin = 0; begin < count; begin += kChunk) {
     const std::size_t n = std::min(kChunk, count - begin);
     // The rows (their CDF is small and stays cached), and a request for the column guide entry
     // each sample's search starts from; then, with the entries in, for the column CDF's line.
     for (std::size_t k = 0; k < n; ++k) {
-      const float u = u2[begin + k];
-      row[k] = std::uint32_t(find_interval(m_row_cdf.data(), m_height, m_row_guide.data(), u1[begin + k]));
-      if (u >= 0.0f && u < 1.0f)
-        prefetch_address(&m_column_guide[row[k] * kGuide + std::size_t(u * kGuideBuckets)]);
+      row[k] = find_interval(m_row_cdf.data(), m_height, m_row_guide.data(), u1[begin + k]);
+      const int g = guide_bucket(u2[begin + k]);
+      if (g >= 0) prefetch_address(column_guide(row[k]) + g);
     }
     for (std::size_t k = 0; k < n; ++k) {
-      const float u = u2[begin + k];
-      if (!(u >= 0.0f && u < 1.0f)) continue;
-      const std::uint32_t first = m_column_guide[row[k] * kGuide + std::size_t(u * kGuideBuckets)];
-      prefetch_address(&m_column_cdf[std::size_t(row[k]) * (std::size_t(m_width) + 1) + 1 + first]);
+      const int g = guide_bucket(u2[begin + k]);
+      if (g >= 0) prefetch_address(column_cdf(row[k]) + 1 + column_guide(row[k])[g]);
     }
     for (std::size_t k = 0; k < n; ++k) out[begin + k] = sample(u1[begin + k], u2[begin + k]);
   }

@@ -21,6 +21,7 @@
 #include <memory>
 #include <vector>
 
+#include "envmap/core/guided_search.h"
 #include "envmap/core/types.h"
 #include "envmap/environment/environment_map.h"
 
@@ -62,6 +63,15 @@ class EnvironmentSampler {
   std::vector<float> m_cos_edge;    // cos theta at row edges, height + 1 entries
   // core/guided_search.h's guides: kGuideBuckets + 1 entries for m_row_cdf, then as many per row
   std::vector<std::uint32_t> m_row_guide, m_column_guide;
+  // Row j's column CDF (m_width + 1 entries) and its guide (kGuideBuckets + 1 entries).
+  float* column_cdf(int j) { return &m_column_cdf[std::size_t(j) * (std::size_t(m_width) + 1)]; }
+  const float* column_cdf(int j) const { return &m_column_cdf[std::size_t(j) * (std::size_t(m_width) + 1)]; }
+  std::uint32_t* column_guide(int j) {
+    return &m_column_guide[std::size_t(j) * (std::size_t(kGuideBuckets) + 1)];
+  }
+  const std::uint32_t* column_guide(int j) const {
+    return &m_column_guide[std::size_t(j) * (std::size_t(kGuideBuckets) + 1)];
+  }
 };
 
 /// The sampler of `map`, built on first request and shared while the map lives (a small

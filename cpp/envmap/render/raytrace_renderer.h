@@ -74,9 +74,9 @@
 /// vectorised in every round; meshes in Embree's 16-wide packets for the first kCoherentRounds,
 /// the later, scattered rays one by one), the environment samples of the round's rough and lit
 /// hits are drawn together (EnvironmentSampler::sample_many: their cache misses overlap) and the
-/// map reads of escaping rays are batched over the tile (render/deferred_radiance.h). Each path still pops its own stack depth first,
-/// so its terms come in the order a lone path makes them; shade() is the wavefront of one ray
-/// and gives bit for bit shade_many()'s results.
+/// map reads of escaping rays are batched over the tile (render/deferred_radiance.h). Each path
+/// still pops its own stack depth first, so its terms come in the order a lone path makes them;
+/// shade() is the wavefront of one ray and gives bit for bit shade_many()'s results.
 
 #include <cstddef>
 #include <cstdint>

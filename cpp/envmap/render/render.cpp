@@ -78,8 +78,8 @@ TileBuffers& thread_tile_buffers() {
 }
 
 // One tile: for each sample index, the tile's rays are generated, intersected together
-// (Embree's stream path) and shaded. The buffers live on this task's stack, so no ray
-// allocates; every pixel's samples are summed in the same order whatever the thread count.
+// (Embree's stream path) and shaded. The buffers are the thread's (thread_tile_buffers()), so no
+// ray allocates; every pixel's samples are summed in the same order whatever the thread count.
 template <typename Renderer>
 void render_tile(const Renderer& renderer, const Camera& camera, const RenderOptions& options, const Tile& tile,
                  TileBuffers& buffers, RenderResult& result, RenderProfile& profile) {

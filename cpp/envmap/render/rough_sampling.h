@@ -54,7 +54,7 @@ inline float escape_weight(const EnvironmentSampler* env, float bsdf_pdf, const 
   return power_heuristic(bsdf_pdf, env->pdf(d));
 }
 
-/// The environment sample rough_step() draws at `bounce` (light_numbers() its two numbers).
+/// The two random numbers of the environment sample rough_step() draws at `bounce`.
 inline void light_numbers(const SampleKey& key, std::uint32_t bounce, float& v1, float& v2) {
   sobol_pair(key, bounce, 1, v1, v2);
 }
