@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "envmap/core/guided_search.h"
 #include "envmap/core/rng.h"
 #include "envmap/environment/lat_long_map.h"
 #include "tests_chi2.h"
@@ -106,8 +107,8 @@ TEST(EnvironmentSampler, SampleManyIsSampleBitForBit) {
     u2.push_back(uniform_float(key, 0, 1));
   }
   const float below_one = std::nextafter(1.0f, 0.0f);
-  for (int g = 0; g <= 64; ++g) {
-    const float edge = float(g) / 64.0f;
+  for (int g = 0; g <= kGuideBuckets; ++g) {
+    const float edge = float(g) / float(kGuideBuckets);
     for (float u : {edge, std::nextafter(edge, 0.0f), std::nextafter(edge, 1.0f)}) {
       u1.push_back(std::min(u, below_one));
       u2.push_back(u);
